@@ -1,0 +1,130 @@
+"""Unit strings at the boundary: parse ``"38 um"`` to SI floats and format back.
+
+Everything inside flexure is SI (m, N, Pa, kg, rad, s).  Design files and the
+command line carry strings such as ``"1 mm"``, ``"20 uN*m/rad"`` or ``"60 deg"``;
+they are converted here with pint and checked for the expected dimension.
+"""
+
+from __future__ import annotations
+
+import math
+from functools import lru_cache
+
+import pint
+
+from flexure._errors import UnitError
+
+__all__ = ["DIMENSIONS", "format_quantity", "parse_quantity", "to_unit"]
+
+#: Expected dimension name -> SI unit string used for conversion.
+DIMENSIONS: dict[str, str] = {
+    "length": "m",
+    "angle": "rad",
+    "force": "N",
+    "torque": "N*m",
+    "rotational_stiffness": "N*m/rad",
+    "stiffness": "N/m",
+    "pressure": "Pa",
+    "mass": "kg",
+    "density": "kg/m^3",
+    "frequency": "Hz",
+    "angular_frequency": "rad/s",
+    "time": "s",
+    "damping": "N*s/m",
+    "inertia": "kg*m^2",
+    "dimensionless": "",
+}
+
+
+@lru_cache(maxsize=1)
+def _registry() -> pint.UnitRegistry:
+    # One immutable registry: a cache, not state that changes behaviour.
+    ureg = pint.UnitRegistry(autoconvert_offset_to_baseunit=True)
+    return ureg
+
+
+def parse_quantity(value: object, dimension: str, *, field: str = "value") -> float:
+    """Convert a unit string (or a bare SI number) to an SI float.
+
+    Parameters
+    ----------
+    value : str or float
+        ``"38 um"``, ``"20 uN*m/rad"``, ``"60 deg"``; a bare number is taken
+        as already SI (a bare number for an angle is radians).
+    dimension : str
+        One of :data:`DIMENSIONS` (``"length"``, ``"torque"``, ...).
+    field : str
+        Name used in the error message.
+
+    Returns
+    -------
+    float
+        The value in SI units (m, N*m/rad, rad, ...).
+
+    Raises
+    ------
+    UnitError
+        Unknown unit, malformed string, wrong dimension, or non-finite value.
+    """
+    if dimension not in DIMENSIONS:
+        raise KeyError(f"unknown dimension {dimension!r}")
+    target = DIMENSIONS[dimension]
+    if isinstance(value, bool):
+        raise UnitError(f"{field}: expected a quantity with units of {target or '1'}, got {value!r}")
+    if isinstance(value, (int, float)):
+        number = float(value)
+    elif isinstance(value, str):
+        text = value.strip()
+        if not text:
+            raise UnitError(f"{field}: empty quantity string")
+        ureg = _registry()
+        try:
+            q = ureg.Quantity(text)
+        except Exception as exc:  # pint raises many types (UndefinedUnitError, SyntaxError, ...)
+            raise UnitError(f"{field}: cannot parse {value!r} as a quantity ({exc})") from None
+        if not isinstance(q, ureg.Quantity):
+            number = float(q)
+            if target not in ("", "rad"):
+                raise UnitError(
+                    f"{field}: {value!r} has no unit; give it in units of {target}, e.g. '1 mm'"
+                )
+        else:
+            try:
+                number = float(q.to(target).magnitude) if target else float(q.to("").magnitude)
+            except pint.DimensionalityError:
+                raise UnitError(
+                    f"{field}: {value!r} is not a {dimension.replace('_', ' ')} "
+                    f"(expected units compatible with {target or 'dimensionless'})"
+                ) from None
+    else:
+        raise UnitError(f"{field}: expected a quantity string such as '1 mm', got {value!r}")
+    if not math.isfinite(number):
+        raise UnitError(f"{field}: {value!r} is not finite")
+    # Unit conversion multiplies by powers of ten in binary floating point
+    # (38 * 1e-6 != 3.8e-5); rounding to 15 significant digits makes
+    # "38 um" exactly 3.8e-5 and parse(format(x)) == x for saved designs.
+    return float(f"{number:.15g}")
+
+
+def format_quantity(value: float, unit: str, digits: int = 6) -> str:
+    """Format an SI value in the given unit, e.g. ``format_quantity(3.8e-5, "um")``.
+
+    Parameters
+    ----------
+    value : float
+        SI value.
+    unit : str
+        Target unit string understood by pint (``"mm"``, ``"uN*m/rad"``, ``"deg"``).
+    digits : int
+        Significant digits.
+    """
+    ureg = _registry()
+    base = ureg.Quantity(1.0, unit).to_base_units()
+    magnitude = value / float(base.magnitude)
+    return f"{magnitude:.{digits}g} {unit}"
+
+
+def to_unit(value: float, unit: str) -> float:
+    """Return the SI ``value`` expressed in ``unit`` (``to_unit(3.8e-5, "um") == 38``)."""
+    ureg = _registry()
+    return value / float(ureg.Quantity(1.0, unit).to_base_units().magnitude)
