@@ -5,15 +5,18 @@ materials, supports and loads (beam networks), or scikit-fem meshes (plates
 and solids), and returns displacements, reactions, stresses and modes.
 All quantities are SI (m, N, Pa, kg, rad, s).
 
-Beam networks
+Beam networks (:mod:`fem._frame`)
     3D frame elements (6 DOF per node), linear and co-rotational
     geometrically nonlinear statics, stress recovery and modal analysis.
-Plates and solids
+Plates and solids (:mod:`fem._continuum`)
     Reissner-Mindlin plates and quadratic solids on scikit-fem.
 """
 
 from __future__ import annotations
 
+from fem import _continuum, _frame
+from fem._continuum import *  # noqa: F403
 from fem._errors import ConvergenceError, ModelError
+from fem._frame import *  # noqa: F403
 
-__all__ = ["ConvergenceError", "ModelError"]
+__all__ = ["ConvergenceError", "ModelError", *_frame.__all__, *_continuum.__all__]  # noqa: PLE0604
