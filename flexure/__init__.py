@@ -4,23 +4,55 @@ The domain layer and public face of the project: materials, pivot designs,
 design files, the analysis pipeline (design -> geometry -> FE models ->
 results), the lumped stroke and pitch dynamics, sweeps and synthesis.
 SI units everywhere (m, N, Pa, kg, rad, s); unit strings only at the edges.
+
+>>> import flexure
+>>> design = flexure.bhushan_tomlin()
+>>> design.n_beams_total
+16
 """
 
 from __future__ import annotations
 
 from fem import ConvergenceError
+from flexure._designfile import design_from_dict, design_to_dict, load_design, save_design
+from flexure._designs import LeafPivot, PivotDesign, SerpentinePivot
 from flexure._errors import DesignError, FlexureError, UnitError
+from flexure._layout import Layout, layout
+from flexure._materials import STEEL_301, Material, Temper, steel_301
+from flexure._network import BeamNetwork, BodyRole, RigidBody, Segment, SegmentRole
+from flexure._presets import PRESETS, bhushan_tomlin, preset
 from flexure._units import format_quantity, parse_quantity, to_unit
 
 __version__ = "0.1.0"
 
 __all__ = [
+    "PRESETS",
+    "STEEL_301",
+    "BeamNetwork",
+    "BodyRole",
     "ConvergenceError",
     "DesignError",
     "FlexureError",
+    "Layout",
+    "LeafPivot",
+    "Material",
+    "PivotDesign",
+    "RigidBody",
+    "Segment",
+    "SegmentRole",
+    "SerpentinePivot",
+    "Temper",
     "UnitError",
     "__version__",
+    "bhushan_tomlin",
+    "design_from_dict",
+    "design_to_dict",
     "format_quantity",
+    "layout",
+    "load_design",
     "parse_quantity",
+    "preset",
+    "save_design",
+    "steel_301",
     "to_unit",
 ]

@@ -1,0 +1,238 @@
+"""Sparse symmetric positive-definite linear solvers with automatic back-end choice.
+
+Back-ends, measured on this machine class (2 cores; see ``bench/bench_solid.py`` and
+``/work/shared/reference/fe-performance-notes.md``):
+
+``"cholmod"``
+    scikit-sparse CHOLMOD supernodal Cholesky, used when importable (needs Debian's
+    ``libsuitesparse-dev``; not installed by default).
+``"superlu"``
+    SciPy's SuperLU with the symmetric-mode options (``diag_pivot_thresh=0``,
+    ``MMD_AT_PLUS_A`` ordering), always available.  Fast enough below ~1e5 DOF.
+``"umfpack"``
+    SciPy's ``spsolve`` with ``use_umfpack=True`` if scikit-umfpack is importable.
+``"amg"``
+    pyamg smoothed-aggregation multigrid as a preconditioner for conjugate gradients,
+    with the rigid-body modes as near-null space (when node coordinates are given) and
+    a sparse direct coarse solve (``coarse_solver="splu"``, the dense default is slow).
+    Iterative: raises :class:`~fem._errors.ConvergenceError` when the relative residual
+    ``||b - K x|| / ||b||`` does not reach ``rtol`` within ``maxiter`` iterations.
+
+``"auto"`` chooses CHOLMOD if available, else SuperLU below ``amg_threshold`` DOF, else
+AMG-CG if pyamg is installed, else SuperLU.
+"""
+
+from __future__ import annotations
+
+import importlib.util
+import time
+from dataclasses import dataclass
+from typing import Literal
+
+import numpy as np
+import scipy.sparse as sp
+import scipy.sparse.linalg as spla
+
+from fem._errors import ConvergenceError, ModelError
+
+__all__ = ["SolverOptions", "available_solvers", "rigid_body_modes", "solve_spd"]
+
+SolverName = Literal["auto", "superlu", "umfpack", "cholmod", "amg"]
+
+
+@dataclass(frozen=True)
+class SolverOptions:
+    """Options of :func:`solve_spd`.
+
+    Attributes
+    ----------
+    method : {"auto", "superlu", "umfpack", "cholmod", "amg"}
+        Back-end; ``"auto"`` picks as described in the module docstring.
+    rtol : float
+        Relative residual tolerance ``||b - K x||_2 / ||b||_2`` of the iterative solver (and
+        the acceptance check of direct solvers, which raise if it is exceeded by 1e3x).
+    maxiter : int
+        Maximum number of CG iterations (``"amg"``).
+    amg_threshold : int
+        Number of unknowns above which ``"auto"`` prefers AMG-CG over SuperLU.
+    """
+
+    method: SolverName = "auto"
+    rtol: float = 1e-10
+    maxiter: int = 2000
+    amg_threshold: int = 120_000
+
+
+def available_solvers() -> tuple[str, ...]:
+    """Names of the back-ends importable in this environment, e.g. ``("superlu", "amg")``."""
+    names = ["superlu"]
+    if _has_scikits() and importlib.util.find_spec("scikits.umfpack") is not None:
+        names.append("umfpack")
+    if importlib.util.find_spec("sksparse") is not None:
+        names.append("cholmod")
+    if importlib.util.find_spec("pyamg") is not None:
+        names.append("amg")
+    return tuple(names)
+
+
+def _has_scikits() -> bool:
+    return importlib.util.find_spec("scikits") is not None
+
+
+def rigid_body_modes(points: np.ndarray) -> np.ndarray:
+    """Rigid-body modes of a node set with 3 (interleaved x, y, z) DOF per node.
+
+    Parameters
+    ----------
+    points : ndarray, shape (n, 3), float, m
+        Node coordinates.
+
+    Returns
+    -------
+    ndarray, shape (3 n, 6), float
+        Columns: translations x, y, z and rotations about x, y, z (about the centroid,
+        lengths scaled by the model size so the columns are of order one).
+    """
+    p = np.asarray(points, dtype=float)
+    n = p.shape[0]
+    c = p - p.mean(axis=0)
+    scale = max(float(np.abs(c).max()), 1e-300)
+    c = c / scale
+    b = np.zeros((n, 3, 6))
+    for i in range(3):
+        b[:, i, i] = 1.0
+    # rotation about x: (0, -z, y); about y: (z, 0, -x); about z: (-y, x, 0)
+    b[:, 1, 3], b[:, 2, 3] = -c[:, 2], c[:, 1]
+    b[:, 0, 4], b[:, 2, 4] = c[:, 2], -c[:, 0]
+    b[:, 0, 5], b[:, 1, 5] = -c[:, 1], c[:, 0]
+    return b.reshape(3 * n, 6)
+
+
+def _resolve(method: str, n: int, opts: SolverOptions) -> str:
+    avail = available_solvers()
+    if method == "auto":
+        if "cholmod" in avail:
+            return "cholmod"
+        if n > opts.amg_threshold and "amg" in avail:
+            return "amg"
+        return "superlu"
+    if method not in avail:
+        raise ModelError(f"solver {method!r} is not available here (available: {avail})")
+    return method
+
+
+def solve_spd(
+    K: sp.spmatrix | sp.sparray,
+    b: np.ndarray,
+    options: SolverOptions | None = None,
+    *,
+    near_nullspace: np.ndarray | None = None,
+    info: dict | None = None,
+) -> np.ndarray:
+    """Solve ``K x = b`` for a sparse symmetric positive-definite ``K``.
+
+    Parameters
+    ----------
+    K : sparse matrix, shape (n, n), float
+        Symmetric positive-definite matrix (converted to CSR).
+    b : ndarray, shape (n,) or (n, m), float
+        Right-hand side(s).
+    options : SolverOptions, optional
+        Back-end and tolerances.
+    near_nullspace : ndarray, shape (n, k), float, optional
+        Near-null-space vectors for AMG (e.g. :func:`rigid_body_modes` of the free nodes).
+    info : dict, optional
+        Filled with ``"method"``, ``"time"`` (s) and, for AMG, ``"iterations"``.
+
+    Returns
+    -------
+    ndarray, same shape as ``b``, float
+
+    Raises
+    ------
+    ConvergenceError
+        If AMG-CG does not reach ``options.rtol``, or a direct solve has a residual above
+        ``1e3 * rtol`` (numerically singular matrix).
+    ModelError
+        If the matrix contains non-finite values or the back-end is unavailable.
+    """
+    opts = options or SolverOptions()
+    K = sp.csr_matrix(K)
+    b = np.asarray(b, dtype=float)
+    n = K.shape[0]
+    if K.shape != (n, n) or b.shape[0] != n:
+        raise ModelError(f"incompatible shapes K {K.shape}, b {b.shape}")
+    if n == 0:
+        return np.zeros_like(b)
+    if not np.all(np.isfinite(K.data)):
+        raise ModelError("matrix contains non-finite entries")
+    method = _resolve(opts.method, n, opts)
+    t0 = time.perf_counter()
+    bnorm = np.linalg.norm(b, axis=0)
+    it = None
+    if method == "superlu":
+        lu = spla.splu(
+            K.tocsc(),
+            permc_spec="MMD_AT_PLUS_A",
+            diag_pivot_thresh=0.0,
+            options={"SymmetricMode": True},
+        )
+        x = lu.solve(b)
+    elif method == "umfpack":
+        x = spla.spsolve(K.tocsc(), b, use_umfpack=True)
+    elif method == "cholmod":
+        from sksparse.cholmod import cholesky  # type: ignore[import-not-found]
+
+        x = cholesky(K.tocsc())(b)
+    else:  # amg
+        x, it = _amg_cg(K, b, opts, near_nullspace)
+    res = np.linalg.norm(b - K @ x, axis=0)
+    rel = np.max(res / np.where(bnorm > 0, bnorm, 1.0))
+    if method != "amg" and (not np.isfinite(rel) or rel > 1e3 * opts.rtol):
+        raise ConvergenceError(
+            f"direct solve ({method}) residual {rel:.3e} exceeds {1e3 * opts.rtol:.1e}: "
+            "matrix numerically singular (insufficient supports?)"
+        )
+    if info is not None:
+        info.update(method=method, time=time.perf_counter() - t0, iterations=it, residual=rel)
+    return x
+
+
+def _amg_cg(
+    K: sp.csr_matrix, b: np.ndarray, opts: SolverOptions, B: np.ndarray | None
+) -> tuple[np.ndarray, int]:
+    import pyamg  # type: ignore[import-untyped]
+
+    ml = pyamg.smoothed_aggregation_solver(
+        K,
+        B=B,
+        symmetry="symmetric",
+        strength=("symmetric", {"theta": 0.0}),
+        smooth=("jacobi", {"omega": 4.0 / 3.0}),
+        max_coarse=500,
+        coarse_solver="splu",
+    )
+    M = ml.aspreconditioner(cycle="V")
+    cols = b.reshape(b.shape[0], -1)
+    xs = np.zeros_like(cols)
+    total = 0
+    for j in range(cols.shape[1]):
+        rhs = cols[:, j]
+        if not np.any(rhs):
+            continue
+        count = [0]
+
+        def cb(_xk: np.ndarray, count: list[int] = count) -> None:
+            count[0] += 1
+
+        xj, flag = spla.cg(K, rhs, rtol=opts.rtol, atol=0.0, maxiter=opts.maxiter, M=M,
+                           callback=cb)
+        rel = np.linalg.norm(rhs - K @ xj) / np.linalg.norm(rhs)
+        if flag != 0 or rel > opts.rtol * 1.0001:
+            raise ConvergenceError(
+                f"AMG-CG did not converge: relative residual {rel:.3e} > rtol {opts.rtol:.1e} "
+                f"after {count[0]} iterations"
+            )
+        xs[:, j] = xj
+        total += count[0]
+    return xs.reshape(b.shape), total
