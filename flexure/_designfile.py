@@ -15,8 +15,8 @@ Example::
 A user-defined isotropic material replaces the ``steel`` key by its
 properties (``name``, ``youngs_modulus``, ``poissons_ratio``, ``density`` and
 optionally the strengths).  Every key is checked: an unknown key (a typo) is
-an error, never ignored.  Values parsed from unit strings are rounded to 15
-significant digits so that load -> save -> load gives an equal design.
+an error, never ignored.  Unit conversion is exact in decimal arithmetic, so
+save -> load gives back exactly the same floats.
 """
 
 from __future__ import annotations
@@ -33,7 +33,7 @@ import tomli_w
 from flexure._designs import LeafPivot, PivotDesign, SerpentinePivot
 from flexure._errors import DesignError, FlexureError
 from flexure._materials import STEEL_301, Material, steel_301
-from flexure._units import parse_quantity, to_unit
+from flexure._units import exact_string, parse_quantity
 
 try:  # Python >= 3.11
     import tomllib
@@ -107,7 +107,7 @@ def _material_to_dict(m: Material) -> dict[str, Any]:
     for key, (_, unit) in _MATERIAL_QUANTITIES.items():
         value = getattr(m, key)
         if value is not None:
-            out[key] = f"{to_unit(value, unit):.15g} {unit}"
+            out[key] = exact_string(value, unit)
     out["source"] = m.source
     return out
 
@@ -158,7 +158,7 @@ def design_to_dict(design: PivotDesign) -> dict[str, Any]:
             pivot[name] = value
         else:
             unit = "um" if name in _SMALL else "mm"
-            pivot[name] = f"{to_unit(value, unit):.15g} {unit}"
+            pivot[name] = exact_string(value, unit)
     return {"pivot": pivot, "material": _material_to_dict(design.material)}
 
 

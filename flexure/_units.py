@@ -7,6 +7,7 @@ they are converted here with pint and checked for the expected dimension.
 
 from __future__ import annotations
 
+import decimal
 import math
 from functools import lru_cache
 
@@ -14,7 +15,7 @@ import pint
 
 from flexure._errors import UnitError
 
-__all__ = ["DIMENSIONS", "format_quantity", "parse_quantity", "to_unit"]
+__all__ = ["DIMENSIONS", "exact_string", "format_quantity", "parse_quantity", "to_unit"]
 
 #: Expected dimension name -> SI unit string used for conversion.
 DIMENSIONS: dict[str, str] = {
@@ -90,20 +91,59 @@ def parse_quantity(value: object, dimension: str, *, field: str = "value") -> fl
                 )
         else:
             try:
-                number = float(q.to(target).magnitude) if target else float(q.to("").magnitude)
+                factor = _factor(str(q.units), target)
             except pint.DimensionalityError:
                 raise UnitError(
                     f"{field}: {value!r} is not a {dimension.replace('_', ' ')} "
                     f"(expected units compatible with {target or 'dimensionless'})"
                 ) from None
-    else:
-        raise UnitError(f"{field}: expected a quantity string such as '1 mm', got {value!r}")
+            if factor is None:  # offset units (degC): let pint convert
+                number = float(q.to(target).magnitude)
+            else:
+                number = float(_decimal(float(q.magnitude)) * factor)
     if not math.isfinite(number):
         raise UnitError(f"{field}: {value!r} is not finite")
-    # Unit conversion multiplies by powers of ten in binary floating point
-    # (38 * 1e-6 != 3.8e-5); rounding to 15 significant digits makes
-    # "38 um" exactly 3.8e-5 and parse(format(x)) == x for saved designs.
-    return float(f"{number:.15g}")
+    return number
+
+
+def _decimal(x: float) -> decimal.Decimal:
+    return decimal.Decimal(repr(x))
+
+
+@lru_cache(maxsize=256)
+def _factor(unit: str, target: str) -> decimal.Decimal | None:
+    """Exact decimal factor from ``unit`` to ``target`` (None for offset units).
+
+    Conversion is done in decimal arithmetic, not binary floating point, so
+    that "38 um" is exactly the float 3.8e-5 (38 * 1e-6 is not) and
+    :func:`exact_string` round-trips every float.  Unit factors are nice
+    decimal numbers: the float factor pint computes is rounded to 15
+    significant digits first.
+    """
+    ureg = _registry()
+    q = ureg.Quantity(1.0, unit)
+    if not q._is_multiplicative:
+        q.to(target)  # raises DimensionalityError if incompatible
+        return None
+    f = float(q.to(target).magnitude) if target else float(q.to("").magnitude)
+    return decimal.Decimal(f"{f:.15g}")
+
+
+def exact_string(value: float, unit: str) -> str:
+    """Format an SI value in ``unit`` so that :func:`parse_quantity` gives it back exactly.
+
+    >>> exact_string(3.8e-5, "um")
+    '38 um'
+    """
+    with decimal.localcontext() as ctx:
+        ctx.prec = 60
+        factor = _factor(unit, _registry().Quantity(1.0, unit).to_base_units().units.__str__())
+        assert factor is not None
+        magnitude = (_decimal(value) / factor).normalize()
+    text = format(magnitude, "f") if abs(magnitude.adjusted()) < 12 else str(magnitude)
+    if "." in text:
+        text = text.rstrip("0").rstrip(".")
+    return f"{text} {unit}"
 
 
 def format_quantity(value: float, unit: str, digits: int = 6) -> str:

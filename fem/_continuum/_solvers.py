@@ -50,17 +50,22 @@ class SolverOptions:
         Back-end; ``"auto"`` picks as described in the module docstring.
     rtol : float
         Relative residual tolerance ``||b - K x||_2 / ||b||_2`` of the iterative solver (and
-        the acceptance check of direct solvers, which raise if it is exceeded by 1e3x).
+        the target of the iterative refinement of SuperLU).
     maxiter : int
         Maximum number of CG iterations (``"amg"``).
     amg_threshold : int
         Number of unknowns above which ``"auto"`` prefers AMG-CG over SuperLU.
+    direct_rtol : float
+        Largest accepted normwise backward error ``||r|| / (||K|| ||x|| + ||b||)`` of a
+        direct solve (after up to 3 steps of iterative refinement); above it the matrix
+        is treated as singular.
     """
 
     method: SolverName = "auto"
     rtol: float = 1e-10
     maxiter: int = 2000
     amg_threshold: int = 120_000
+    direct_rtol: float = 1e-9
 
 
 def available_solvers() -> tuple[str, ...]:
@@ -152,7 +157,7 @@ def solve_spd(
     ------
     ConvergenceError
         If AMG-CG does not reach ``options.rtol``, or a direct solve has a residual above
-        ``1e3 * rtol`` (numerically singular matrix).
+        ``options.direct_rtol`` (numerically singular matrix).
     ModelError
         If the matrix contains non-finite values or the back-end is unavailable.
     """
@@ -171,13 +176,31 @@ def solve_spd(
     bnorm = np.linalg.norm(b, axis=0)
     it = None
     if method == "superlu":
-        lu = spla.splu(
-            K.tocsc(),
+        d = K.diagonal()
+        if np.any(d <= 0):
+            raise ModelError("matrix has non-positive diagonal entries: not SPD")
+        sc = 1.0 / np.sqrt(d)  # symmetric Jacobi scaling (mixed w / theta units)
+        Ks = sp.diags(sc) @ K @ sp.diags(sc)
+        lu0 = spla.splu(
+            Ks.tocsc(),
             permc_spec="MMD_AT_PLUS_A",
             diag_pivot_thresh=0.0,
             options={"SymmetricMode": True},
         )
+        scb = sc if b.ndim == 1 else sc[:, None]
+
+        class _Scaled:
+            @staticmethod
+            def solve(r: np.ndarray) -> np.ndarray:
+                return scb * lu0.solve(scb * r)
+
+        lu = _Scaled()
         x = lu.solve(b)
+        for _ in range(3):  # iterative refinement for ill-conditioned (thin-plate) systems
+            r = b - K @ x
+            if np.max(np.linalg.norm(r, axis=0) / np.where(bnorm > 0, bnorm, 1.0)) <= opts.rtol:
+                break
+            x = x + lu.solve(r)
     elif method == "umfpack":
         x = spla.spsolve(K.tocsc(), b, use_umfpack=True)
     elif method == "cholmod":
@@ -188,9 +211,14 @@ def solve_spd(
         x, it = _amg_cg(K, b, opts, near_nullspace)
     res = np.linalg.norm(b - K @ x, axis=0)
     rel = np.max(res / np.where(bnorm > 0, bnorm, 1.0))
-    if method != "amg" and (not np.isfinite(rel) or rel > 1e3 * opts.rtol):
+    # normwise backward error ||r|| / (||K|| ||x|| + ||b||) (inf-norms) for direct solves
+    knorm = float(abs(K).sum(axis=1).max())
+    r_inf = np.max(np.abs(b - K @ x))
+    berr = r_inf / (knorm * np.max(np.abs(x)) + np.max(np.abs(b)) + 1e-300)
+    if method != "amg" and (not np.isfinite(berr) or berr > opts.direct_rtol):
         raise ConvergenceError(
-            f"direct solve ({method}) residual {rel:.3e} exceeds {1e3 * opts.rtol:.1e}: "
+            f"direct solve ({method}) backward error {berr:.3e} exceeds "
+            f"{opts.direct_rtol:.1e}: "
             "matrix numerically singular (insufficient supports?)"
         )
     if info is not None:

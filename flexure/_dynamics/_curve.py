@@ -1,0 +1,217 @@
+"""Nonlinear torque-angle curve of a pivot, usable wherever a constant k_t is.
+
+A finite-element analysis of a compliant pivot gives the restoring torque at
+a set of rotation angles.  :class:`TorqueCurve` interpolates it with a
+monotone, continuously differentiable cubic (PCHIP), extends it as an odd
+function to negative angles (the pivot is symmetric), and either refuses to
+evaluate outside the tabulated range or -- if asked -- extrapolates linearly
+with the end tangent.  :func:`equivalent_stiffness` is the one-term
+harmonic-balance (describing-function) stiffness used for backbone curves.
+"""
+
+from __future__ import annotations
+
+import math
+from bisect import bisect_right
+from dataclasses import dataclass, field
+from typing import Union
+
+import numpy as np
+from numpy.typing import NDArray
+from scipy.interpolate import PchipInterpolator
+
+from flexure._errors import DesignError
+
+__all__ = ["Spring", "TorqueCurve", "backbone_frequency", "equivalent_stiffness"]
+
+
+@dataclass(frozen=True, eq=False)
+class TorqueCurve:
+    """Restoring torque T(θ) of a pivot, tabulated for θ >= 0.
+
+    Parameters
+    ----------
+    angles : array_like, shape (n,)
+        Rotation angles in rad, strictly increasing, >= 0.  If the first angle
+        is not 0 the origin (0 rad, 0 N·m) is added.
+    torques : array_like, shape (n,)
+        Restoring torque in N·m at each angle, strictly increasing (a
+        monotone spring); 0 at 0 rad.
+    extrapolate : bool
+        False (default): evaluating at ``|θ| > angles[-1]`` raises
+        :class:`DesignError`.  True: beyond the table the torque continues
+        linearly with the tangent at the last point (documented, not silent).
+
+    Notes
+    -----
+    The torque for negative angles is ``T(-θ) = -T(θ)``.  The interpolant is
+    the shape-preserving PCHIP cubic of the odd-extended table, so it is
+    monotone and C¹, and its slope ``dT/dθ`` (used by the variational
+    equations of the shooting method) is continuous.
+    """
+
+    angles: NDArray[np.float64]
+    torques: NDArray[np.float64]
+    extrapolate: bool = False
+    _knots: tuple[float, ...] = field(init=False, repr=False)
+    _coef: tuple[tuple[float, float, float, float], ...] = field(init=False, repr=False)
+
+    def __post_init__(self) -> None:
+        a = np.array(self.angles, dtype=float).ravel()
+        t = np.array(self.torques, dtype=float).ravel()
+        if a.shape != t.shape or a.size < 2:
+            raise DesignError(
+                f"torque curve: angles {a.shape} and torques {t.shape} must be 1-D arrays "
+                "of the same length >= 2",
+                field="torque_curve",
+            )
+        if not (np.all(np.isfinite(a)) and np.all(np.isfinite(t))):
+            raise DesignError("torque curve: angles and torques must be finite", field="torque_curve")
+        if a[0] < 0.0:
+            raise DesignError(
+                f"torque curve: angles must be >= 0 rad (odd extension gives negative angles), "
+                f"got {a[0]!r}",
+                field="torque_curve.angles",
+            )
+        if a[0] > 0.0:
+            a = np.concatenate(([0.0], a))
+            t = np.concatenate(([0.0], t))
+        elif t[0] != 0.0:
+            raise DesignError(
+                f"torque curve: torque at 0 rad must be 0 N·m for an odd curve, got {t[0]!r}",
+                field="torque_curve.torques",
+            )
+        if np.any(np.diff(a) <= 0.0):
+            raise DesignError("torque curve: angles must be strictly increasing",
+                              field="torque_curve.angles")
+        if np.any(np.diff(t) <= 0.0):
+            raise DesignError(
+                "torque curve: torques must be strictly increasing with angle (monotone spring)",
+                field="torque_curve.torques",
+            )
+        a.setflags(write=False)
+        t.setflags(write=False)
+        object.__setattr__(self, "angles", a)
+        object.__setattr__(self, "torques", t)
+        full_a = np.concatenate((-a[:0:-1], a))
+        full_t = np.concatenate((-t[:0:-1], t))
+        pchip = PchipInterpolator(full_a, full_t, extrapolate=False)
+        coef = tuple(tuple(float(v) for v in pchip.c[:, i]) for i in range(pchip.c.shape[1]))
+        object.__setattr__(self, "_knots", tuple(float(v) for v in full_a))
+        object.__setattr__(self, "_coef", coef)
+
+    # -- construction helpers -------------------------------------------------
+    @classmethod
+    def linear(cls, stiffness: float, max_angle: float, n: int = 9) -> TorqueCurve:
+        """Exactly linear curve ``T = stiffness·θ`` on ``[0, max_angle]`` (n points)."""
+        angles = np.linspace(0.0, max_angle, n)
+        return cls(angles, stiffness * angles)
+
+    @classmethod
+    def from_function(cls, torque: object, max_angle: float, n: int = 41,
+                      *, extrapolate: bool = False) -> TorqueCurve:
+        """Tabulate a callable ``torque(angles (n,) rad) -> (n,) N·m`` on ``[0, max_angle]``."""
+        angles = np.linspace(0.0, max_angle, n)
+        values = np.asarray(torque(angles), dtype=float)  # type: ignore[operator]
+        return cls(angles, values, extrapolate=extrapolate)
+
+    def scaled(self, factor: float) -> TorqueCurve:
+        """The same curve with every torque multiplied by ``factor`` (> 0)."""
+        if not (math.isfinite(factor) and factor > 0.0):
+            raise DesignError(f"torque curve scale: {factor!r} must be > 0", field="stiffness")
+        return TorqueCurve(self.angles, self.torques * factor, self.extrapolate)
+
+    # -- evaluation ------------------------------------------------------------
+    @property
+    def max_angle(self) -> float:
+        """Largest tabulated angle in rad."""
+        return float(self.angles[-1])
+
+    @property
+    def small_angle_stiffness(self) -> float:
+        """Slope dT/dθ at θ = 0 in N·m/rad."""
+        return self.torque_and_slope(0.0)[1]
+
+    def torque_and_slope(self, theta: float) -> tuple[float, float]:
+        """Return ``(T(θ) in N·m, dT/dθ in N·m/rad)`` at the scalar angle θ (rad)."""
+        knots = self._knots
+        lo, hi = knots[0], knots[-1]
+        if theta > hi or theta < lo:
+            if not self.extrapolate:
+                raise DesignError(
+                    f"torque curve: angle {math.degrees(theta):.6g} deg is outside the tabulated "
+                    f"range ±{math.degrees(hi):.6g} deg; extend the finite-element analysis or "
+                    "use TorqueCurve(..., extrapolate=True)",
+                    field="stiffness",
+                )
+            end = hi if theta > hi else lo
+            t_end, k_end = self.torque_and_slope(end)
+            return t_end + k_end * (theta - end), k_end
+        i = min(max(bisect_right(knots, theta) - 1, 0), len(self._coef) - 1)
+        c0, c1, c2, c3 = self._coef[i]
+        dx = theta - knots[i]
+        return ((c0 * dx + c1) * dx + c2) * dx + c3, (3.0 * c0 * dx + 2.0 * c1) * dx + c2
+
+    def torque(self, theta: NDArray[np.float64] | float) -> NDArray[np.float64]:
+        """Restoring torque in N·m at angles θ (rad), any shape."""
+        th = np.asarray(theta, dtype=float)
+        out = [self.torque_and_slope(float(v))[0] for v in th.ravel()]
+        return np.array(out).reshape(th.shape)
+
+    def slope(self, theta: NDArray[np.float64] | float) -> NDArray[np.float64]:
+        """Tangent stiffness dT/dθ in N·m/rad at angles θ (rad), any shape."""
+        th = np.asarray(theta, dtype=float)
+        out = [self.torque_and_slope(float(v))[1] for v in th.ravel()]
+        return np.array(out).reshape(th.shape)
+
+
+#: A pivot spring: a constant k_t in N·m/rad or a nonlinear :class:`TorqueCurve`.
+Spring = Union[float, TorqueCurve]
+
+
+def small_angle_stiffness(spring: Spring) -> float:
+    """dT/dθ at θ = 0 (N·m/rad) of a constant or tabulated spring."""
+    return spring.small_angle_stiffness if isinstance(spring, TorqueCurve) else float(spring)
+
+
+def check_spring(spring: object, field: str = "stiffness") -> Spring:
+    """Validate a spring argument (positive float or TorqueCurve)."""
+    if isinstance(spring, TorqueCurve):
+        return spring
+    if isinstance(spring, bool) or not isinstance(spring, (int, float)):
+        raise DesignError(f"{field}: expected k_t in N·m/rad or a TorqueCurve, got {spring!r}",
+                          field=field)
+    value = float(spring)
+    if not (math.isfinite(value) and value > 0.0):
+        raise DesignError(f"{field}: {spring!r} N·m/rad is out of range (must be > 0)", field=field)
+    return value
+
+
+def scale_spring(spring: Spring, factor: float) -> Spring:
+    """Multiply a spring's torques (or its k_t) by ``factor``."""
+    return spring.scaled(factor) if isinstance(spring, TorqueCurve) else float(spring) * factor
+
+
+def equivalent_stiffness(spring: Spring, amplitude: float, n: int = 512) -> float:
+    """One-term harmonic-balance stiffness of a spring at amplitude ``a`` (rad).
+
+    ``k_eq(a) = (1/(π a)) ∫₀^{2π} T(a cos ψ) cos ψ dψ`` -- the first Fourier
+    coefficient of the torque along θ = a cos ψ, divided by a.  For a
+    constant spring it is k_t.  Periodic trapezoid rule with ``n`` points.
+    """
+    if not isinstance(spring, TorqueCurve):
+        return float(spring)
+    if amplitude <= 0.0:
+        return spring.small_angle_stiffness
+    psi = np.arange(n) * (2.0 * math.pi / n)
+    torque = spring.torque(amplitude * np.cos(psi))
+    return float(2.0 * np.mean(torque * np.cos(psi)) / amplitude)
+
+
+def backbone_frequency(spring: Spring, inertia: float, amplitude: float) -> float:
+    """Harmonic-balance backbone: free-oscillation frequency (Hz) at amplitude ``a`` (rad).
+
+    ``f(a) = √(k_eq(a) / I) / 2π`` with ``I`` in kg·m²; the resonance peak of
+    a lightly damped forced oscillator lies close to this curve.
+    """
+    return math.sqrt(equivalent_stiffness(spring, amplitude) / inertia) / (2.0 * math.pi)
