@@ -82,7 +82,8 @@ class _Builder:
         va, vb = sorted((v0, v1))
         corners = np.array([self.xy(ua, va), self.xy(ub, va), self.xy(ub, vb), self.xy(ua, vb)])
         # Counter-clockwise in the sheet whatever the mapping.
-        area2 = np.cross(corners[1] - corners[0], corners[2] - corners[0])
+        e1, e2 = corners[1] - corners[0], corners[2] - corners[0]
+        area2 = e1[0] * e2[1] - e1[1] * e2[0]
         return corners if area2 > 0 else corners[::-1].copy()
 
     def solid(self, u0: float, u1: float, v0: float, v1: float) -> None:

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import decimal
 import math
+import re
 from functools import lru_cache
 
 import pint
@@ -100,10 +101,21 @@ def parse_quantity(value: object, dimension: str, *, field: str = "value") -> fl
             if factor is None:  # offset units (degC): let pint convert
                 number = float(q.to(target).magnitude)
             else:
-                number = float(_decimal(float(q.magnitude)) * factor)
+                match = _NUMBER.match(text)
+                magnitude = float(q.magnitude)
+                # Use the digits as written when they are the whole magnitude
+                # ("2 mm*2" is 4 mm: then fall back to pint's float).
+                if match and float(match.group(1)) == magnitude:
+                    exact = decimal.Decimal(match.group(1))
+                else:
+                    exact = _decimal(magnitude)
+                number = float(exact * factor)
     if not math.isfinite(number):
         raise UnitError(f"{field}: {value!r} is not finite")
     return number
+
+
+_NUMBER = re.compile(r"^\s*([+-]?(?:\d+\.?\d*|\.\d+)(?:[eE][+-]?\d+)?)(?=\s|[a-zA-Z]|$)")
 
 
 def _decimal(x: float) -> decimal.Decimal:
