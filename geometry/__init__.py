@@ -1,5 +1,64 @@
-"""Planar outlines, extrusion, meshing and file export (DXF, SVG, STL, meshes, PNG)."""
+"""Planar outlines, extrusion, meshing and file export (DXF, SVG, STL, meshes, PNG).
+
+Generic sheet-part geometry, independent of what the part is for.
+
+Conventions
+-----------
+* SI metres everywhere in the API.  (Internally manifold3d works in µm: it
+  rounds boolean/offset results to ~5e-9 units.)
+* The sheet lies in the xy plane; solids and volume meshes span
+  ``z ∈ [−t/2, t/2]`` (mid-plane z = 0).
+* Contours keep the material on their left: outer contours counter-clockwise,
+  holes clockwise.  Arcs are DXF bulges: ``bulge = tan(sweep/4)``, positive
+  for counter-clockwise arcs.
+* Kerf: ``build_outline(..., kerf=k)`` grows the material by ``k/2``; the
+  contours are then the laser path, which leaves the designed part when the
+  beam removes ``k/2`` on each side.
+* Region tags: 0 = ``"free"``, named regions 1, 2, ... in the order given.
+
+Pipeline
+--------
+``build_outline`` → :class:`Outline` → ``extrude`` (trimesh solid) /
+``mesh_outline`` (:class:`TriMesh2D`) → ``extrude_mesh`` (:class:`TetMesh`,
+``to_quadratic()`` → :class:`Tet10Mesh`) / ``extrude_prisms``
+(:class:`PrismMesh`); writers ``write_dxf``, ``write_svg``, ``write_solid``,
+``write_mesh``, ``write_png`` (all atomic).
+"""
 
 from __future__ import annotations
 
-__all__: list[str] = []
+from geometry._build import Circle, HoleSpec, build_outline
+from geometry._drawing import Dimension, write_png
+from geometry._errors import GeometryError
+from geometry._extrude import DEFAULT_SAGITTA, extrude
+from geometry._mesh2d import FREE_TAG, TriMesh2D, mesh_outline
+from geometry._mesh3d import PrismMesh, Tet10Mesh, TetMesh, extrude_mesh, extrude_prisms
+from geometry._mesh_export import AnyMesh, write_mesh, write_solid
+from geometry._outline import Contour, Outline
+from geometry._vector_export import write_dxf, write_svg
+
+__all__ = [
+    "DEFAULT_SAGITTA",
+    "FREE_TAG",
+    "AnyMesh",
+    "Circle",
+    "Contour",
+    "Dimension",
+    "GeometryError",
+    "HoleSpec",
+    "Outline",
+    "PrismMesh",
+    "Tet10Mesh",
+    "TetMesh",
+    "TriMesh2D",
+    "build_outline",
+    "extrude",
+    "extrude_mesh",
+    "extrude_prisms",
+    "mesh_outline",
+    "write_dxf",
+    "write_mesh",
+    "write_png",
+    "write_solid",
+    "write_svg",
+]

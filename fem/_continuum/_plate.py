@@ -170,7 +170,7 @@ def _mean_matrix(basis: CellBasis, grad: bool) -> list[sp.csr_matrix]:
         vals = np.empty((basis.Nbfun, ne))
         for i in range(basis.Nbfun):
             phi = basis.basis[i][0]
-            v = phi.grad[c] if grad else phi.value
+            v = phi.grad[c] if grad else np.asarray(phi)
             vals[i] = (v * basis.dx).sum(axis=1) / area
         rows = np.broadcast_to(np.arange(ne), vals.shape)
         out.append(sp.csr_matrix((vals.ravel(), (rows.ravel(), basis.element_dofs.ravel())),
@@ -341,7 +341,7 @@ def solve_plate(
     vloc = np.array([[0.0, 0.0], [1.0, 0.0], [0.0, 1.0]])
     bwv = basis_at_local_nodes(m, ElementTriCR(), vloc)
     btv = basis_at_local_nodes(m, ElementTriMini(), vloc)
-    wv = bwv.interpolate(ww).value  # (ne, 3)
+    wv = np.asarray(bwv.interpolate(ww))  # (ne, 3)
     ix, iy = btv.interpolate(thx), btv.interpolate(thy)
     kxx_, kyy_ = ix.grad[0], iy.grad[1]
     kxy_ = 0.5 * (ix.grad[1] + iy.grad[0])
@@ -350,7 +350,7 @@ def solve_plate(
     Mxy = -D * (1 - nu) * kxy_
     gam = (B @ u).reshape(2, -1)
     Qe = alpha * gam  # (2, ne)
-    fields = np.stack([wv, ix.value, iy.value, Mxx, Myy, Mxy,
+    fields = np.stack([wv, np.asarray(ix), np.asarray(iy), Mxx, Myy, Mxy,
                        np.broadcast_to(Qe[0][:, None], wv.shape),
                        np.broadcast_to(Qe[1][:, None], wv.shape)])  # (8, ne, 3)
     avg = nodal_average(m, ElementTriMini(), np.transpose(fields, (0, 2, 1)), area, tri,

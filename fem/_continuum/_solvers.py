@@ -64,7 +64,7 @@ class SolverOptions:
     method: SolverName = "auto"
     rtol: float = 1e-10
     maxiter: int = 2000
-    amg_threshold: int = 120_000
+    amg_threshold: int = 180_000
     direct_rtol: float = 1e-9
 
 
@@ -204,7 +204,7 @@ def solve_spd(
     elif method == "umfpack":
         x = spla.spsolve(K.tocsc(), b, use_umfpack=True)
     elif method == "cholmod":
-        from sksparse.cholmod import cholesky  # type: ignore[import-not-found]
+        from sksparse.cholmod import cholesky
 
         x = cholesky(K.tocsc())(b)
     else:  # amg
@@ -229,7 +229,7 @@ def solve_spd(
 def _amg_cg(
     K: sp.csr_matrix, b: np.ndarray, opts: SolverOptions, B: np.ndarray | None
 ) -> tuple[np.ndarray, int]:
-    import pyamg  # type: ignore[import-untyped]
+    import pyamg
 
     ml = pyamg.smoothed_aggregation_solver(
         K,

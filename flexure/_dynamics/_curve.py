@@ -1,9 +1,9 @@
 """Nonlinear torque-angle curve of a pivot, usable wherever a constant k_t is.
 
 A finite-element analysis of a compliant pivot gives the restoring torque at
-a set of rotation angles.  :class:`TorqueCurve` interpolates it with a
-monotone, continuously differentiable cubic (PCHIP), extends it as an odd
-function to negative angles (the pivot is symmetric), and either refuses to
+a set of rotation angles.  :class:`TorqueCurve` extends it as an odd function
+to negative angles (the pivot is symmetric), interpolates it with a smooth
+monotone spline (quintic, else cubic, else PCHIP; see the class), and either refuses to
 evaluate outside the tabulated range or -- if asked -- extrapolates linearly
 with the end tangent.  :func:`equivalent_stiffness` is the one-term
 harmonic-balance (describing-function) stiffness used for backbone curves.
@@ -13,12 +13,13 @@ from __future__ import annotations
 
 import math
 from bisect import bisect_right
+from collections.abc import Callable
 from dataclasses import dataclass, field
-from typing import Union
+from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
-from scipy.interpolate import PchipInterpolator
+from scipy.interpolate import PchipInterpolator, PPoly, make_interp_spline
 
 from flexure._errors import DesignError
 
@@ -44,17 +45,23 @@ class TorqueCurve:
 
     Notes
     -----
-    The torque for negative angles is ``T(-θ) = -T(θ)``.  The interpolant is
-    the shape-preserving PCHIP cubic of the odd-extended table, so it is
-    monotone and C¹, and its slope ``dT/dθ`` (used by the variational
-    equations of the shooting method) is continuous.
+    The torque for negative angles is ``T(-θ) = -T(θ)``.  The odd-extended
+    table is interpolated by the smoothest of: an interpolating quintic
+    spline (C⁴), a cubic spline (C²) -- each accepted only if its slope is
+    positive everywhere (checked at 16 points per interval) -- or the
+    shape-preserving PCHIP cubic (monotone but only C¹).  Smoothness matters:
+    a jump in a low derivative of T at every knot forces the high-order
+    integrator to tiny steps (PCHIP makes integrations ~15× slower).  The
+    chosen one is named by :attr:`interpolation`.  Splines of a table that
+    is exactly linear reproduce it exactly.
     """
 
     angles: NDArray[np.float64]
     torques: NDArray[np.float64]
     extrapolate: bool = False
+    interpolation: str = field(init=False, default="")
     _knots: tuple[float, ...] = field(init=False, repr=False)
-    _coef: tuple[tuple[float, float, float, float], ...] = field(init=False, repr=False)
+    _coef: tuple[tuple[float, ...], ...] = field(init=False, repr=False)
 
     def __post_init__(self) -> None:
         a = np.array(self.angles, dtype=float).ravel()
@@ -66,7 +73,8 @@ class TorqueCurve:
                 field="torque_curve",
             )
         if not (np.all(np.isfinite(a)) and np.all(np.isfinite(t))):
-            raise DesignError("torque curve: angles and torques must be finite", field="torque_curve")
+            raise DesignError("torque curve: angles and torques must be finite",
+                              field="torque_curve")
         if a[0] < 0.0:
             raise DesignError(
                 f"torque curve: angles must be >= 0 rad (odd extension gives negative angles), "
@@ -95,9 +103,12 @@ class TorqueCurve:
         object.__setattr__(self, "torques", t)
         full_a = np.concatenate((-a[:0:-1], a))
         full_t = np.concatenate((-t[:0:-1], t))
-        pchip = PchipInterpolator(full_a, full_t, extrapolate=False)
-        coef = tuple(tuple(float(v) for v in pchip.c[:, i]) for i in range(pchip.c.shape[1]))
-        object.__setattr__(self, "_knots", tuple(float(v) for v in full_a))
+        pp, name = _monotone_interpolant(full_a, full_t)
+        c = pp.c.copy()
+        c[-1, pp.x[:-1] == 0.0] = 0.0  # an odd curve passes exactly through the origin
+        coef = tuple(tuple(float(v) for v in c[:, i]) for i in range(c.shape[1]))
+        object.__setattr__(self, "interpolation", name)
+        object.__setattr__(self, "_knots", tuple(float(v) for v in pp.x))
         object.__setattr__(self, "_coef", coef)
 
     # -- construction helpers -------------------------------------------------
@@ -108,11 +119,12 @@ class TorqueCurve:
         return cls(angles, stiffness * angles)
 
     @classmethod
-    def from_function(cls, torque: object, max_angle: float, n: int = 41,
+    def from_function(cls, torque: Callable[[NDArray[np.float64]], Any], max_angle: float,
+                      n: int = 41,
                       *, extrapolate: bool = False) -> TorqueCurve:
         """Tabulate a callable ``torque(angles (n,) rad) -> (n,) N·m`` on ``[0, max_angle]``."""
         angles = np.linspace(0.0, max_angle, n)
-        values = np.asarray(torque(angles), dtype=float)  # type: ignore[operator]
+        values = np.asarray(torque(angles), dtype=np.float64)
         return cls(angles, values, extrapolate=extrapolate)
 
     def scaled(self, factor: float) -> TorqueCurve:
@@ -134,9 +146,12 @@ class TorqueCurve:
 
     def torque_and_slope(self, theta: float) -> tuple[float, float]:
         """Return ``(T(θ) in N·m, dT/dθ in N·m/rad)`` at the scalar angle θ (rad)."""
+        if theta < 0.0:  # exactly odd: T(−θ) = −T(θ), slope even
+            torque, slope = self.torque_and_slope(-theta)
+            return -torque, slope
         knots = self._knots
-        lo, hi = knots[0], knots[-1]
-        if theta > hi or theta < lo:
+        hi = knots[-1]
+        if theta > hi:
             if not self.extrapolate:
                 raise DesignError(
                     f"torque curve: angle {math.degrees(theta):.6g} deg is outside the tabulated "
@@ -144,13 +159,16 @@ class TorqueCurve:
                     "use TorqueCurve(..., extrapolate=True)",
                     field="stiffness",
                 )
-            end = hi if theta > hi else lo
-            t_end, k_end = self.torque_and_slope(end)
-            return t_end + k_end * (theta - end), k_end
+            t_end, k_end = self.torque_and_slope(hi)
+            return t_end + k_end * (theta - hi), k_end
         i = min(max(bisect_right(knots, theta) - 1, 0), len(self._coef) - 1)
-        c0, c1, c2, c3 = self._coef[i]
+        coef = self._coef[i]
         dx = theta - knots[i]
-        return ((c0 * dx + c1) * dx + c2) * dx + c3, (3.0 * c0 * dx + 2.0 * c1) * dx + c2
+        value, slope = 0.0, 0.0
+        for c in coef:  # Horner for the value and its derivative
+            slope = slope * dx + value
+            value = value * dx + c
+        return value, slope
 
     def torque(self, theta: NDArray[np.float64] | float) -> NDArray[np.float64]:
         """Restoring torque in N·m at angles θ (rad), any shape."""
@@ -165,8 +183,33 @@ class TorqueCurve:
         return np.array(out).reshape(th.shape)
 
 
+def _monotone_interpolant(x: NDArray[np.float64], y: NDArray[np.float64]) -> tuple[PPoly, str]:
+    """Smoothest interpolant of increasing data whose slope stays positive."""
+    for k, name in ((5, "quintic spline"), (3, "cubic spline")):
+        if x.size <= k:
+            continue
+        pp = PPoly.from_spline(make_interp_spline(x, y, k=k))
+        # keep only the pieces inside the data range (drop zero-length end pieces)
+        frac = np.arange(16) / 16.0
+        probe = np.append((x[:-1, None] + np.diff(x)[:, None] * frac).ravel(), x[-1])
+        if np.all(pp.derivative()(probe) > 0.0):
+            return _trim(pp, x), name
+    pchip = PchipInterpolator(x, y)
+    return _trim(PPoly(pchip.c, pchip.x), x), "pchip"
+
+
+def _trim(pp: PPoly, x: NDArray[np.float64]) -> PPoly:
+    """Restrict a piecewise polynomial to the breakpoints ``x`` (same pieces, no padding)."""
+    keep = [i for i in range(pp.x.size - 1) if pp.x[i + 1] > pp.x[i]]
+    knots = np.concatenate([pp.x[keep], [pp.x[keep[-1] + 1]]])
+    out = PPoly(pp.c[:, keep], knots, extrapolate=False)
+    if not (np.isclose(knots[0], x[0]) and np.isclose(knots[-1], x[-1])):
+        raise AssertionError("interpolant breakpoints do not span the data")
+    return out
+
+
 #: A pivot spring: a constant k_t in N·m/rad or a nonlinear :class:`TorqueCurve`.
-Spring = Union[float, TorqueCurve]
+Spring = float | TorqueCurve
 
 
 def small_angle_stiffness(spring: Spring) -> float:

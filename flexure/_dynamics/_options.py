@@ -20,7 +20,8 @@ def check_positive(value: float, field: str, unit: str, *, allow_zero: bool = Fa
     try:
         number = float(value)
     except (TypeError, ValueError):
-        raise DesignError(f"{field}: expected a number in {unit}, got {value!r}", field=field) from None
+        raise DesignError(f"{field}: expected a number in {unit}, got {value!r}",
+                          field=field) from None
     ok = math.isfinite(number) and (number >= 0.0 if allow_zero else number > 0.0)
     if not ok:
         bound = ">= 0" if allow_zero else "> 0"

@@ -7,7 +7,6 @@
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Union
 
 import numpy as np
 from numpy.typing import NDArray
@@ -18,7 +17,7 @@ from flexure._dynamics._stroke import StrokeParameters
 __all__ = ["EnergyBalance", "Parameters", "PeriodicSolution", "TransientResult"]
 
 #: Parameters of either model.
-Parameters = Union[StrokeParameters, PitchParameters]
+Parameters = StrokeParameters | PitchParameters
 
 
 @dataclass(frozen=True)
@@ -118,8 +117,14 @@ class PeriodicSolution:
         return 1.0 / self.frequency
 
     def energy_balance(self) -> EnergyBalance:
-        """Input and dissipated work over the period and their relative mismatch."""
-        scale = max(abs(self.input_work), abs(self.dissipated_work))
+        """Input and dissipated work over the period and their relative mismatch.
+
+        The mismatch is divided by the dissipated work; without dissipation
+        (undamped pitch model) by the peak kinetic energy ½ I max θ̇² instead.
+        """
+        scale = abs(self.dissipated_work)
+        if scale == 0.0:
+            scale = 0.5 * self.parameters.inertia * float(np.max(self.rate**2))
         err = abs(self.input_work - self.dissipated_work) / scale if scale > 0 else 0.0
         return EnergyBalance(self.input_work, self.dissipated_work, err)
 

@@ -1,0 +1,597 @@
+r"""3D solid linear and geometrically nonlinear elasticity with quadratic elements.
+
+Elements: ``TetP2`` (10-node quadratic tetrahedron) on ``MeshTet`` — the project's sheet
+meshes are linear tets used with P2 fields — and ``HexS2`` (20-node serendipity) on
+``MeshHex``.  Linear tets (P1) lock in bending of thin flexures (−10 % in torsion of the
+38 µm strip, see ``fe-performance-notes.md``) and are not offered.
+
+Assembly (performance notes, measured 6–18x faster than the generic form loop): the
+scalar shape-function gradients from a scikit-fem ``CellBasis`` are contracted with
+``numpy.einsum`` into all element matrices at once, with an explicit, lower quadrature
+order (2 for affine TetP2, exact for the constant-coefficient stiffness; 4 for HexS2 —
+the default would be twice the maximal degree).  DOF layout: node ``k`` has unknowns
+``3k, 3k+1, 3k+2`` (x, y, z).
+
+Linear elasticity: Hooke's law with Lamé parameters.  Geometrically nonlinear: total
+Lagrangian, Saint Venant–Kirchhoff material ``S = lambda tr(E) I + 2 mu E``,
+``E = (F^T F - I)/2``; the consistent tangent per basis pair (a, i), (b, j) is
+
+.. math:: K = \int \lambda v_{ai} v_{bj} + \mu[(F F^T)_{ij} g_a\cdot g_b + v_{bi} v_{aj}]
+          + \delta_{ij}\, g_a\cdot S g_b \, dV, \quad v_{ai} = (F g_a)_i,
+
+with ``g_a`` the reference gradient of shape function ``a`` (Bonet & Wood, *Nonlinear
+Continuum Mechanics for Finite Element Analysis*, 2nd ed., ch. 8).  Newton–Raphson with
+load (angle) stepping, step growth after fast convergence and step halving on failure; the
+driven region's nodes get the exact large rigid rotation ``u = (R(theta) - I)(X - X0)``.
+
+Reaction torque: ``T = sum_i R_i . (a x (x_i - X0))`` over the driven nodes, with
+``R = f_int - f_ext`` the nodal reactions and ``x_i`` the current positions; this is the
+work conjugate of the drive angle (``dW = T dtheta``).
+
+Stress recovery: the stress is evaluated in every element at its own nodes (for P2 the
+displacement gradient is linear, so this is exact per element) and averaged at each node
+weighted by element volume (patch averaging).  Nonlinear results give the Cauchy stress
+``sigma = F S F^T / det F``.
+"""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+
+import numpy as np
+import scipy.sparse as sp
+from skfem import (
+    CellBasis,
+    ElementHexS2,
+    ElementTetP2,
+    FacetBasis,
+    LinearForm,
+    MeshHex,
+    MeshTet,
+    asm,
+)
+
+from fem._continuum._common import (
+    IsotropicMaterial,
+    RigidRotation,
+    basis_at_local_nodes,
+    check_tags,
+    nodal_average,
+    region_elements,
+    rotation_matrix,
+)
+from fem._continuum._solvers import SolverOptions, rigid_body_modes, solve_spd
+from fem._errors import ConvergenceError, ModelError
+
+__all__ = [
+    "NonlinearOptions",
+    "NonlinearSolidResult",
+    "SolidModel",
+    "SolidOptions",
+    "SolidResult",
+    "solve_solid",
+    "solve_solid_nonlinear",
+    "von_mises",
+]
+
+# VTK/CalculiX tetra10 local order equals skfem's TetP2 order (corners, then edges
+# 01, 12, 20, 03, 13, 23); for negatively oriented tets swap corners 1 and 2:
+_TET10_FLIP = np.array([0, 2, 1, 3, 6, 5, 4, 7, 9, 8])
+
+
+@dataclass(frozen=True)
+class SolidOptions:
+    """Options of the solid solvers.
+
+    Attributes
+    ----------
+    intorder : int or None
+        Quadrature order; None: 2 for TetP2, 4 for HexS2.
+    solver : SolverOptions
+        Linear solver (each Newton iteration uses it too).
+    """
+
+    intorder: int | None = None
+    solver: SolverOptions = field(default_factory=SolverOptions)
+
+
+@dataclass(frozen=True)
+class NonlinearOptions:
+    """Newton–Raphson controls of :func:`solve_solid_nonlinear`.
+
+    Attributes
+    ----------
+    initial_step : float, rad
+        First angle increment (clipped to the target).
+    max_step : float, rad
+        Largest increment.
+    min_step : float, rad
+        Smallest increment before giving up with ``ConvergenceError``.
+    max_iterations : int
+        Newton iterations per increment.
+    force_tol : float
+        Converged when ``||r_free|| <= force_tol * max(||R_reaction||, 1e-30)``.
+    displacement_tol : float
+        ... and ``||du|| <= displacement_tol * ||u||``.
+    growth : float
+        Step growth factor after an increment converging in <= 4 iterations.
+    """
+
+    initial_step: float = np.deg2rad(10.0)
+    max_step: float = np.deg2rad(15.0)
+    min_step: float = np.deg2rad(1e-3)
+    max_iterations: int = 20
+    force_tol: float = 1e-8
+    displacement_tol: float = 1e-8
+    growth: float = 1.5
+
+
+@dataclass(frozen=True)
+class SolidResult:
+    """Linear solid solution.
+
+    Attributes
+    ----------
+    points : ndarray, shape (n, 3), float, m
+        All nodes of the quadratic mesh (mesh vertices first, then mid-side nodes).
+    cells : ndarray, shape (e, 10) or (e, 20), int
+        Connectivity in VTK / CalculiX order (``tetra10``; ``hexahedron20`` not
+        reordered: for hex meshes use ``mesh`` corner connectivity for output).
+    cell_type : str
+        meshio cell type, ``"tetra10"`` or ``"hexahedron20"``.
+    displacement : ndarray, shape (n, 3), float, m
+    stress : ndarray, shape (n, 6), float, Pa
+        ``(xx, yy, zz, yz, xz, xy)``, patch-averaged.
+    von_mises : ndarray, shape (n,), float, Pa
+    reaction_torque : float, N·m
+        Torque the drive applies to the body about its axis (nan without a drive).
+    stiffness : float, N·m/rad
+        ``reaction_torque / angle``.
+    reactions : ndarray, shape (n, 3), float, N
+        Nodal reactions (zero at free nodes).
+    ndof : int
+    solver_info : dict
+    """
+
+    points: np.ndarray
+    cells: np.ndarray
+    cell_type: str
+    displacement: np.ndarray
+    stress: np.ndarray
+    von_mises: np.ndarray
+    reaction_torque: float
+    stiffness: float
+    reactions: np.ndarray
+    ndof: int
+    solver_info: dict
+
+
+@dataclass(frozen=True)
+class NonlinearSolidResult:
+    """Geometrically nonlinear rotation path.
+
+    Attributes
+    ----------
+    angles : ndarray, shape (m,), float, rad
+        Converged drive angles, starting at 0 and ending exactly at the target.
+    torques : ndarray, shape (m,), float, N·m
+        Reaction torque about the drive axis at each angle.
+    iterations : ndarray, shape (m,), int
+        Newton iterations of each increment (0 for the initial state).
+    points, cells, cell_type : see :class:`SolidResult`
+    displacement : ndarray, shape (n, 3), float, m
+        At the final angle.
+    stress : ndarray, shape (n, 6), float, Pa
+        Cauchy stress at the final angle ``(xx, yy, zz, yz, xz, xy)``.
+    von_mises : ndarray, shape (n,), float, Pa
+    ndof : int
+    """
+
+    angles: np.ndarray
+    torques: np.ndarray
+    iterations: np.ndarray
+    points: np.ndarray
+    cells: np.ndarray
+    cell_type: str
+    displacement: np.ndarray
+    stress: np.ndarray
+    von_mises: np.ndarray
+    ndof: int
+
+
+def _as_mesh(mesh: MeshTet | MeshHex | tuple[np.ndarray, np.ndarray]) -> MeshTet | MeshHex:
+    if isinstance(mesh, (MeshTet, MeshHex)):
+        return mesh
+    try:
+        p, c = mesh
+    except (TypeError, ValueError) as exc:
+        raise ModelError("mesh must be MeshTet, MeshHex or (points, cells)") from exc
+    p = np.asarray(p, dtype=float)
+    c = np.asarray(c, dtype=np.int64)
+    if p.ndim != 2 or p.shape[1] != 3 or c.ndim != 2 or c.shape[1] not in (4, 8):
+        raise ModelError(f"bad solid mesh shapes {p.shape}, {c.shape}")
+    cls = MeshTet if c.shape[1] == 4 else MeshHex
+    return cls(p.T.copy(), c.T.copy())
+
+
+class SolidModel:
+    """Discretised solid: quadratic basis, gradients and supports (reusable).
+
+    Parameters
+    ----------
+    mesh : MeshTet, MeshHex or (points (n, 3) float m, cells (e, 4) or (e, 8) int)
+        Linear tetrahedra (solved with TetP2) or hexahedra (HexS2).
+    material : IsotropicMaterial, optional
+    cell_tags : ndarray, shape (e,), int, optional
+    clamped_regions : sequence of int
+        Tags whose nodes are fixed (u = 0).
+    driven : RigidRotation, optional
+        Tag, axis point (3,), axis (3,), angle (rad) of the rigidly turned region.
+    clamped_facets : ndarray, int, optional
+        Indices into ``mesh.facets`` whose nodes are fixed.
+    tractions : sequence of (facets ndarray int, traction (3,) Pa), optional
+        Uniform surface tractions (reference configuration) on facet sets.
+    options : SolidOptions, optional
+    """
+
+    def __init__(
+        self,
+        mesh: MeshTet | MeshHex | tuple[np.ndarray, np.ndarray],
+        material: IsotropicMaterial | None = None,
+        *,
+        cell_tags: np.ndarray | None = None,
+        clamped_regions: Sequence[int] = (),
+        driven: RigidRotation | None = None,
+        clamped_facets: np.ndarray | None = None,
+        tractions: Sequence[tuple[np.ndarray, Sequence[float]]] = (),
+        options: SolidOptions | None = None,
+    ) -> None:
+        self.mesh = m = _as_mesh(mesh)
+        self.material = material or IsotropicMaterial()
+        self.options = opts = options or SolidOptions()
+        tags = check_tags(cell_tags, m.nelements)
+        if isinstance(m, MeshTet):
+            self.element, self.cell_type, order = ElementTetP2(), "tetra10", 2
+        else:
+            self.element, self.cell_type, order = ElementHexS2(), "hexahedron20", 4
+        intorder = opts.intorder if opts.intorder is not None else order
+        self.basis = b = CellBasis(m, self.element, intorder=intorder)
+        self.nnodes = b.N
+        self.ndof = 3 * b.N
+        self.points = b.doflocs.T.copy()
+        self.edofs = b.element_dofs  # (nloc, ne)
+        # reference gradients of all local shape functions: (nloc, 3, ne, nq)
+        self.G = np.stack([b.basis[i][0].grad for i in range(b.Nbfun)])
+        self.dx = b.dx  # (ne, nq)
+        self.volumes = self.dx.sum(axis=1)
+        nloc = b.Nbfun
+        gd = (3 * self.edofs.T[:, :, None] + np.arange(3)[None, None, :]).reshape(-1, 3 * nloc)
+        self.gdofs = gd  # (ne, 3 nloc)
+        self._rows = np.repeat(gd, 3 * nloc, axis=1).ravel()
+        self._cols = np.tile(gd, (1, 3 * nloc)).ravel()
+
+        fixed = np.zeros(self.nnodes, dtype=bool)
+        for reg in clamped_regions:
+            fixed[np.unique(self.edofs[:, region_elements(tags, reg, m.nelements)])] = True
+        if clamped_facets is not None:
+            fixed[b.get_dofs(facets=np.asarray(clamped_facets, dtype=np.int64)).all()] = True
+        self.clamped_nodes = np.flatnonzero(fixed)
+        self.driven = driven
+        if driven is not None:
+            dn = np.unique(self.edofs[:, region_elements(tags, driven.region, m.nelements)])
+            if np.any(fixed[dn]):
+                raise ModelError("driven region touches a clamped region")
+            self.driven_nodes = dn
+            self.axis = driven.unit_axis(3)
+            self.axis_point = driven.point3()
+        else:
+            self.driven_nodes = np.zeros(0, dtype=np.int64)
+        if self.clamped_nodes.size == 0 and self.driven_nodes.size == 0:
+            raise ModelError("no supports: the solid is free")
+        fn = np.concatenate([self.clamped_nodes, self.driven_nodes])
+        self.fixed_dofs = (3 * fn[:, None] + np.arange(3)).ravel()
+        mask = np.ones(self.ndof, dtype=bool)
+        mask[self.fixed_dofs] = False
+        self.free_dofs = np.flatnonzero(mask)
+        self.f_ext = np.zeros(self.ndof)
+        for facets, trac in tractions:
+            fb = FacetBasis(m, self.element, facets=np.asarray(facets, dtype=np.int64),
+                            intorder=intorder + 1)
+            for i in range(3):
+                ti = float(trac[i])
+
+                @LinearForm
+                def lf(v, _w, ti=ti):
+                    return ti * v
+
+                self.f_ext[i::3] += asm(lf, fb)
+        self.Xd = self.points[self.driven_nodes]
+
+    # ---------------------------------------------------------------------------------
+    def prescribed(self, angle: float, linear: bool) -> np.ndarray:
+        """Displacements of the driven nodes, shape (nd, 3): linear ``angle a x r`` or
+        exact ``(R - I) r`` with ``r = X - X0``."""
+        r = self.Xd - self.axis_point
+        if linear:
+            return angle * np.cross(self.axis, r)
+        Rm = rotation_matrix(self.axis, angle)
+        return r @ (Rm - np.eye(3)).T
+
+    def _assemble(self, Ke: np.ndarray) -> sp.csr_matrix:
+        K = sp.coo_matrix((Ke.ravel(), (self._rows, self._cols)), shape=(self.ndof,) * 2)
+        return K.tocsr()
+
+    def linear_stiffness(self) -> sp.csr_matrix:
+        """Global linear stiffness matrix, shape (3n, 3n), N/m."""
+        lam, mu = self.material.lame
+        G, dx = self.G, self.dx
+        nloc, ne = G.shape[0], G.shape[2]
+        Ke = np.zeros((ne, nloc, 3, nloc, 3))
+        eye = np.eye(3)
+        for q in range(dx.shape[1]):
+            g = G[:, :, :, q] * np.sqrt(dx[None, None, :, q])  # (nloc, 3, ne)
+            Ke += lam * np.einsum("aie,bje->eaibj", g, g)
+            Ke += mu * np.einsum("aje,bie->eaibj", g, g)
+            Ke += mu * np.einsum("ake,bke->eab", g, g)[:, :, None, :, None] * eye[None, None,
+                                                                                  :, None, :]
+        return self._assemble(Ke)
+
+    def internal_force_and_tangent(self, u: np.ndarray, tangent: bool = True
+                                   ) -> tuple[np.ndarray, sp.csr_matrix | None]:
+        """Total-Lagrangian SVK internal force (3n,) N and consistent tangent (3n, 3n)."""
+        lam, mu = self.material.lame
+        G, dx = self.G, self.dx
+        nloc, ne = G.shape[0], G.shape[2]
+        U = u.reshape(-1, 3)[self.edofs]  # (nloc, ne, 3)
+        fe = np.zeros((ne, nloc, 3))
+        Ke = np.zeros((ne, nloc, 3, nloc, 3)) if tangent else None
+        eye = np.eye(3)
+        for q in range(dx.shape[1]):
+            g = G[:, :, :, q]  # (nloc, 3, ne)
+            F = eye[None] + np.einsum("aei,aJe->eiJ", U, g)
+            E = 0.5 * (np.einsum("ekI,ekJ->eIJ", F, F) - eye[None])
+            S = lam * np.trace(E, axis1=1, axis2=2)[:, None, None] * eye[None] + 2 * mu * E
+            P = np.einsum("eiK,eKJ->eiJ", F, S)
+            w = dx[:, q]
+            fe += np.einsum("eiJ,aJe,e->eai", P, g, w)
+            if Ke is not None:
+                v = np.einsum("eiI,aIe->eai", F, g)
+                gg = np.einsum("aKe,bKe->eab", g, g)
+                FFt = np.einsum("eiK,ejK->eij", F, F)
+                gSg = np.einsum("aIe,eIJ,bJe->eab", g, S, g)
+                Ke += np.einsum("e,eai,ebj->eaibj", lam * w, v, v)
+                Ke += np.einsum("e,eij,eab->eaibj", mu * w, FFt, gg)
+                Ke += np.einsum("e,ebi,eaj->eaibj", mu * w, v, v)
+                Ke += (w[:, None, None] * gSg)[:, :, None, :, None] * eye[None, None, :, None, :]
+        f = np.zeros(self.ndof)
+        np.add.at(f, self.gdofs.ravel(), fe.reshape(ne, -1).ravel())
+        return f, (self._assemble(Ke) if Ke is not None else None)
+
+    def torque(self, reactions: np.ndarray, u: np.ndarray | None = None) -> float:
+        """Torque about the drive axis of the driven-node reactions (3n,), N·m."""
+        if self.driven is None:
+            return float("nan")
+        R = reactions.reshape(-1, 3)[self.driven_nodes]
+        x = self.Xd if u is None else self.Xd + u.reshape(-1, 3)[self.driven_nodes]
+        return float(np.sum(np.cross(x - self.axis_point, R) @ self.axis))
+
+    def stress_at_nodes(self, u: np.ndarray, nonlinear: bool = False) -> np.ndarray:
+        """Patch-averaged (Cauchy) stress, shape (n, 6) ``(xx, yy, zz, yz, xz, xy)``, Pa."""
+        lam, mu = self.material.lame
+        locs = np.asarray(self.element.doflocs, dtype=float)
+        bn = basis_at_local_nodes(self.mesh, self.element, locs)
+        U = u.reshape(-1, 3)
+        H = np.stack([bn.interpolate(U[:, i].copy()).grad for i in range(3)])  # (3,3,ne,nloc)
+        H = np.moveaxis(H, (0, 1), (-2, -1))  # (ne, nloc, 3, 3)
+        eye = np.eye(3)
+        if nonlinear:
+            F = eye + H
+            E = 0.5 * (np.einsum("...kI,...kJ->...IJ", F, F) - eye)
+            S = lam * np.trace(E, axis1=-2, axis2=-1)[..., None, None] * eye + 2 * mu * E
+            J = np.linalg.det(F)
+            sig = np.einsum("...iI,...IJ,...jJ->...ij", F, S, F) / J[..., None, None]
+        else:
+            eps = 0.5 * (H + np.swapaxes(H, -1, -2))
+            sig = lam * np.trace(eps, axis1=-2, axis2=-1)[..., None, None] * eye + 2 * mu * eps
+        voigt = np.stack([sig[..., 0, 0], sig[..., 1, 1], sig[..., 2, 2], sig[..., 1, 2],
+                          sig[..., 0, 2], sig[..., 0, 1]])  # (6, ne, nloc)
+        avg = nodal_average(self.mesh, self.element, np.transpose(voigt, (0, 2, 1)),
+                            self.volumes, self.edofs, self.nnodes)
+        return avg.T.copy()
+
+    def output_cells(self) -> np.ndarray:
+        """Connectivity (e, nloc) in VTK/CalculiX order, positively oriented."""
+        c = self.edofs.T.copy()
+        if self.cell_type == "tetra10":
+            p = self.points
+            v = np.einsum("ei,ei->e", np.cross(p[c[:, 1]] - p[c[:, 0]], p[c[:, 2]] - p[c[:, 0]]),
+                          p[c[:, 3]] - p[c[:, 0]])
+            neg = v < 0
+            c[neg] = c[neg][:, _TET10_FLIP]
+        return c
+
+    def near_nullspace(self) -> np.ndarray:
+        """Rigid-body modes restricted to the free DOFs, shape (n_free, 6)."""
+        return rigid_body_modes(self.points)[self.free_dofs]
+
+
+def von_mises(stress: np.ndarray) -> np.ndarray:
+    """Von Mises stress of Voigt stresses ``(..., 6)`` ``(xx, yy, zz, yz, xz, xy)``, Pa."""
+    s = stress
+    return np.sqrt(np.maximum(0.5 * ((s[..., 0] - s[..., 1]) ** 2 + (s[..., 1] - s[..., 2]) ** 2
+                                     + (s[..., 2] - s[..., 0]) ** 2)
+                              + 3 * (s[..., 3] ** 2 + s[..., 4] ** 2 + s[..., 5] ** 2), 0.0))
+
+
+def _model(mesh: object, material: IsotropicMaterial | None, kw: dict) -> SolidModel:
+    return mesh if isinstance(mesh, SolidModel) else SolidModel(mesh, material, **kw)
+
+
+def solve_solid(
+    mesh: MeshTet | MeshHex | tuple[np.ndarray, np.ndarray] | SolidModel,
+    material: IsotropicMaterial | None = None,
+    **kwargs: object,
+) -> SolidResult:
+    """Linear static 3D elasticity (TetP2 / HexS2).
+
+    Parameters
+    ----------
+    mesh : MeshTet, MeshHex, (points, cells) or SolidModel
+        See :class:`SolidModel`; a ready ``SolidModel`` is used as is.
+    material : IsotropicMaterial, optional
+    **kwargs
+        Keyword arguments of :class:`SolidModel` (``cell_tags``, ``clamped_regions``,
+        ``driven``, ``clamped_facets``, ``tractions``, ``options``).
+
+    Returns
+    -------
+    SolidResult
+    """
+    t0 = time.perf_counter()
+    model = _model(mesh, material, kwargs)
+    K = model.linear_stiffness()
+    t_asm = time.perf_counter() - t0
+    u = np.zeros(model.ndof)
+    angle = model.driven.angle if model.driven is not None else 0.0
+    if model.driven is not None:
+        u.reshape(-1, 3)[model.driven_nodes] = model.prescribed(angle, linear=True)
+    rhs = model.f_ext - K @ u
+    free = model.free_dofs
+    info: dict = {}
+    u[free] = solve_spd(K[free][:, free], rhs[free], model.options.solver,
+                        near_nullspace=model.near_nullspace(), info=info)
+    R = K @ u - model.f_ext
+    R[free] = 0.0
+    T = model.torque(R)
+    stress = model.stress_at_nodes(u)
+    info.update(assembly_time=t_asm, total_time=time.perf_counter() - t0)
+    return SolidResult(
+        points=model.points,
+        cells=model.output_cells(),
+        cell_type=model.cell_type,
+        displacement=u.reshape(-1, 3).copy(),
+        stress=stress,
+        von_mises=von_mises(stress),
+        reaction_torque=T,
+        stiffness=T / angle if angle != 0 else float("nan"),
+        reactions=R.reshape(-1, 3).copy(),
+        ndof=model.ndof,
+        solver_info=info,
+    )
+
+
+def solve_solid_nonlinear(
+    mesh: MeshTet | MeshHex | tuple[np.ndarray, np.ndarray] | SolidModel,
+    material: IsotropicMaterial | None = None,
+    *,
+    nonlinear_options: NonlinearOptions | None = None,
+    **kwargs: object,
+) -> NonlinearSolidResult:
+    """Geometrically nonlinear (total Lagrangian, St Venant–Kirchhoff) rigid rotation.
+
+    The driven region is turned to ``driven.angle`` exactly, in increments, with the exact
+    rigid motion ``u = (R(theta) - I)(X - X0)`` of its nodes; the clamped region is fixed.
+
+    Parameters
+    ----------
+    mesh, material, **kwargs
+        As :func:`solve_solid`; ``driven`` is required and tractions are not supported.
+    nonlinear_options : NonlinearOptions, optional
+
+    Returns
+    -------
+    NonlinearSolidResult
+        Converged path only.
+
+    Raises
+    ------
+    ConvergenceError
+        If an increment fails at ``min_step``; ``last_converged`` is the last converged
+        angle (rad).  No unconverged result is ever returned.
+    """
+    model = _model(mesh, material, kwargs)
+    if model.driven is None:
+        raise ModelError("solve_solid_nonlinear needs a driven region")
+    if np.any(model.f_ext):
+        raise ModelError("tractions are not supported by the nonlinear solver")
+    nl = nonlinear_options or NonlinearOptions()
+    target = float(model.driven.angle)
+    sign = 1.0 if target >= 0 else -1.0
+    free = model.free_dofs
+    dn3 = (3 * model.driven_nodes[:, None] + np.arange(3)).ravel()
+    u = np.zeros(model.ndof)
+    u_prev = u
+    angles, torques, iters = [0.0], [0.0], [0]
+    theta = 0.0
+    step = min(nl.initial_step, nl.max_step, abs(target))
+    solver = model.options.solver
+    B = model.near_nullspace()
+    while abs(theta) < abs(target) * (1 - 1e-14):
+        step = min(step, abs(target) - abs(theta))
+        trial = target if abs(abs(theta) + step - abs(target)) < 1e-12 * abs(target) \
+            else theta + sign * step
+        # secant predictor from the last converged increment (free DOFs)
+        u_start = u.copy()
+        if len(angles) > 1:
+            ratio = (trial - theta) / (angles[-1] - angles[-2])
+            u_start[free] += ratio * (u[free] - u_prev[free])
+        ok, u_new, n_it, f_int = _newton(model, u_start, trial, dn3, free, nl, solver, B)
+        if not ok:
+            step *= 0.5
+            if step < nl.min_step:
+                raise ConvergenceError(
+                    f"Newton failed at angle {np.rad2deg(trial):.4g} deg with step below "
+                    f"min_step; last converged angle {np.rad2deg(theta):.4g} deg",
+                    last_converged=theta,
+                )
+            continue
+        u_prev, u, theta = u, u_new, trial
+        R = f_int.copy()
+        R[free] = 0.0
+        angles.append(theta)
+        torques.append(model.torque(R, u))
+        iters.append(n_it)
+        if n_it <= 4:
+            step = min(step * nl.growth, nl.max_step)
+    stress = model.stress_at_nodes(u, nonlinear=True)
+    return NonlinearSolidResult(
+        angles=np.array(angles),
+        torques=np.array(torques),
+        iterations=np.array(iters),
+        points=model.points,
+        cells=model.output_cells(),
+        cell_type=model.cell_type,
+        displacement=u.reshape(-1, 3).copy(),
+        stress=stress,
+        von_mises=von_mises(stress),
+        ndof=model.ndof,
+    )
+
+
+def _newton(model: SolidModel, u0: np.ndarray, angle: float, dn3: np.ndarray,
+            free: np.ndarray, nl: NonlinearOptions, solver: SolverOptions, B: np.ndarray
+            ) -> tuple[bool, np.ndarray, int, np.ndarray]:
+    u = u0.copy()
+    u[dn3] = model.prescribed(angle, linear=False).ravel()
+    prev = float("inf")
+    for it in range(1, nl.max_iterations + 1):
+        f_int, K = model.internal_force_and_tangent(u)
+        assert K is not None
+        r = -f_int[free]
+        rn = float(np.linalg.norm(r))
+        ref = max(float(np.linalg.norm(np.delete(f_int, free))), 1e-30)
+        if not np.isfinite(rn) or (it > 3 and rn > 1e3 * prev):
+            return False, u0, it, f_int
+        try:
+            du = solve_spd(K[free][:, free], r, solver, near_nullspace=B)
+        except (ConvergenceError, ModelError, RuntimeError):
+            return False, u0, it, f_int
+        u[free] += du
+        prev = float(rn)
+        unorm = max(float(np.linalg.norm(u)), 1e-300)
+        if rn <= nl.force_tol * ref and float(np.linalg.norm(du)) <= nl.displacement_tol * unorm:
+            f_int, _ = model.internal_force_and_tangent(u, tangent=False)
+            return True, u, it, f_int
+    return False, u0, nl.max_iterations, np.zeros_like(u)

@@ -1,0 +1,269 @@
+"""``mesh_outline``: quality triangle mesh of an outline with tagged regions."""
+
+from __future__ import annotations
+
+import itertools
+import math
+from collections.abc import Mapping
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+import triangle as tr
+from matplotlib.path import Path as MplPath
+from numpy.typing import ArrayLike, NDArray
+
+from geometry._errors import GeometryError
+from geometry._outline import Outline
+from geometry._polyops import UM, as_polygon, interior_point, rings, section_from_rings, signed_area
+
+__all__ = ["FREE_TAG", "TriMesh2D", "mesh_outline", "tag_cells"]
+
+FREE_TAG = 0
+"""Cell tag of elements outside every named region (name ``"free"``)."""
+
+
+def _readonly(a: ArrayLike, dtype: type) -> NDArray[Any]:
+    out: NDArray[Any] = np.array(a, dtype=dtype)
+    out.setflags(write=False)
+    return out
+
+
+def check_tags(
+    cell_tags: NDArray[np.int64], tag_names: Mapping[str, int], n: int
+) -> dict[str, int]:
+    """Validate tags against names; return a plain ``dict`` copy of the names."""
+    names = {str(k): int(v) for k, v in tag_names.items()}
+    if cell_tags.shape != (n,):
+        raise GeometryError(f"cell_tags must have shape ({n},), got {cell_tags.shape}")
+    unknown = set(np.unique(cell_tags).tolist()) - set(names.values())
+    if unknown:
+        raise GeometryError(f"cell_tags {sorted(unknown)} have no name in tag_names")
+    return names
+
+
+@dataclass(frozen=True, eq=False)
+class TriMesh2D:
+    """Linear triangle mesh of a planar outline.
+
+    Attributes
+    ----------
+    points : ndarray, shape (n, 2), float64, m
+        Node coordinates in the sheet plane.
+    triangles : ndarray, shape (e, 3), int64
+        Node indices, counter-clockwise.
+    cell_tags : ndarray, shape (e,), int64
+        Region tag of each triangle (``FREE_TAG`` = 0 outside named regions).
+    tag_names : dict of str to int
+        Region name → tag; always contains ``"free": 0``.
+    """
+
+    points: NDArray[np.float64]
+    triangles: NDArray[np.int64]
+    cell_tags: NDArray[np.int64]
+    tag_names: dict[str, int]
+
+    cell_type = "triangle"
+    """meshio cell type name."""
+
+    def __post_init__(self) -> None:
+        p = _readonly(self.points, np.float64)
+        t = _readonly(self.triangles, np.int64)
+        c = _readonly(self.cell_tags, np.int64)
+        if p.ndim != 2 or p.shape[1] != 2 or t.ndim != 2 or t.shape[1] != 3:
+            raise GeometryError(f"TriMesh2D: bad shapes points {p.shape}, triangles {t.shape}")
+        if t.size and (t.min() < 0 or t.max() >= len(p)):
+            raise GeometryError("TriMesh2D: triangle index out of range")
+        object.__setattr__(self, "points", p)
+        object.__setattr__(self, "triangles", t)
+        object.__setattr__(self, "cell_tags", c)
+        object.__setattr__(self, "tag_names", check_tags(c, self.tag_names, len(t)))
+
+    @property
+    def cells(self) -> NDArray[np.int64]:
+        """Alias of ``triangles``, shape (e, 3), int64."""
+        return self.triangles
+
+    @property
+    def areas(self) -> NDArray[np.float64]:
+        """Signed triangle areas, shape (e,), float64, m² (positive)."""
+        a, b, c = (self.points[self.triangles[:, i]] for i in range(3))
+        return 0.5 * (
+            (b[:, 0] - a[:, 0]) * (c[:, 1] - a[:, 1]) - (b[:, 1] - a[:, 1]) * (c[:, 0] - a[:, 0])
+        )
+
+    @property
+    def area(self) -> float:
+        """Total area (m²)."""
+        return float(self.areas.sum())
+
+    @property
+    def centroids(self) -> NDArray[np.float64]:
+        """Triangle centroids, shape (e, 2), float64, m."""
+        return np.asarray(self.points[self.triangles].mean(axis=1), dtype=np.float64)
+
+    def edge_lengths(self) -> NDArray[np.float64]:
+        """Lengths of the three edges of every triangle, shape (e, 3), float64, m."""
+        p = self.points[self.triangles]
+        d = np.roll(p, -1, axis=1) - p
+        return np.asarray(np.hypot(d[..., 0], d[..., 1]), dtype=np.float64)
+
+    def min_angles(self) -> NDArray[np.float64]:
+        """Smallest interior angle of every triangle, shape (e,), float64, degrees."""
+        ln = self.edge_lengths()
+        a, b, c = ln[:, 0], ln[:, 1], ln[:, 2]
+        angs = [
+            np.arccos(np.clip((b**2 + c**2 - a**2) / (2 * b * c), -1, 1)),
+            np.arccos(np.clip((a**2 + c**2 - b**2) / (2 * a * c), -1, 1)),
+        ]
+        angs.append(np.pi - angs[0] - angs[1])
+        return np.asarray(np.degrees(np.min(angs, axis=0)), dtype=np.float64)
+
+
+def _regions(regions: Mapping[str, ArrayLike] | None) -> list[tuple[str, NDArray[np.float64]]]:
+    out = []
+    for name, poly in (regions or {}).items():
+        if not isinstance(name, str) or not name or name == "free":
+            raise GeometryError(
+                f"region name must be a non-empty string other than 'free', got {name!r}"
+            )
+        out.append((name, as_polygon(poly, f"regions[{name!r}]")))
+    return out
+
+
+def tag_cells(
+    centroids: NDArray[np.float64], regions: Mapping[str, ArrayLike] | None
+) -> tuple[NDArray[np.int64], dict[str, int]]:
+    """Tag points by the first region polygon containing them.
+
+    Parameters
+    ----------
+    centroids : ndarray, shape (e, 2), float64, m
+    regions : mapping of str to array_like (k, 2), m
+        Tags 1, 2, ... in mapping order; the first match wins.
+
+    Returns
+    -------
+    tags : ndarray, shape (e,), int64
+    names : dict of str to int
+    """
+    tags = np.full(len(centroids), FREE_TAG, dtype=np.int64)
+    names = {"free": FREE_TAG}
+    for k, (name, poly) in enumerate(_regions(regions), start=1):
+        names[name] = k
+        inside = MplPath(poly).contains_points(centroids)
+        tags[(tags == FREE_TAG) & inside] = k
+    return tags, names
+
+
+def _split(a: NDArray[np.float64], b: NDArray[np.float64], h: float) -> NDArray[np.float64]:
+    """Points a, ..., (not b) dividing segment ab into equal pieces <= h."""
+    n = max(1, math.ceil(float(np.hypot(*(b - a))) / h - 1e-9))
+    t = np.arange(n)[:, None] / n
+    return np.asarray(a + t * (b - a), dtype=np.float64)
+
+
+def _pslg(
+    rings_um: list[NDArray[np.float64]], h: float
+) -> tuple[NDArray[np.float64], NDArray[np.int64]]:
+    """Vertices and de-duplicated segments of closed rings, edges split to <= h."""
+    index: dict[tuple[int, int], int] = {}
+    verts: list[NDArray[np.float64]] = []
+    segs: set[tuple[int, int]] = set()
+    grid = 1e-6  # µm: points closer than this are one vertex
+
+    def vid(p: NDArray[np.float64]) -> int:
+        key = (round(float(p[0]) / grid), round(float(p[1]) / grid))
+        if key not in index:
+            index[key] = len(verts)
+            verts.append(p)
+        return index[key]
+
+    for ring in rings_um:
+        for i in range(len(ring)):
+            a, b = ring[i], ring[(i + 1) % len(ring)]
+            if (a[0], a[1]) > (b[0], b[1]):  # canonical direction: shared edges split alike
+                a, b = b, a
+            pts = np.vstack([_split(a, b, h), b[None]])
+            ids = [vid(p) for p in pts]
+            for u, v in itertools.pairwise(ids):
+                if u != v:
+                    segs.add((min(u, v), max(u, v)))
+    return np.array(verts, dtype=np.float64), np.array(sorted(segs), dtype=np.int64)
+
+
+def mesh_outline(
+    outline: Outline,
+    max_edge: float,
+    *,
+    min_angle: float = 30.0,
+    sagitta: float | None = None,
+    regions: Mapping[str, ArrayLike] | None = None,
+    region_edges: bool = True,
+) -> TriMesh2D:
+    """Quality constrained-Delaunay triangle mesh of an outline (``triangle``).
+
+    Parameters
+    ----------
+    outline : Outline
+    max_edge : float, m
+        Target element size: boundary segments are split to at most
+        ``max_edge`` and triangle areas are limited to ``√3/4·max_edge²``
+        (an equilateral triangle of that edge).
+    min_angle : float, degrees
+        Smallest interior angle (Triangle's ``q`` switch), 0 < angle <= 34.
+    sagitta : float, m, optional
+        Chord error of the boundary arcs; default ``max_edge / 100``.  The mesh
+        area is smaller than ``outline.area`` by about ``(2/3)·L_arcs·sagitta``.
+    regions : mapping of str to array_like (k, 2), m, optional
+        Named polygons; a triangle whose centroid lies inside gets the tag of
+        the first region (tags 1, 2, ... in mapping order), otherwise 0
+        (``"free"``).
+    region_edges : bool
+        Insert the region outlines (clipped to the part) as mesh segments, so
+        that the tagged elements follow the region boundaries exactly.
+
+    Returns
+    -------
+    TriMesh2D
+    """
+    h = float(max_edge)
+    if not (math.isfinite(h) and h > 0.0):
+        raise GeometryError(f"max_edge must be a finite length > 0 m, got {max_edge!r}")
+    if not 0.0 < float(min_angle) <= 34.0:
+        raise GeometryError(f"min_angle must be in (0, 34] degrees, got {min_angle!r}")
+    s = h / 100.0 if sagitta is None else float(sagitta)
+    if not (math.isfinite(s) and s > 0.0):
+        raise GeometryError(f"sagitta must be a finite length > 0 m, got {sagitta!r}")
+    named = _regions(regions)
+    part = section_from_rings([p * UM for p in outline.flatten(s)])
+    part_rings = rings(part)
+    pieces = [part]
+    if region_edges and named:
+        pieces = []
+        rest = part
+        for _, poly in named:
+            reg = section_from_rings([poly * UM])
+            pieces.append(rest ^ reg)
+            rest = rest - reg
+        pieces.append(rest)
+    all_rings = [r for p in pieces if not p.is_empty() for r in rings(p)]
+    verts, segs = _pslg(all_rings, h * UM)
+    holes = [interior_point(r) for r in part_rings if signed_area(r) < 0]
+    data: dict[str, NDArray[np.float64] | NDArray[np.int64]] = {"vertices": verts, "segments": segs}
+    if holes:
+        data["holes"] = np.array(holes)
+    max_area = math.sqrt(3.0) / 4.0 * (h * UM) ** 2
+    out = tr.triangulate(data, f"pq{float(min_angle):.6g}a{max_area:.17g}Q")
+    pts = np.asarray(out["vertices"], dtype=np.float64) / UM
+    tri = np.asarray(out["triangles"], dtype=np.int64)
+    used = np.zeros(len(pts), dtype=bool)
+    used[tri] = True
+    if not used.all():  # drop vertices of eaten triangles
+        remap = np.cumsum(used) - 1
+        pts, tri = pts[used], remap[tri]
+    a, b, c = pts[tri[:, 0]], pts[tri[:, 1]], pts[tri[:, 2]]
+    cross = (b[:, 0] - a[:, 0]) * (c[:, 1] - a[:, 1]) - (b[:, 1] - a[:, 1]) * (c[:, 0] - a[:, 0])
+    tri[cross < 0] = tri[cross < 0][:, [0, 2, 1]]
+    tags, names = tag_cells(pts[tri].mean(axis=1), dict((n, p) for n, p in named))
+    return TriMesh2D(points=pts, triangles=tri, cell_tags=tags, tag_names=names)

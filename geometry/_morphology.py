@@ -1,0 +1,181 @@
+"""Morphological closing/opening and the analysis of what they change (internal).
+
+A closing with a disc of radius ``ρ`` adds material only in concave corners
+(where it makes a fillet of radius ``ρ``) and in gaps narrower than ``2ρ``
+(which it fills).  An opening removes material only at convex corners and in
+parts narrower than ``2ρ``.  Each connected piece of the change ("residue") is
+therefore classified by the total turning ``Φ`` of the corner vertices of the
+base region it touches (concave ones for a closing, convex for an opening):
+
+* a corner with turning ``Φ < π`` changes at most the area of a sharp corner,
+  ``ρ²·(tan(Φ/2) − Φ/2)`` (a rounded corner changes less);
+* a piece touching turning ``Φ >= π`` (e.g. both corners at the end of a slot
+  or of a strip), or larger than that allowance, is a gap or a width below the
+  limit.
+
+Slivers below ``1e-5·ρ²`` (polygonal round-join noise, about 5e-4 µm² for
+ρ = 10 µm) are ignored.  All work in µm (see :mod:`geometry._polyops`).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Literal
+
+import manifold3d as m3d
+import numpy as np
+from numpy.typing import NDArray
+
+from geometry._polyops import rings, signed_area, turning_angles
+
+__all__ = ["Residue", "analyse_residue", "closing", "opening"]
+
+_ROUND = m3d.JoinType.Round
+_ON_TOL = 1e-4  # µm: a base vertex within this of a residue piece touches it
+_AREA_SLACK = 1.05  # allowance for the polygonal round joins
+
+
+def closing(cs: m3d.CrossSection, radius: float, segments: int) -> m3d.CrossSection:
+    """Dilate then erode by ``radius`` (µm) with round joins of ``segments`` per turn."""
+    return cs.offset(radius, _ROUND, circular_segments=segments).offset(
+        -radius, _ROUND, circular_segments=segments
+    )
+
+
+def opening(cs: m3d.CrossSection, radius: float, segments: int) -> m3d.CrossSection:
+    """Erode then dilate by ``radius`` (µm) with round joins of ``segments`` per turn."""
+    return cs.offset(-radius, _ROUND, circular_segments=segments).offset(
+        radius, _ROUND, circular_segments=segments
+    )
+
+
+@dataclass(frozen=True)
+class Residue:
+    """One connected piece changed by a closing or an opening.
+
+    Attributes
+    ----------
+    piece : manifold3d.CrossSection
+        The piece (µm).
+    area : float, µm²
+    centre : ndarray, shape (2,), float64, µm
+        Area-weighted centroid.
+    extent : ndarray, shape (2,), float64, µm
+        Width and height of its bounding box.
+    turning : float, rad
+        Total turning of the base corners it touches.
+    allowed : bool
+        True if it is only the rounding (or filling) of a corner.
+    """
+
+    piece: m3d.CrossSection
+    area: float
+    centre: NDArray[np.float64]
+    extent: NDArray[np.float64]
+    turning: float
+    allowed: bool
+
+
+def _centroid(rs: list[NDArray[np.float64]]) -> NDArray[np.float64]:
+    tot = 0.0
+    acc = np.zeros(2)
+    for r in rs:
+        x, y = r[:, 0], r[:, 1]
+        xn, yn = np.roll(x, -1), np.roll(y, -1)
+        cr = x * yn - xn * y
+        acc += np.array([np.sum((x + xn) * cr), np.sum((y + yn) * cr)]) / 6.0
+        tot += signed_area(r)
+    if tot == 0.0:
+        return np.asarray(np.vstack(rs).mean(axis=0), dtype=np.float64)
+    return acc / tot
+
+
+def _touching(points: NDArray[np.float64], rs: list[NDArray[np.float64]]) -> NDArray[np.bool_]:
+    """Which points lie within ``_ON_TOL`` of the boundary of the rings."""
+    hit = np.zeros(len(points), dtype=bool)
+    if len(points) == 0:
+        return hit
+    for r in rs:
+        a = r
+        b = np.roll(r, -1, axis=0)
+        lo = np.minimum(a, b).min(axis=0) - _ON_TOL
+        hi = np.maximum(a, b).max(axis=0) + _ON_TOL
+        sel = np.flatnonzero(np.all((points >= lo) & (points <= hi), axis=1) & ~hit)
+        if len(sel) == 0:
+            continue
+        p = points[sel][:, None, :]
+        ab = (b - a)[None, :, :]
+        t = np.einsum("ijk,ijk->ij", p - a[None], ab) / np.maximum(
+            np.einsum("ijk,ijk->ij", ab, ab), 1e-300
+        )
+        t = np.clip(t, 0.0, 1.0)
+        d = p - (a[None] + t[..., None] * ab)
+        dist = np.sqrt(np.einsum("ijk,ijk->ij", d, d)).min(axis=1)
+        hit[sel[dist <= _ON_TOL]] = True
+    return hit
+
+
+def analyse_residue(
+    base: m3d.CrossSection,
+    changed: m3d.CrossSection,
+    radius: float,
+    kind: Literal["closing", "opening"],
+) -> list[Residue]:
+    """Classify the pieces a closing adds to, or an opening removes from, ``base``.
+
+    Parameters
+    ----------
+    base : manifold3d.CrossSection
+        The region before the operation (µm).
+    changed : manifold3d.CrossSection
+        ``closing(base, radius)`` or ``opening(base, radius)``.
+    radius : float, µm
+        Radius of the operation.
+    kind : {"closing", "opening"}
+
+    Returns
+    -------
+    list of Residue
+        The pieces larger than the sliver threshold ``1e-5·radius²``.
+    """
+    residue = changed - base if kind == "closing" else base - changed
+    if residue.is_empty():
+        return []
+    sliver = 1e-5 * radius**2
+    pieces = [p for p in residue.decompose() if p.area() > sliver]
+    if not pieces:
+        return []
+    want = -1.0 if kind == "closing" else 1.0
+    pts_l, turn_l = [], []
+    for r in rings(base):
+        t = turning_angles(r)
+        sel = t * want > 0
+        pts_l.append(r[sel])
+        turn_l.append(np.abs(t[sel]))
+    pts = np.vstack(pts_l) if pts_l else np.zeros((0, 2))
+    turns = np.concatenate(turn_l) if turn_l else np.zeros(0)
+    out = []
+    for p in pieces:
+        rs = rings(p)
+        if not rs:
+            continue
+        area = p.area()
+        phi = float(turns[_touching(pts, rs)].sum())
+        if phi >= math.pi * (1.0 - 1e-9):
+            allowed = False
+        else:
+            budget = radius**2 * (math.tan(phi / 2.0) - phi / 2.0)
+            allowed = area <= budget * _AREA_SLACK + sliver
+        x0, y0, x1, y1 = p.bounds()
+        out.append(
+            Residue(
+                piece=p,
+                area=area,
+                centre=_centroid(rs),
+                extent=np.array([x1 - x0, y1 - y0]),
+                turning=phi,
+                allowed=allowed,
+            )
+        )
+    return out

@@ -1,0 +1,108 @@
+"""Shared builders for the frame tests (cantilevers, a zig-zag network), with sanity tests."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numpy.typing import NDArray
+
+from fem import FrameLoadCase, FrameModel, RectangularSection
+
+E = 193e9
+NU = 0.3
+G = E / (2.0 * (1.0 + NU))
+RHO = 7900.0
+L = 1e-3
+SEC = RectangularSection(1e-4, 38e-6)
+
+
+def cantilever(
+    n: int = 10,
+    length: float = L,
+    section: RectangularSection = SEC,
+    *,
+    rho: float = RHO,
+    shear_deformation: bool = False,
+    q: NDArray[np.float64] | None = None,
+    c: NDArray[np.float64] | None = None,
+    local_strain: str = "shallow_arch",
+) -> FrameModel:
+    """Straight beam along x from the origin (optionally rigidly moved: x -> Q x + c)."""
+    q = np.eye(3) if q is None else q
+    c = np.zeros(3) if c is None else c
+    nodes = np.zeros((n + 1, 3))
+    nodes[:, 0] = np.linspace(0.0, length, n + 1)
+    el = np.c_[np.arange(n), np.arange(1, n + 1)]
+    return FrameModel(
+        nodes @ q.T + c, el, section, E, G, rho=rho, orientation=q @ [0.0, 0.0, 1.0],
+        shear_deformation=shear_deformation, local_strain=local_strain,  # type: ignore[arg-type]
+    )  # fmt: skip
+
+
+def zigzag(
+    q: NDArray[np.float64] | None = None,
+    c: NDArray[np.float64] | None = None,
+    n_per_beam: int = 4,
+) -> tuple[FrameModel, int, list[int]]:
+    """Small planar zig-zag: 4 beams at +-30 deg to y, short connectors, a rigid pad.
+
+    Returns the model (rigidly moved by ``Q, c``), the pad master node and clamped nodes.
+    The pad master sits on the x axis (the intended rotation axis), off the beams.
+    """
+    q = np.eye(3) if q is None else q
+    c = np.zeros(3) if c is None else c
+    pts: list[list[float]] = [[0.0, 0.0, 0.0]]  # master of the pad
+    el: list[tuple[int, int]] = []
+    sec: list[RectangularSection] = []
+    beam = RectangularSection(1e-4, 38e-6)
+    conn = RectangularSection(2e-4, 38e-6)
+    start = [2e-4, -4e-4, 0.0]
+    pts.append(start)
+    pad = [0, 1]
+    prev = 1
+    for k in range(4):
+        ang = math.radians(30.0) * (1 if k % 2 == 0 else -1)
+        d = np.array([math.sin(ang), math.cos(ang), 0.0]) * (1 if k % 2 == 0 else -1)
+        p0 = np.array(pts[prev])
+        for j in range(1, n_per_beam + 1):
+            pts.append(list(p0 + d * L * j / n_per_beam))
+            el.append((prev, len(pts) - 1))
+            sec.append(beam)
+            prev = len(pts) - 1
+        if k < 3:  # connector along +x
+            pts.append(list(np.array(pts[prev]) + [1.5e-4, 0.0, 0.0]))
+            el.append((prev, len(pts) - 1))
+            sec.append(conn)
+            prev = len(pts) - 1
+    nodes = np.array(pts) @ q.T + c
+    model = FrameModel(
+        nodes, np.array(el), sec, E, G, rho=RHO, orientation=q @ [0.0, 0.0, 1.0],
+        rigid_bodies=[pad],
+    )  # fmt: skip
+    return model, 0, [prev]
+
+
+def random_rotation(rng: np.random.Generator) -> NDArray[np.float64]:
+    """Uniform random proper rotation (QR of a Gaussian matrix)."""
+    a, r = np.linalg.qr(rng.normal(size=(3, 3)))
+    a = a * np.sign(np.diag(r))
+    if np.linalg.det(a) < 0:
+        a[:, 0] *= -1.0
+    return a
+
+
+def rotation_case(model: FrameModel, master: int, clamped: list[int], theta: NDArray[np.float64]) -> FrameLoadCase:
+    """Clamp ``clamped``; turn ``master`` by the rotation vector ``theta`` about its own position."""
+    return FrameLoadCase.create(
+        model.n_nodes, clamped=clamped, prescribed={master: np.r_[0.0, 0.0, 0.0, theta]}
+    )
+
+
+def test_builders_are_consistent() -> None:
+    m = cantilever(4)
+    assert m.n_elements == 4 and np.isclose(m.lengths.sum(), L, rtol=1e-14)
+    z, master, cl = zigzag()
+    assert z.master[1] == master and cl == [z.n_nodes - 1]
+    q = random_rotation(np.random.default_rng(0))
+    assert np.allclose(q @ q.T, np.eye(3), atol=1e-14) and np.isclose(np.linalg.det(q), 1.0)
