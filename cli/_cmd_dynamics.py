@@ -18,9 +18,10 @@ import numpy as np
 
 from cli._common import dump_json
 from flexure._dynamics import (
+    AmplitudeTuning,
     PeriodicSolution,
     PitchParameters,
-    SolverOptions,
+    IntegrationOptions,
     StrokeParameters,
     TorqueCurve,
     frequency_response,
@@ -58,21 +59,23 @@ def _stroke_options(p: argparse.ArgumentParser) -> None:
                    help="nonlinear pivot: CSV of angle_deg,torque_N_m rows (replaces --stiffness)")
     p.add_argument("--wing-arm", default="4.4mm", help="radius L_w of the wing c-p (4.4mm)")
     p.add_argument("--damping", default="paper",
-                   help="wing damping b in N*s/m, or 'paper' for eq. (2) at sqrt(k_t/I)")
+                   help="wing damping b, e.g. '2e-4 N*s/m', or 'paper': eq. (2) at sqrt(k_t/I)")
     p.add_argument("--extra-inertia", default="0 kg*m^2",
                    help="rotary inertia added to m_r L^2, e.g. the spring's (0 kg*m^2)")
 
 
-def _options(args: argparse.Namespace) -> SolverOptions:
+def _options(args: argparse.Namespace) -> IntegrationOptions:
     def tol(text: str, name: str) -> float:
         try:
             return float(text)
         except ValueError:
             raise DesignError(f"--{name}: {text!r} is not a number", field=name) from None
-    return SolverOptions(rtol=tol(args.rtol, "rtol"), atol=tol(args.atol, "atol"))
+    return IntegrationOptions(rtol=tol(args.rtol, "rtol"), atol=tol(args.atol, "atol"))
 
 
 def _torque_curve(path: str) -> TorqueCurve:
+    if not Path(path).is_file():
+        raise DesignError(f"--torque-curve: no such file {path!r}", field="torque_curve")
     try:
         data = np.loadtxt(path, delimiter=",", comments="#", ndmin=2)
     except ValueError:
@@ -182,8 +185,10 @@ def _stroke(args: argparse.Namespace) -> int:
     data: dict[str, Any] = {
         "model": "stroke (paper eq. 1)",
         "z_max_m": p.z_max, "mass_kg": p.mass, "arm_m": p.arm,
-        "stiffness_N_m_per_rad": params.stiffness if isinstance(params.stiffness, float)
-        else "torque curve", "wing_arm_m": p.wing_arm, "extra_inertia_kg_m2": p.extra_inertia,
+        "stiffness_N_m_per_rad": p.stiffness.small_angle_stiffness
+        if isinstance(p.stiffness, TorqueCurve) else p.stiffness,
+        "stiffness_kind": "torque curve" if isinstance(p.stiffness, TorqueCurve) else "constant",
+        "wing_arm_m": p.wing_arm, "extra_inertia_kg_m2": p.extra_inertia,
         "inertia_kg_m2": p.inertia, "damping_N_s_per_m": p.damping_coefficient,
         "damping_source": "paper eq. 2" if params.damping is None else "given",
         "natural_frequency_Hz": p.natural_frequency, "drive_frequency_Hz": sol.frequency,
@@ -257,13 +262,19 @@ def _pitch(args: argparse.Namespace) -> int:
                                         field="--stroke-amplitude"),
         frequency=freq,
         aero_force=parse_quantity(args.aero_force, "force", field="--aero-force"),
+        damping=None if args.damping.strip().lower() == "paper" else parse_quantity(
+            args.damping, "damping", field="--damping"),
         damping_ratio=parse_quantity(args.damping_ratio, "dimensionless",
                                      field="--damping-ratio"),
     )
     target = parse_quantity(args.target_amplitude, "angle", field="--target-amplitude")
     sol = steady_state(params, opts)
     mag = pitch_magnitudes(params, sol)
-    tuned = tune_amplitude(params, target, "mass", options=opts)
+    try:
+        tuned: AmplitudeTuning | None = tune_amplitude(params, target, "mass", options=opts)
+        tuning_error = ""
+    except DesignError as exc:  # the set-up is still reported; the target is out of reach
+        tuned, tuning_error = None, str(exc)
     data: dict[str, Any] = {
         "model": "pitch (paper eq. 4)", "mass_kg": params.mass, "arm_m": params.arm,
         "stiffness_N_m_per_rad": params.stiffness, "wing_arm_m": params.wing_arm,
@@ -280,16 +291,25 @@ def _pitch(args: argparse.Namespace) -> int:
             "inertial_torque_without_cos_N_m": mag.inertial_torque_without_cos,
             "orbit_peak_inertial_torque_N_m": mag.orbit_peak_inertial_torque,
         },
-        "tuning": {
+    }
+    if tuned is not None:
+        data["tuning"] = {
             "source": tuned.source, "target_amplitude_deg": _deg(target),
             "frequency_Hz": tuned.frequency, "mass_kg": tuned.value,
             "mass_change_kg": tuned.value - params.mass,
             "achieved_amplitude_deg": _deg(tuned.solution.amplitude),
             "stability": tuned.solution.stability,
             "candidate_masses_kg": list(tuned.candidates),
-        },
-    }
-    cands = ", ".join(f"{to_unit(c, 'mg'):.4f}" for c in tuned.candidates)
+        }
+        cands = ", ".join(f"{to_unit(c, 'mg'):.4f}" for c in tuned.candidates)
+        tuning_line = (
+            f"mass for ±{_deg(target):.4g} deg at {tuned.frequency:.4g} Hz ({tuned.source}): "
+            f"{to_unit(tuned.value, 'mg'):.4f} mg (change "
+            f"{to_unit(tuned.value - params.mass, 'mg'):+.4f} mg, {tuned.solution.stability}; "
+            f"all crossings found: {cands} mg)")
+    else:
+        data["tuning"] = {"target_amplitude_deg": _deg(target), "error": tuning_error}
+        tuning_line = f"mass for ±{_deg(target):.4g} deg: not found ({tuning_error})"
     lines = [
         "pitch mechanism (paper eq. 4)",
         f"  m {to_unit(params.mass, 'mg'):.4g} mg, l {to_unit(params.arm, 'mm'):.4g} mm, "
@@ -304,16 +324,14 @@ def _pitch(args: argparse.Namespace) -> int:
         f"  peak inertial torque on the orbit     "
         f"{to_unit(mag.orbit_peak_inertial_torque or 0.0, 'uN*m'):.4g} uN*m "
         f"(bound m l^2 (A w)^2/2 = {to_unit(mag.inertial_torque_bound, 'uN*m'):.4g} uN*m)",
-        f"mass for ±{_deg(target):.4g} deg at {tuned.frequency:.4g} Hz ({tuned.source}): "
-        f"{to_unit(tuned.value, 'mg'):.4f} mg (change "
-        f"{to_unit(tuned.value - params.mass, 'mg'):+.4f} mg, {tuned.solution.stability}; "
-        f"all crossings found: {cands} mg)",
+        tuning_line,
     ]
     out = _out_dir(args)
     if out is not None:
         files = [plot_time_history(sol, out / "pitch_steady.png"),
-                 plot_phase_portrait(sol, out / "pitch_orbit.png"),
-                 plot_time_history(tuned.solution, out / "pitch_tuned.png")]
+                 plot_phase_portrait(sol, out / "pitch_orbit.png")]
+        if tuned is not None:
+            files.append(plot_time_history(tuned.solution, out / "pitch_tuned.png"))
         data["plots"] = [str(f) for f in files]
         lines += [f"wrote {f}" for f in files]
     _emit(args, data, lines)
@@ -392,10 +410,12 @@ def register(subparsers: Any) -> None:
     q.add_argument("--arm", default="5mm", help="radius l of the mass (5mm)")
     q.add_argument("--stiffness", default="20uN*m/rad", help="pitch spring k (20uN*m/rad)")
     q.add_argument("--wing-arm", default="4mm", help="c-p distance L_w from stroke axis (4mm)")
-    q.add_argument("--wing-offset", default="2.5mm", help="c-p distance p from pitch axis")
+    q.add_argument("--wing-offset", default="2.5mm", help="c-p distance p from pitch axis (2.5mm)")
     q.add_argument("--stroke-amplitude", default="45deg", help="stroke amplitude A (45deg)")
     q.add_argument("--frequency", default="70Hz", help="stroke frequency (70Hz)")
     q.add_argument("--aero-force", default="1mN", help="peak aero force b L_w A w (1mN)")
+    q.add_argument("--damping", default="paper",
+                   help="wing damping b, e.g. '2e-4 N*s/m', or 'paper': from --aero-force")
     q.add_argument("--damping-ratio", default="0", help="structural damping ratio (0)")
     q.add_argument("--target-amplitude", default="45deg",
                    help="pitch amplitude to tune the mass for (45deg)")

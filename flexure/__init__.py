@@ -16,6 +16,8 @@ from __future__ import annotations
 from fem import ConvergenceError
 from flexure._designfile import design_from_dict, design_to_dict, load_design, save_design
 from flexure._designs import LeafPivot, PivotDesign, SerpentinePivot
+from flexure import _dynamics
+from flexure._dynamics import *  # noqa: F403
 from flexure._errors import DesignError, FlexureError, UnitError
 from flexure._layout import Layout, layout
 from flexure._materials import STEEL_301, Material, Temper, steel_301
@@ -55,4 +57,5 @@ __all__ = [
     "save_design",
     "steel_301",
     "to_unit",
+    *_dynamics.__all__,
 ]

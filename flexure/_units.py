@@ -11,6 +11,7 @@ import decimal
 import math
 import re
 from functools import lru_cache
+from typing import Any
 
 import pint
 
@@ -41,7 +42,7 @@ DIMENSIONS: dict[str, str] = {
 @lru_cache(maxsize=1)
 def _registry() -> pint.UnitRegistry:
     # One immutable registry: a cache, not state that changes behaviour.
-    ureg = pint.UnitRegistry(autoconvert_offset_to_baseunit=True)
+    ureg: pint.UnitRegistry = pint.UnitRegistry(autoconvert_offset_to_baseunit=True)
     return ureg
 
 
@@ -81,7 +82,7 @@ def parse_quantity(value: object, dimension: str, *, field: str = "value") -> fl
             raise UnitError(f"{field}: empty quantity string")
         ureg = _registry()
         try:
-            q = ureg.Quantity(text)
+            q: Any = ureg.Quantity(text)
         except Exception as exc:  # pint raises many types (UndefinedUnitError, SyntaxError, ...)
             raise UnitError(f"{field}: cannot parse {value!r} as a quantity ({exc})") from None
         if not isinstance(q, ureg.Quantity):

@@ -212,7 +212,44 @@ def recover_arcs(
             step = 1
         walked += step
         k = (k + step) % n
-    return ring[verts].copy(), np.asarray(bulges, dtype=np.float64)
+    return _merge_arcs(ring[verts].copy(), np.asarray(bulges, dtype=np.float64))
+
+
+def _merge_arcs(
+    v: NDArray[np.float64], b: NDArray[np.float64]
+) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """Join consecutive arcs on the same circle (same turning sense) into one.
+
+    A one-chord piece (sweep < 0.1 rad) has a poorly determined centre, so it
+    is matched within 1e-3·R; longer arcs within the fit tolerance.
+    """
+    while len(v) > 2:
+        sweep, radius, centre = arc_centres(v, b)
+        arc = b != 0
+        if np.count_nonzero(arc) < 2:
+            break
+        nxt = np.roll(np.arange(len(v)), -1)
+        both = arc & arc[nxt]
+        r = np.where(both, radius, 1.0)
+        rn = np.where(both, radius[nxt], 1.0)
+        small = np.minimum(np.abs(sweep), np.abs(sweep[nxt])) < 0.1
+        tol = np.where(small, 1e-3 * r, _FIT_ATOL + _FIT_RTOL * r)
+        dc = np.hypot(*(np.where(both[:, None], centre - centre[nxt], 0.0)).T)
+        same = (
+            both
+            & (np.sign(b) == np.sign(b[nxt]))
+            & (np.abs(r - rn) <= tol)
+            & (dc <= tol)
+            & (np.abs(sweep + sweep[nxt]) < 1.5 * math.pi)
+        )
+        if not same.any():
+            break
+        i = int(np.flatnonzero(same)[0])
+        j = int(nxt[i])
+        b = b.copy()
+        b[i] = math.tan((sweep[i] + sweep[j]) / 4.0)
+        v, b = np.delete(v, j, axis=0), np.delete(b, j)
+    return v, b
 
 
 def _chords(vertices: NDArray[np.float64]) -> tuple[NDArray[np.float64], NDArray[np.float64]]:

@@ -18,9 +18,16 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
-from fem._frame.rotations import kh_matrix, rotation_vector, skew, ts_inv
+from fem._frame.rotations import rotation_vector, skew, ts_inv_kh
 
 _F = NDArray[np.float64]
+
+#: Right factor of the ``D N`` term: ``[I, 0, -I, 0]``.
+_DR = np.zeros((3, 12))
+_DR[:, 0:3] = np.eye(3)
+_DR[:, 6:9] = -np.eye(3)
+#: Rows J = (1, 2, 3, 4, 7, 8, 9, 10) of a 12-vector as (3-block, local axis): E e_j = Rr[:, c].
+_EJ = ((0, 1), (0, 2), (1, 0), (1, 1), (2, 1), (2, 2), (3, 0), (3, 1))
 
 _H = np.zeros((7, 7))
 for _a, _b in ((2, 5), (3, 6)):  # (ry1, ry2) and (rz1, rz2)
@@ -173,8 +180,8 @@ def corotational(
     m = x1.shape[0]
     d, rr, length, pn, th = local_state(x1, x2, rot, frames0, l0)
     fl, kl, energy = local_response(d, k7, ea, l0, shallow)
-    tinv = ts_inv(th)  # (m, 2, 3, 3)
     mloc = fl[:, 1:7].reshape(m, 2, 3)
+    tinv, kh = ts_inv_kh(th, mloc if tangent else None)  # (m, 2, 3, 3)
     fa = np.empty((m, 7))
     fa[:, 0] = fl[:, 0]
     fa[:, 1:7] = (mloc[:, :, None, :] @ tinv)[:, :, 0, :].reshape(m, 6)
@@ -221,49 +228,56 @@ def corotational(
     bl[:, 1:4, 1:4] = tinv[:, 0]
     bl[:, 4:7, 4:7] = tinv[:, 1]
     km = np.swapaxes(bl, 1, 2) @ kl @ bl
-    kh = kh_matrix(th, mloc, tinv)
+    assert kh is not None
     km[:, 1:4, 1:4] += kh[:, 0]
     km[:, 4:7, 4:7] += kh[:, 1]
-    k = np.swapaxes(ba, 1, 2) @ km @ ba
     # Geometric part, d(B_a^T) f_a at fixed f_a (derived here; cf. Battini & Pacoste 2002,
     # eq. 37, which omits the variation of eta, eta_ij): D N - E Q G^T E^T - E d(G v).
+    # All terms are low-rank products; K = Lm @ Rm stacks them (inner size 7 + 3 + 3 + 8).
+    lm = np.zeros((m, 12, 21))
+    rm = np.empty((m, 21, 12))
+    lm[:, :, 0:7] = np.swapaxes(ba, 1, 2)
+    rm[:, 0:7] = km @ ba
     d3 = (np.eye(3) - r1[:, :, None] * r1[:, None, :]) * (fa[:, 0] * inv_l)[:, None, None]
-    k[:, 0:3, 0:3] += d3
-    k[:, 0:3, 6:9] -= d3
-    k[:, 6:9, 0:3] -= d3
-    k[:, 6:9, 6:9] += d3
+    lm[:, 0:3, 7:10] = d3
+    lm[:, 6:9, 7:10] = -d3
+    rm[:, 7:10] = _DR
     ma = fa[:, 1:7]
     nvec = (ma[:, None, :] @ p)[:, 0]  # P^T m, (m, 12)
-    eq = (rr[:, None] @ skew(nvec.reshape(m, 4, 3))).reshape(m, 12, 3)
+    lm[:, :, 10:13] = -(rr[:, None] @ skew(nvec.reshape(m, 4, 3))).reshape(m, 12, 3)
     gte = (gt.reshape(m, 12, 3) @ rrt).reshape(m, 3, 12)
-    k -= eq @ gte
-    # Variation of G v (v = m1 + m2, local) through 1/l, eta and eta_ij.
+    rm[:, 10:13] = gte
+    for col, (blk, c) in enumerate(_EJ):
+        lm[:, 3 * blk : 3 * blk + 3, 13 + col] = -rr[:, :, c]
+    # Variation of G v (v = m1 + m2, local) through 1/l, eta and eta_ij; rows J of d(G v).
     v = ma[:, 0:3] + ma[:, 3:6]
     rvec = ba[:, 0]
-    cl = np.zeros((m, 12))
-    cl[:, 2] = v[:, 0] * eta + v[:, 1]
-    cl[:, 8] = -cl[:, 2]
-    cl[:, 1] = -v[:, 2]
-    cl[:, 7] = v[:, 2]
-    dg = cl[:, :, None] * (-(inv_l**2)[:, None] * rvec)[:, None, :]
-    w1 = np.zeros((m, 3, 12))
-    w2 = np.zeros((m, 3, 12))
-    w1[:, :, 3:6] = rrt
-    w2[:, :, 9:12] = rrt
+    dgj = rm[:, 13:21]
+    dl = -(inv_l**2)[:, None] * rvec
+    c2 = (v[:, 0] * eta + v[:, 1])[:, None]
+    dgj[:, 0] = -v[:, 2, None] * dl  # row 1
+    dgj[:, 1] = c2 * dl  # row 2
+    dgj[:, 4] = v[:, 2, None] * dl  # row 7
+    dgj[:, 5] = -c2 * dl  # row 8
     s1, s2 = skew(p1l), skew(p2l)
-    dq = skew(ql) @ gte - 0.5 * (s1 @ w1 + s2 @ w2)
-    dp1 = -s1 @ (w1 - gte)
-    dp2 = -s2 @ (w2 - gte)
+    s1r, s2r = s1 @ rrt, s2 @ rrt
+    dq = skew(ql) @ gte
+    dq[:, :, 3:6] -= 0.5 * s1r
+    dq[:, :, 9:12] -= 0.5 * s2r
+    dp1 = s1 @ gte
+    dp1[:, :, 3:6] -= s1r
+    dp2 = s2 @ gte
+    dp2[:, :, 9:12] -= s2r
     dq2 = dq[:, 1]
     iq = inv_q2[:, None]
     deta = (dq[:, 0] - eta[:, None] * dq2) * iq
-    c0 = (v[:, 0] * inv_l)[:, None]
-    h0 = 0.5 * v[:, 0][:, None]
-    dg[:, 2] += c0 * deta
-    dg[:, 8] -= c0 * deta
-    dg[:, 3] += h0 * (dp1[:, 1] - (p1l[:, 1] * inv_q2)[:, None] * dq2) * iq
-    dg[:, 4] -= h0 * (dp1[:, 0] - (p1l[:, 0] * inv_q2)[:, None] * dq2) * iq
-    dg[:, 9] += h0 * (dp2[:, 1] - (p2l[:, 1] * inv_q2)[:, None] * dq2) * iq
-    dg[:, 10] -= h0 * (dp2[:, 0] - (p2l[:, 0] * inv_q2)[:, None] * dq2) * iq
-    k -= (rr[:, None] @ dg.reshape(m, 4, 3, 12)).reshape(m, 12, 12)
+    c0 = (v[:, 0] * inv_l)[:, None] * deta
+    h0 = 0.5 * (v[:, 0] * inv_q2)[:, None]
+    dgj[:, 1] += c0
+    dgj[:, 5] -= c0
+    dgj[:, 2] = h0 * (dp1[:, 1] - (p1l[:, 1] * inv_q2)[:, None] * dq2)  # row 3
+    dgj[:, 3] = -h0 * (dp1[:, 0] - (p1l[:, 0] * inv_q2)[:, None] * dq2)  # row 4
+    dgj[:, 6] = h0 * (dp2[:, 1] - (p2l[:, 1] * inv_q2)[:, None] * dq2)  # row 9
+    dgj[:, 7] = -h0 * (dp2[:, 0] - (p2l[:, 0] * inv_q2)[:, None] * dq2)  # row 10
+    k = lm @ rm
     return f, k, local

@@ -14,7 +14,7 @@ from numpy.typing import NDArray
 from fem._errors import ModelError
 from fem._frame.assembly import System, factorize
 from fem._frame.corotational import local_state
-from fem._frame.elements import to_global
+from fem._frame.elements import local_mass, to_global
 from fem._frame.linear import global_element_stiffness
 from fem._frame.model import FrameLoadCase, FrameModel, FramePointMass
 from fem._frame.nonlinear import Evaluator, FrameState
@@ -117,6 +117,7 @@ def mass_matrix(
     offsets: _F,
     point_masses: Sequence[FramePointMass] = (),
     state: FrameState | None = None,
+    rotary_inertia: bool = True,
 ) -> sp.csc_matrix:
     """Reduced consistent mass matrix plus point masses (rotated to the state if given)."""
     el = model.elements
@@ -129,7 +130,13 @@ def mass_matrix(
             model.frames, model.lengths,
         )  # fmt: skip
         rot = state.rotations
-    me = to_global(model.props["M12"], frames)
+    p = model.props
+    m12 = (
+        p["M12"]
+        if rotary_inertia
+        else local_mass(model.lengths, p["rho"], p["A"], p["Iy"], p["Iz"], p["Ip"], rotary=False)
+    )
+    me = to_global(m12, frames)
     sys.transform_elements(me, None, offsets)
     diag = np.zeros((sys.indep.size, 6, 6))
     for pm in point_masses:
@@ -162,6 +169,7 @@ def frame_modes(
     state: FrameState | None = None,
     shift: float = 0.0,
     dense_limit: int = 600,
+    rotary_inertia: bool = True,
 ) -> FrameModes:
     """Natural frequencies and modes, ``K phi = omega^2 M phi``.
 
@@ -182,6 +190,9 @@ def frame_modes(
     shift : float, (rad/s)^2
         Spectral shift ``s`` (> 0 allows unsupported structures): modes of
         ``(K + s M)``, ``omega^2 = 1/mu - s``.
+    rotary_inertia : bool
+        Keep the rotary inertia of bending in the consistent mass (default); False gives
+        the Euler-Bernoulli (no rotary inertia) mass, for comparison with classical formulas.
     dense_limit : int
         Dense generalised eigensolver (``scipy.linalg.eigh`` on ``M x = mu (K + s M) x``,
         which allows a singular ``M``) up to this many free DOFs, else ARPACK shift-invert
@@ -192,7 +203,7 @@ def frame_modes(
     FrameModes
     """
     sys, k, off = _stiffness(model, loads, state)
-    m = mass_matrix(model, sys, off, point_masses, state)
+    m = mass_matrix(model, sys, off, point_masses, state, rotary_inertia)
     free = sys.free_idx
     kf = k[free][:, free]
     kf = (0.5 * (kf + kf.T)).tocsc()

@@ -112,7 +112,9 @@ def local_stiffness(
     return k
 
 
-def local_mass(length: _F, rho: _F, A: _F, Iy: _F, Iz: _F, Ip: _F) -> _F:
+def local_mass(
+    length: _F, rho: _F, A: _F, Iy: _F, Iz: _F, Ip: _F, rotary: bool = True
+) -> _F:
     """Consistent local mass matrices (translation, rotary and torsional inertia).
 
     Przemieniecki §11.4: translational ``rho A L/420 [156 22L 54 -13L ...]``, rotary
@@ -125,6 +127,8 @@ def local_mass(length: _F, rho: _F, A: _F, Iy: _F, Iz: _F, Ip: _F) -> _F:
     A : (m,) float, m^2
     Iy, Iz, Ip : (m,) float, m^4
         Bending and polar second moments.
+    rotary : bool
+        Include the rotary inertia of bending (Rayleigh beam); torsional inertia is always in.
 
     Returns
     -------
@@ -163,6 +167,8 @@ def local_mass(length: _F, rho: _F, A: _F, Iy: _F, Iz: _F, Ip: _F) -> _F:
         )
         / (30.0 * L)[:, None, None]
     )
+    if not rotary:
+        r = 0.0 * r
     _put_bending(out, t + r * (rho * Iz)[:, None, None], t + r * (rho * Iy)[:, None, None])
     return out
 

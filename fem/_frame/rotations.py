@@ -146,49 +146,50 @@ def ts_inv(theta: _F) -> _F:
     -------
     (..., 3, 3) float
     """
-    t, eta, _ = _coefficients(theta)
-    c = 1.0 - eta * t * t
-    eye = np.broadcast_to(np.eye(3), (*theta.shape[:-1], 3, 3))
-    return (
-        c[..., None, None] * eye
-        + eta[..., None, None] * (theta[..., :, None] * theta[..., None, :])
-        - 0.5 * skew(theta)
-    )
+    return ts_inv_kh(theta, None)[0]
 
 
-def kh_matrix(theta: _F, m: _F, tinv: _F) -> _F:
-    """Derivative of ``T_s^{-T}(theta) m`` with respect to the spin, at fixed ``m``.
+def ts_inv_kh(theta: _F, m: _F | None) -> tuple[_F, _F | None]:
+    """``T_s^{-1}(theta)`` and, if ``m`` is given, ``K_h(theta, m)``.
 
-    Battini & Pacoste (2002), eq. (19):
+    ``K_h`` is the derivative of ``T_s^{-T}(theta) m`` with respect to the spin at fixed
+    ``m`` (Battini & Pacoste 2002, eq. 19):
     ``K_h = [eta (theta m^T - 2 m theta^T + (theta . m) I) + mu S(theta)^2 m theta^T
-    - S(m)/2] T_s^{-1}(theta)``.
+    - S(m)/2] T_s^{-1}``, evaluated here with ``S^2 m = theta (theta . m) - t^2 m``.
 
     Parameters
     ----------
     theta : (..., 3) float, rad
         Local rotation vectors.
-    m : (..., 3) float, N m
+    m : (..., 3) float or None, N m
         Moments conjugate to the additive rotation vector.
-    tinv : (..., 3, 3) float
-        ``ts_inv(theta)``.
 
     Returns
     -------
-    (..., 3, 3) float, N m
+    tinv : (..., 3, 3) float
+    kh : (..., 3, 3) float or None, N m
     """
-    _, eta, mu = _coefficients(theta)
+    t, eta, mu = _coefficients(theta)
+    t2 = t * t
+    eye = np.eye(3)
+    tt = theta[..., :, None] * theta[..., None, :]
+    e_ = eta[..., None, None]
+    tinv = (1.0 - eta * t2)[..., None, None] * eye + e_ * tt - 0.5 * skew(theta)
+    if m is None:
+        return tinv, None
     tm = np.einsum("...i,...i->...", theta, m)
-    st = skew(theta)
-    s2m = np.cross(theta, np.cross(theta, m))
-    eye = np.broadcast_to(np.eye(3), st.shape)
     inner = (
-        eta[..., None, None]
-        * (
-            theta[..., :, None] * m[..., None, :]
-            - 2.0 * m[..., :, None] * theta[..., None, :]
-            + tm[..., None, None] * eye
-        )
-        + mu[..., None, None] * (s2m[..., :, None] * theta[..., None, :])
+        e_ * (theta[..., :, None] * m[..., None, :])
+        - (2.0 * eta + mu * t2)[..., None, None] * (m[..., :, None] * theta[..., None, :])
+        + (mu * tm)[..., None, None] * tt
+        + (eta * tm)[..., None, None] * eye
         - 0.5 * skew(m)
     )
-    return inner @ tinv
+    return tinv, inner @ tinv
+
+
+def kh_matrix(theta: _F, m: _F, tinv: _F) -> _F:
+    """``K_h(theta, m)`` (see :func:`ts_inv_kh`; ``tinv`` is accepted for compatibility)."""
+    kh = ts_inv_kh(theta, m)[1]
+    assert kh is not None
+    return kh

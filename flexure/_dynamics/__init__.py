@@ -19,7 +19,7 @@ from flexure._dynamics._curve import (
     backbone_frequency,
     equivalent_stiffness,
 )
-from flexure._dynamics._options import SolverOptions
+from flexure._dynamics._options import IntegrationOptions
 from flexure._dynamics._pitch import PitchMagnitudes, PitchParameters, pitch_magnitudes
 from flexure._dynamics._plots import (
     plot_frequency_response,
@@ -45,7 +45,7 @@ __all__ = [
     "PitchParameters",
     "ResonancePeak",
     "Retuning",
-    "SolverOptions",
+    "IntegrationOptions",
     "Spring",
     "StrokeMagnitudes",
     "StrokeParameters",

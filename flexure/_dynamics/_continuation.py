@@ -19,7 +19,7 @@ from numpy.typing import NDArray
 from scipy.optimize import minimize_scalar
 
 from fem import ConvergenceError
-from flexure._dynamics._options import SolverOptions, check_positive
+from flexure._dynamics._options import IntegrationOptions, check_positive
 from flexure._dynamics._results import Parameters, PeriodicSolution
 from flexure._dynamics._shooting import (
     Oscillator,
@@ -125,7 +125,7 @@ def _tangent(jac: NDArray[np.float64], previous: NDArray[np.float64]) -> NDArray
 
 
 def _correct(osc: Oscillator, y_pred: NDArray[np.float64], tangent: NDArray[np.float64],
-             w_ref: float, opts: SolverOptions,
+             w_ref: float, opts: IntegrationOptions,
              max_iter: int = 8) -> tuple[NDArray[np.float64], PeriodMap] | None:
     y = y_pred.copy()
     for _ in range(max_iter):
@@ -153,7 +153,7 @@ def _correct(osc: Oscillator, y_pred: NDArray[np.float64], tangent: NDArray[np.f
 
 
 def frequency_response(params: Parameters, f_min: float | None = None,
-                       f_max: float | None = None, options: SolverOptions | None = None, *,
+                       f_max: float | None = None, options: IntegrationOptions | None = None, *,
                        step: float = 0.02, max_points: int = 500,
                        refine_peak: bool = True) -> FrequencyResponse:
     """Continue the steady state of ``params`` in drive frequency from f_min to f_max.
@@ -164,7 +164,7 @@ def frequency_response(params: Parameters, f_min: float | None = None,
         Set-up; b is resolved once and held fixed along the sweep.
     f_min, f_max : float, optional
         Sweep range in Hz; default 0.6 and 1.4 × the small-angle natural frequency.
-    options : SolverOptions, optional
+    options : IntegrationOptions, optional
         Tolerances (each point converges to ``newton_tol``).
     step : float
         Initial and maximum arclength step in the scaled variables (≈ relative
@@ -179,7 +179,7 @@ def frequency_response(params: Parameters, f_min: float | None = None,
     fem.ConvergenceError
         A step could not be corrected even at the smallest step size.
     """
-    opts = options or SolverOptions()
+    opts = options or IntegrationOptions()
     base = params.resolved()
     osc = oscillator_for(base)
     f_n = base.natural_frequency
@@ -227,7 +227,7 @@ def frequency_response(params: Parameters, f_min: float | None = None,
 
 
 def _refine_peak(osc: Oscillator, f_lo: float, f_hi: float, guess: NDArray[np.float64],
-                 opts: SolverOptions) -> tuple[float, float]:
+                 opts: IntegrationOptions) -> tuple[float, float]:
     warm = [guess]
 
     def negative_amplitude(f: float) -> float:
@@ -242,7 +242,7 @@ def _refine_peak(osc: Oscillator, f_lo: float, f_hi: float, guess: NDArray[np.fl
     return float(res.x), float(-res.fun)
 
 
-def resonant_frequency(params: Parameters, options: SolverOptions | None = None, *,
+def resonant_frequency(params: Parameters, options: IntegrationOptions | None = None, *,
                        f_min: float | None = None, f_max: float | None = None,
                        step: float = 0.03) -> ResonancePeak:
     """Frequency (Hz) and amplitude (rad) of the steady-state response peak of a set-up.
@@ -262,7 +262,7 @@ def resonant_frequency(params: Parameters, options: SolverOptions | None = None,
         raise ConvergenceError(
             f"{resp.model}: no interior resonance peak between {resp.frequencies[0]:.6g} and "
             f"{resp.frequencies[-1]:.6g} Hz (largest amplitude at {resp.peak_frequency:.6g} Hz)")
-    opts = options or SolverOptions()
+    opts = options or IntegrationOptions()
     at_peak = resp.parameters.with_frequency(resp.peak_frequency)
     osc = oscillator_for(at_peak)
     omega = TWO_PI * resp.peak_frequency

@@ -12,7 +12,7 @@ from dataclasses import dataclass
 
 from flexure._errors import DesignError
 
-__all__ = ["SolverOptions"]
+__all__ = ["IntegrationOptions"]
 
 
 def check_positive(value: float, field: str, unit: str, *, allow_zero: bool = False) -> float:
@@ -32,7 +32,7 @@ def check_positive(value: float, field: str, unit: str, *, allow_zero: bool = Fa
 
 
 @dataclass(frozen=True)
-class SolverOptions:
+class IntegrationOptions:
     """Tolerances of the time integration and of the Newton (shooting) solves.
 
     Attributes

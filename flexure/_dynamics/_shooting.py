@@ -5,7 +5,7 @@ The equations are integrated in the drive phase τ = ωt over one period
 the sensitivity to ω (for continuation in frequency) and two work integrals.
 Newton's method on the period map ``P(x₀) − x₀ = 0`` uses ``(Φ − 1)`` as the
 Jacobian.  Integration is :func:`scipy.integrate.solve_ivp` with the stated
-``rtol``/``atol`` of :class:`SolverOptions`.
+``rtol``/``atol`` of :class:`IntegrationOptions`.
 """
 
 from __future__ import annotations
@@ -20,7 +20,7 @@ from scipy.integrate import solve_ivp
 from scipy.optimize import brentq
 
 from fem import ConvergenceError
-from flexure._dynamics._options import SolverOptions, check_positive
+from flexure._dynamics._options import IntegrationOptions, check_positive
 from flexure._dynamics._pitch import PitchOscillator, PitchParameters
 from flexure._dynamics._results import Parameters, PeriodicSolution, TransientResult
 from flexure._dynamics._stroke import StrokeOscillator, StrokeParameters
@@ -71,7 +71,7 @@ class PeriodMap:
 
 
 def period_map(osc: Oscillator, x0: NDArray[np.float64], omega: float,
-               options: SolverOptions, *, dense: bool = True) -> PeriodMap:
+               options: IntegrationOptions, *, dense: bool = True) -> PeriodMap:
     """Integrate state, variational equations, ω-sensitivity and works over one period."""
     inv_w = 1.0 / omega
 
@@ -118,7 +118,7 @@ def initial_guess(osc: Oscillator, omega: float) -> NDArray[np.float64]:
     return np.array([th, v])
 
 
-def shoot(osc: Oscillator, omega: float, options: SolverOptions,
+def shoot(osc: Oscillator, omega: float, options: IntegrationOptions,
           guess: NDArray[np.float64] | None = None) -> tuple[NDArray[np.float64], PeriodMap, int]:
     """Newton on the period map; return (x₀, period map at x₀, iterations) or raise."""
     x = initial_guess(osc, omega) if guess is None else np.asarray(guess, dtype=float).copy()
@@ -171,7 +171,7 @@ def orbit_peak(sol: Any, n: int = 64) -> float:
 
 
 def build_solution(osc: Oscillator, params: Parameters, omega: float, x0: NDArray[np.float64],
-                   pm: PeriodMap, iterations: int, options: SolverOptions) -> PeriodicSolution:
+                   pm: PeriodMap, iterations: int, options: IntegrationOptions) -> PeriodicSolution:
     """Sample the converged orbit and assemble a :class:`PeriodicSolution`."""
     n = options.samples
     taus = np.arange(n) * (TWO_PI / n)
@@ -196,7 +196,7 @@ def build_solution(osc: Oscillator, params: Parameters, omega: float, x0: NDArra
         rtol=options.rtol, atol=options.atol)
 
 
-def steady_state(params: Parameters, options: SolverOptions | None = None,
+def steady_state(params: Parameters, options: IntegrationOptions | None = None,
                  initial_state: NDArray[np.float64] | None = None) -> PeriodicSolution:
     """Periodic steady state of eq. (1) or eq. (4) at the drive frequency, by shooting.
 
@@ -204,7 +204,7 @@ def steady_state(params: Parameters, options: SolverOptions | None = None,
     ----------
     params : StrokeParameters or PitchParameters
         The set-up; the drive frequency is ``params.drive_frequency``.
-    options : SolverOptions, optional
+    options : IntegrationOptions, optional
         Integration and Newton tolerances.
     initial_state : ndarray, shape (2,), optional
         Guess of (θ rad, θ̇ rad/s) at t = 0; default the linearised solution.
@@ -220,7 +220,7 @@ def steady_state(params: Parameters, options: SolverOptions | None = None,
     fem.ConvergenceError
         Newton or the time integration failed; no number is returned.
     """
-    opts = options or SolverOptions()
+    opts = options or IntegrationOptions()
     resolved = params.resolved()
     osc = oscillator_for(resolved)
     omega = TWO_PI * resolved.drive_frequency
@@ -228,7 +228,7 @@ def steady_state(params: Parameters, options: SolverOptions | None = None,
     return build_solution(osc, resolved, omega, x0, pm, it, opts)
 
 
-def transient(params: Parameters, periods: int = 40, options: SolverOptions | None = None,
+def transient(params: Parameters, periods: int = 40, options: IntegrationOptions | None = None,
               samples_per_period: int = 64) -> TransientResult:
     """Simulate eq. (1) or eq. (4) from rest (θ = θ̇ = 0 at t = 0) for ``periods`` periods.
 
@@ -239,7 +239,7 @@ def transient(params: Parameters, periods: int = 40, options: SolverOptions | No
         (arrays of shape (periods·samples_per_period + 1,)); the amplitude
         over the last period is labelled ``source == "transient"``.
     """
-    opts = options or SolverOptions()
+    opts = options or IntegrationOptions()
     if not (isinstance(periods, int) and 1 <= periods <= 100_000):
         raise DesignError(f"periods: {periods!r} is out of range (1..100000)", field="periods")
     check_positive(samples_per_period, "samples_per_period", "(count)")

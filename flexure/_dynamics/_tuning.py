@@ -20,7 +20,7 @@ from scipy.optimize import brentq
 from fem import ConvergenceError
 from flexure._dynamics._continuation import resonant_frequency
 from flexure._dynamics._curve import TorqueCurve, scale_spring, small_angle_stiffness
-from flexure._dynamics._options import SolverOptions, check_positive
+from flexure._dynamics._options import IntegrationOptions, check_positive
 from flexure._dynamics._results import Parameters, PeriodicSolution
 from flexure._dynamics._shooting import build_solution, orbit_peak, oscillator_for, shoot
 from flexure._dynamics._stroke import StrokeParameters
@@ -84,7 +84,7 @@ def _with_value(params: Parameters, parameter: str, value: float) -> Parameters:
 
 
 def tune_amplitude(params: Parameters, target_amplitude: float, parameter: str = "mass",
-                   frequency: float | None = None, options: SolverOptions | None = None, *,
+                   frequency: float | None = None, options: IntegrationOptions | None = None, *,
                    bounds: tuple[float, float] | None = None, points: int = 33,
                    choose: str = "nearest") -> AmplitudeTuning:
     """Solve for ``parameter`` so that the steady-state amplitude at ``frequency`` is the target.
@@ -100,7 +100,7 @@ def tune_amplitude(params: Parameters, target_amplitude: float, parameter: str =
         What to tune.
     frequency : float, optional
         Drive frequency in Hz; default the set-up's drive frequency.
-    options : SolverOptions, optional
+    options : IntegrationOptions, optional
         Tolerances of the steady-state solves.
     bounds : (float, float), optional
         Search range of the parameter in SI; default 0.25× to 4× its value.
@@ -126,7 +126,7 @@ def tune_amplitude(params: Parameters, target_amplitude: float, parameter: str =
         raise DesignError(f"choose: {choose!r} is not one of nearest, smallest, largest",
                           field="choose")
     target = check_positive(target_amplitude, "target_amplitude", "rad")
-    opts = options or SolverOptions()
+    opts = options or IntegrationOptions()
     base = params.resolved()
     if frequency is not None:
         base = base.with_frequency(check_positive(frequency, "frequency", "Hz"))
@@ -141,20 +141,65 @@ def tune_amplitude(params: Parameters, target_amplitude: float, parameter: str =
     # the scan only brackets: a warm-started Newton that needs > 12 iterations has lost
     # the branch (near a fold or resonance), so give up on that grid point early
     scan_opts = replace(opts, max_newton=min(opts.max_newton, 12))
+    start = int(np.argmin(np.abs(np.log(grid / original))))
+    found: list[float] = []
+    roots: list[tuple[float, NDArray[np.float64]]] = []
+    for cold in (False, True):  # follow the branch; if that finds nothing, cold starts
+        amps, states = _scan(base, parameter, grid, omega, scan_opts, start, cold)
+        found += [a for a in amps if a is not None]
+        roots = _crossings(base, parameter, grid, amps, states, target, omega, opts)
+        if roots:
+            break
+    if not roots:
+        best = max(found) if found else float("nan")
+        raise DesignError(
+            f"target_amplitude: {math.degrees(target):.6g} deg is not reached at "
+            f"{f_drive:.6g} Hz for {parameter} in [{lo:.6g}, {hi:.6g}] (SI); the largest "
+            f"steady-state amplitude found is {math.degrees(best):.6g} deg",
+            field="target_amplitude")
+    roots.sort(key=lambda r: r[0])
+    if choose == "smallest":
+        value, x_guess = roots[0]
+    elif choose == "largest":
+        value, x_guess = roots[-1]
+    else:
+        value, x_guess = min(roots, key=lambda r: abs(math.log(r[0] / original)))
+    tuned = _with_value(base, parameter, value).resolved()
+    osc = oscillator_for(tuned)
+    x0, pm, it = shoot(osc, omega, opts, x_guess)
+    sol = build_solution(osc, tuned, omega, x0, pm, it, opts)
+    return AmplitudeTuning(parameter, value, original, target, f_drive, sol,
+                           tuple(r[0] for r in roots))
+
+
+def _scan(base: Parameters, parameter: str, grid: NDArray[np.float64], omega: float,
+          opts: IntegrationOptions, start: int,
+          cold: bool) -> tuple[list[float | None], list[NDArray[np.float64] | None]]:
+    """Steady-state amplitude (rad) and start state at each grid value (None: no solve).
+
+    Warm: natural continuation outward from ``grid[start]``, both ways from its
+    orbit.  Cold: every point from the linearised guess (finds other branches).
+    """
     amps: list[float | None] = [None] * grid.size
     states: list[NDArray[np.float64] | None] = [None] * grid.size
-    start = int(np.argmin(np.abs(np.log(grid / original))))
-    # natural continuation outward from the current value, both ways from its orbit
     for order in (range(start, grid.size), range(start - 1, -1, -1)):
         warm: NDArray[np.float64] | None = states[start]
         for i in order:
             osc = oscillator_for(_with_value(base, parameter, float(grid[i])))
             try:
-                x0, pm, _ = shoot(osc, omega, scan_opts, warm)
+                x0, pm, _ = shoot(osc, omega, opts, None if cold else warm)
             except ConvergenceError:
                 warm = None
                 continue
             amps[i], states[i], warm = orbit_peak(pm.sol), x0, x0
+    return amps, states
+
+
+def _crossings(base: Parameters, parameter: str, grid: NDArray[np.float64],
+               amps: list[float | None], states: list[NDArray[np.float64] | None],
+               target: float, omega: float,
+               opts: IntegrationOptions) -> list[tuple[float, NDArray[np.float64]]]:
+    """Refine every bracketed crossing of the target; drop jumps between branches."""
     roots: list[tuple[float, NDArray[np.float64]]] = []
     for i in range(grid.size - 1):
         a0, a1 = amps[i], amps[i + 1]
@@ -180,27 +225,7 @@ def tune_amplitude(params: Parameters, target_amplitude: float, parameter: str =
             ok = False  # the two grid points lie on different branches: no clean crossing
         if ok and last[0] is not None:
             roots.append((math.exp(root), last[0]))
-    if not roots:
-        found = [a for a in amps if a is not None]
-        best = max(found) if found else float("nan")
-        raise DesignError(
-            f"target_amplitude: {math.degrees(target):.6g} deg is not reached at "
-            f"{f_drive:.6g} Hz for {parameter} in [{lo:.6g}, {hi:.6g}] (SI); the largest "
-            f"steady-state amplitude found is {math.degrees(best):.6g} deg",
-            field="target_amplitude")
-    roots.sort(key=lambda r: r[0])
-    if choose == "smallest":
-        value, x_guess = roots[0]
-    elif choose == "largest":
-        value, x_guess = roots[-1]
-    else:
-        value, x_guess = min(roots, key=lambda r: abs(math.log(r[0] / original)))
-    tuned = _with_value(base, parameter, value).resolved()
-    osc = oscillator_for(tuned)
-    x0, pm, it = shoot(osc, omega, opts, x_guess)
-    sol = build_solution(osc, tuned, omega, x0, pm, it, opts)
-    return AmplitudeTuning(parameter, value, original, target, f_drive, sol,
-                           tuple(r[0] for r in roots))
+    return roots
 
 
 @dataclass(frozen=True)
@@ -234,7 +259,7 @@ class Retuning:
 
 
 def _fixed_point(params: StrokeParameters, parameter: str, wanted: float, exponent: float,
-                 options: SolverOptions | None) -> StrokeParameters:
+                 options: IntegrationOptions | None) -> StrokeParameters:
     """Iterate value ← value·(f_peak/wanted)^exponent until the response peak is at ``wanted``."""
     current = params
     for _ in range(12):
@@ -252,7 +277,7 @@ def _fixed_point(params: StrokeParameters, parameter: str, wanted: float, expone
 
 def retune(params: StrokeParameters, measured_frequency: float,
            target_frequency: float | None = None, method: str = "natural",
-           options: SolverOptions | None = None) -> Retuning:
+           options: IntegrationOptions | None = None) -> Retuning:
     """Implied k_t of a built device from its measured resonance, and the mass that retunes it.
 
     Parameters

@@ -8,7 +8,7 @@ import numpy as np
 from scipy.optimize import minimize_scalar
 
 from flexure._dynamics import (
-    SolverOptions,
+    IntegrationOptions,
     StrokeParameters,
     TorqueCurve,
     frequency_response,
@@ -30,7 +30,7 @@ def test_linear_limit_curve_and_peak_match_closed_form():
     # Brent (1e-5 relative in frequency: the peak is flat, amplitude errors of 1e-12
     # move it by ~1e-6).
     p = StrokeParameters(z_max=0.5e-6).resolved()
-    opts = SolverOptions(rtol=1e-12, atol=1e-16, newton_tol=1e-14)
+    opts = IntegrationOptions(rtol=1e-12, atol=1e-16, newton_tol=1e-14)
     f_n = p.natural_frequency
     resp = frequency_response(p, 0.8 * f_n, 1.25 * f_n, opts, step=0.05)
     assert resp.source == "steady_state"

@@ -8,7 +8,7 @@ import numpy as np
 
 from flexure._dynamics import (
     PitchParameters,
-    SolverOptions,
+    IntegrationOptions,
     pitch_magnitudes,
     steady_state,
     transient,
@@ -67,7 +67,7 @@ def test_small_stroke_matches_linear_closed_form():
     # eq. (4) + c φ̇ is linear: m l² φ̈ + c φ̇ + k φ = b L_w A ω p cos ωt. 1e-6 relative.
     b = PitchParameters().damping_coefficient
     p = PitchParameters(stroke_amplitude=1e-4, damping=b, damping_ratio=0.05)
-    sol = steady_state(p, SolverOptions(rtol=1e-12, atol=1e-18, newton_tol=1e-15))
+    sol = steady_state(p, IntegrationOptions(rtol=1e-12, atol=1e-18, newton_tol=1e-15))
     omega = 2 * math.pi * 70.0
     inertia = 4e-6 * 25e-6
     c = 2 * 0.05 * math.sqrt(20e-6 * inertia)

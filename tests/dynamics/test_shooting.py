@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 from fem import ConvergenceError
-from flexure._dynamics import SolverOptions, StrokeParameters, steady_state, transient
+from flexure._dynamics import IntegrationOptions, StrokeParameters, steady_state, transient
 from tests.dynamics._reference import eq1_rhs, integrate, linear_closed_form
 
 
@@ -88,7 +88,7 @@ def test_linear_limit_matches_closed_form(ratio):
     # in amplitude and 1e-6 rad in phase (the brief).
     base = StrokeParameters(z_max=0.5e-6)
     p = base.with_frequency(ratio * base.natural_frequency)
-    opts = SolverOptions(rtol=1e-12, atol=1e-16, newton_tol=1e-14)
+    opts = IntegrationOptions(rtol=1e-12, atol=1e-16, newton_tol=1e-14)
     sol = steady_state(p, opts)
     omega = 2 * math.pi * p.drive_frequency
     b = p.damping_coefficient
@@ -102,6 +102,6 @@ def test_linear_limit_matches_closed_form(ratio):
 
 def test_shooting_raises_instead_of_returning_unconverged():
     # one Newton iteration from a bad guess cannot reach 1e-10 rad -> ConvergenceError
-    opts = SolverOptions(max_newton=1)
+    opts = IntegrationOptions(max_newton=1)
     with pytest.raises(ConvergenceError, match="did not converge"):
         steady_state(StrokeParameters(), opts, initial_state=np.array([1.5, 0.0]))

@@ -13,7 +13,7 @@ import pytest
 from scipy.integrate import simpson
 
 from fem import FrameLoadCase, FrameNewtonOptions, solve_frame_nonlinear
-from tests.fem.test_frame_helpers import E, L, SEC, cantilever, rotation_case, zigzag
+from tests.fem.test_frame_helpers import SEC, E, L, cantilever, rotation_case, zigzag
 
 OPT = FrameNewtonOptions(force_tol=1e-11, disp_tol=1e-11)
 

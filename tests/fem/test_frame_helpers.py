@@ -71,7 +71,7 @@ def zigzag(
             sec.append(beam)
             prev = len(pts) - 1
         if k < 3:  # connector along +x
-            pts.append(list(np.array(pts[prev]) + [1.5e-4, 0.0, 0.0]))
+            pts.append(list(np.array(pts[prev]) + np.array([1.5e-4, 0.0, 0.0])))
             el.append((prev, len(pts) - 1))
             sec.append(conn)
             prev = len(pts) - 1
@@ -92,8 +92,10 @@ def random_rotation(rng: np.random.Generator) -> NDArray[np.float64]:
     return a
 
 
-def rotation_case(model: FrameModel, master: int, clamped: list[int], theta: NDArray[np.float64]) -> FrameLoadCase:
-    """Clamp ``clamped``; turn ``master`` by the rotation vector ``theta`` about its own position."""
+def rotation_case(
+    model: FrameModel, master: int, clamped: list[int], theta: NDArray[np.float64]
+) -> FrameLoadCase:
+    """Clamp ``clamped``; turn ``master`` by the rotation vector ``theta`` about itself."""
     return FrameLoadCase.create(
         model.n_nodes, clamped=clamped, prescribed={master: np.r_[0.0, 0.0, 0.0, theta]}
     )

@@ -15,7 +15,7 @@ from fem import (
     RectangularSection,
     solve_frame,
 )
-from tests.fem.test_frame_helpers import E, G, L, SEC, cantilever, random_rotation
+from tests.fem.test_frame_helpers import SEC, E, G, L, cantilever, random_rotation
 
 
 def _j_series(a: float, b: float) -> float:
@@ -69,7 +69,8 @@ def test_prescribed_displacement_and_rotation() -> None:
     iy = SEC.Iy
     d = 1e-6
     res = solve_frame(
-        model, FrameLoadCase.create(7, clamped=[0], prescribed={6: [np.nan, np.nan, d] + [np.nan] * 3})
+        model,
+        FrameLoadCase.create(7, clamped=[0], prescribed={6: [np.nan, np.nan, d] + [np.nan] * 3}),
     )
     assert res.reactions[6, 2] == pytest.approx(3 * E * iy * d / L**3, rel=1e-9)
     assert res.displacements[6, 2] == d
@@ -87,7 +88,9 @@ def test_general_section_and_errors() -> None:
     sec = GeneralSection(area=1e-8, Iy=2e-20, Iz=3e-20, J=1e-20)
     nodes = np.array([[0, 0, 0], [0, 0, L]], dtype=float)  # along z: default orientation x
     model = FrameModel(nodes, np.array([[0, 1]]), sec, E, G)
-    res = solve_frame(model, FrameLoadCase.create(2, clamped=[0], forces={1: [0, 0, 1e-3, 0, 0, 0]}))
+    res = solve_frame(
+        model, FrameLoadCase.create(2, clamped=[0], forces={1: [0, 0, 1e-3, 0, 0, 0]})
+    )
     assert res.displacements[1, 2] == pytest.approx(1e-3 * L / (E * 1e-8), rel=1e-12)
     with pytest.raises(ModelError):  # unsupported: singular
         solve_frame(model, FrameLoadCase.create(2, forces={1: [1, 0, 0, 0, 0, 0]}))

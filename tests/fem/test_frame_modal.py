@@ -12,7 +12,7 @@ from fem import (
     frame_modes,
     solve_frame_nonlinear,
 )
-from tests.fem.test_frame_helpers import E, L, RHO, SEC, cantilever
+from tests.fem.test_frame_helpers import RHO, SEC, E, L, cantilever
 
 
 def _f1(ei: float) -> float:
@@ -22,10 +22,16 @@ def _f1(ei: float) -> float:
 
 def test_cantilever_first_frequencies() -> None:
     model = cantilever(20)
-    res = frame_modes(model, FrameLoadCase.create(21, clamped=[0]), n_modes=4)
+    lc = FrameLoadCase.create(21, clamped=[0])
     f_out, f_in = _f1(E * SEC.Iy), _f1(E * SEC.Iz)
-    assert res.frequencies[0] == pytest.approx(f_out, rel=5e-3)  # brief: within 0.5 %
-    assert res.frequencies[0] == pytest.approx(f_out, rel=1e-5)  # 20 cubic elements: ~1e-7
+    # Default consistent mass includes rotary inertia (Rayleigh beam): lower by
+    # ~(r/L)^2-order, 2.8e-4 here; within the 0.5 % asked for.
+    full = frame_modes(model, lc, n_modes=1)
+    assert full.frequencies[0] == pytest.approx(f_out, rel=5e-3)
+    assert full.frequencies[0] < f_out
+    # Euler-Bernoulli mass: 20 cubic elements converge to ~1e-7 (1.875104 has 7 digits)
+    res = frame_modes(model, lc, n_modes=4, rotary_inertia=False)
+    assert res.frequencies[0] == pytest.approx(f_out, rel=1e-6)
     assert f_in in [pytest.approx(f, rel=1e-5) for f in res.frequencies]
     # second out-of-plane bending mode: beta_2 L = 4.694091
     f2 = (4.694091 / 1.875104) ** 2 * f_out
@@ -55,6 +61,7 @@ def test_tip_mass_exact_and_rayleigh() -> None:
         FrameLoadCase.create(21, clamped=[0]),
         n_modes=1,
         point_masses=[FramePointMass(20, mu * m_beam, inertia=(0.0, 0.0, 0.0))],
+        rotary_inertia=False,  # the closed form is Euler-Bernoulli
     )
 
     def eq(bl: float) -> float:
@@ -65,7 +72,7 @@ def test_tip_mass_exact_and_rayleigh() -> None:
     ei = E * SEC.Iy
     f_exact = bl**2 / (2 * np.pi) * np.sqrt(ei / (RHO * SEC.area * L**4))
     f_rayleigh = np.sqrt(3 * ei / (L**3 * (mu * m_beam + 33 / 140 * m_beam))) / (2 * np.pi)
-    assert res.frequencies[0] == pytest.approx(f_exact, rel=1e-5)
+    assert res.frequencies[0] == pytest.approx(f_exact, rel=1e-6)
     assert res.frequencies[0] == pytest.approx(f_rayleigh, rel=5e-3)  # Rayleigh is an upper bound
     assert res.frequencies[0] <= f_rayleigh
 
@@ -88,8 +95,12 @@ def test_massless_beam_tip_mass_and_rotary_inertia() -> None:
 
     jr = 1e-14
     lc = FrameLoadCase.create(5, clamped=[0], fixed={4: [0, 1, 2, 4, 5]})
-    res = frame_modes(model, lc, n_modes=1, point_masses=[FramePointMass(4, 0.0, np.diag([jr, 0, 0]))])
-    assert res.frequencies[0] == pytest.approx(np.sqrt(G * SEC.J / (L * jr)) / (2 * np.pi), rel=1e-10)
+    res = frame_modes(
+        model, lc, n_modes=1, point_masses=[FramePointMass(4, 0.0, np.diag([jr, 0, 0]))]
+    )
+    assert res.frequencies[0] == pytest.approx(
+        np.sqrt(G * SEC.J / (L * jr)) / (2 * np.pi), rel=1e-10
+    )
 
 
 def test_prestressed_state_modes() -> None:

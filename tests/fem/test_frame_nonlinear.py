@@ -14,7 +14,7 @@ from fem import (
     solve_frame_nonlinear,
 )
 from fem._frame.nonlinear import Evaluator
-from tests.fem.test_frame_helpers import E, G, L, SEC, cantilever, rotation_case, zigzag
+from tests.fem.test_frame_helpers import SEC, E, G, L, cantilever, rotation_case, zigzag
 
 
 def _circle_tip(theta: float) -> np.ndarray:
@@ -105,7 +105,7 @@ def test_requested_factors_and_step_cutting() -> None:
 def test_consistent_tangent_with_rigid_links_and_slave_loads() -> None:
     # The assembled tangent equals the finite-difference derivative of the residual with
     # respect to free spins/translations (rigid-offset terms and slave dead loads included).
-    model, master, clamped = zigzag(n_per_beam=2)
+    model, _, clamped = zigzag(n_per_beam=2)
     forces = {1: [1e-3, -2e-3, 3e-3, 1e-7, 0, 0], 4: [0, 0, 1e-3, 0, 2e-7, 0]}
     lc = FrameLoadCase.create(model.n_nodes, clamped=clamped, forces=forces)
     res = solve_frame_nonlinear(model, lc, [0.5])
@@ -115,7 +115,7 @@ def test_consistent_tangent_with_rigid_links_and_slave_loads() -> None:
     rot = rotvec_to_matrix(0.05 * rng.normal(size=(model.n_nodes, 3))) @ res.final.rotations
     ev.update_slaves(x, rot)
     lam = 0.7
-    fi, fe, data, _ = ev.evaluate(x, rot, lam)
+    _, _, data, _ = ev.evaluate(x, rot, lam)
     assert data is not None
     k = ev.sys.matrix(data).toarray()
     h = 1e-7

@@ -16,7 +16,7 @@ from fem import (
     solve_frame,
     solve_frame_nonlinear,
 )
-from tests.fem.test_frame_helpers import E, G, L, SEC, cantilever
+from tests.fem.test_frame_helpers import SEC, E, G, L, cantilever
 
 
 def _with_arm(offset: np.ndarray, n: int = 8) -> FrameModel:
@@ -61,7 +61,9 @@ def test_end_moment_through_rigid_arm_nonlinear() -> None:
     axis=st.tuples(*[st.floats(-1, 1)] * 3).filter(lambda v: np.linalg.norm(v) > 0.1),
     angle=st.floats(0.1, 2.5),
 )
-def test_prescribed_master_moves_attached_beam_rigidly(axis: tuple[float, ...], angle: float) -> None:
+def test_prescribed_master_moves_attached_beam_rigidly(
+    axis: tuple[float, ...], angle: float
+) -> None:
     # A beam hanging from a rigid link whose master gets a large prescribed rotation (no
     # other support): the whole beam moves rigidly, x = X_m + R (X - X_m), zero strain energy.
     base = cantilever(6)

@@ -34,7 +34,10 @@ def serpentine_parts() -> tuple[list[NDArray[np.float64]], list[g.Circle]]:
         solids.append(rect(0.2 * i - 0.05, y0, 0.2 * i + 0.25, y1))
     solids += [rect(-0.25, -0.1, 0.05, 0.0), rect(-0.85, -0.1, -0.25, 1.1)]
     solids += [rect(1.35, -0.1, 1.65, 0.0), rect(1.65, -0.1, 2.25, 1.1)]
-    holes = [g.Circle((-0.55 * MM, 0.5 * MM), 0.15 * MM), g.Circle((1.95 * MM, 0.5 * MM), 0.15 * MM)]
+    holes = [
+        g.Circle((-0.55 * MM, 0.5 * MM), 0.15 * MM),
+        g.Circle((1.95 * MM, 0.5 * MM), 0.15 * MM),
+    ]
     return solids, holes
 
 
@@ -42,7 +45,9 @@ def serpentine_parts() -> tuple[list[NDArray[np.float64]], list[g.Circle]]:
 # two holes, plus 18 concave 90° fillets of r²(1 − π/4) each (14 in the slots between
 # beams, 2 where each pad connector meets its pad and its beam).
 SERPENTINE_AREA = (
-    (0.8 + 9 * 0.03 + 2 * 0.72) * MM**2 - 2 * math.pi * (0.15 * MM) ** 2 + 18 * FILLET**2 * (1 - math.pi / 4)
+    (0.8 + 9 * 0.03 + 2 * 0.72) * MM**2
+    - 2 * math.pi * (0.15 * MM) ** 2
+    + 18 * FILLET**2 * (1 - math.pi / 4)
 )
 
 # The beams' straight middle parts, as named regions.

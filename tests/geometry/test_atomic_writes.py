@@ -17,8 +17,11 @@ from .conftest import THICKNESS, rect
 
 @pytest.fixture(scope="module")
 def small() -> g.Outline:
-    return g.build_outline([rect(0, 0, 1, 0.2), rect(0, 0, 0.2, 1)], [g.Circle((0.5e-3, 0.1e-3), 0.05e-3)],
-                           fillet_radius=20e-6)
+    return g.build_outline(
+        [rect(0, 0, 1, 0.2), rect(0, 0, 0.2, 1)],
+        [g.Circle((0.5e-3, 0.1e-3), 0.05e-3)],
+        fillet_radius=20e-6,
+    )
 
 
 def _writers(o: g.Outline) -> dict[str, Callable[[Path], Path]]:
@@ -35,7 +38,9 @@ def _writers(o: g.Outline) -> dict[str, Callable[[Path], Path]]:
 
 
 @pytest.mark.parametrize("ext", ["dxf", "svg", "png", "stl", "vtu", "msh"])
-def test_missing_or_non_folder_parent_raises_and_leaves_nothing(small: g.Outline, tmp_path: Path, ext: str) -> None:
+def test_missing_or_non_folder_parent_raises_and_leaves_nothing(
+    small: g.Outline, tmp_path: Path, ext: str
+) -> None:
     write = _writers(small)[ext]
     blocker = tmp_path / "afile"
     blocker.write_text("x")
@@ -47,7 +52,9 @@ def test_missing_or_non_folder_parent_raises_and_leaves_nothing(small: g.Outline
 
 
 @pytest.mark.skipif(hasattr(os, "geteuid") and os.geteuid() == 0, reason="root ignores permissions")
-def test_read_only_folder(small: g.Outline, tmp_path: Path) -> None:  # pragma: no cover - root in CI
+def test_read_only_folder(
+    small: g.Outline, tmp_path: Path
+) -> None:  # pragma: no cover - root in CI
     ro = tmp_path / "ro"
     ro.mkdir()
     ro.chmod(0o500)
@@ -59,8 +66,12 @@ def test_read_only_folder(small: g.Outline, tmp_path: Path) -> None:  # pragma: 
         ro.chmod(0o700)
 
 
-def test_failure_mid_write_leaves_no_file(small: g.Outline, tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
-    def broken_saveas(self: ezdxf.document.Drawing, filename: str | os.PathLike[str], **kw: object) -> None:
+def test_failure_mid_write_leaves_no_file(
+    small: g.Outline, tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    def broken_saveas(
+        self: ezdxf.document.Drawing, filename: str | os.PathLike[str], **kw: object
+    ) -> None:
         Path(filename).write_text("0\nSECTION\n")  # partial content, then the disk "fails"
         raise OSError(28, "No space left on device")
 
@@ -70,7 +81,9 @@ def test_failure_mid_write_leaves_no_file(small: g.Outline, tmp_path: Path, monk
     assert os.listdir(tmp_path) == []
 
 
-def test_failure_keeps_previous_file(small: g.Outline, tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+def test_failure_keeps_previous_file(
+    small: g.Outline, tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
     target = tmp_path / "m.vtu"
     g.write_mesh(g.mesh_outline(small, 1e-4), target)
     before = target.read_bytes()
@@ -86,7 +99,9 @@ def test_failure_keeps_previous_file(small: g.Outline, tmp_path: Path, monkeypat
     assert os.listdir(tmp_path) == ["m.vtu"]
 
 
-def test_failure_in_rename_removes_temporary(small: g.Outline, tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+def test_failure_in_rename_removes_temporary(
+    small: g.Outline, tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
     def no_replace(src: str, dst: str) -> None:
         raise OSError(5, "I/O error")
 

@@ -47,7 +47,9 @@ def test_rectangle_with_circular_hole() -> None:
 
 
 def test_hole_given_as_pair_and_polygon() -> None:
-    o = g.build_outline([rect(0, 0, 1, 1)], [((0.3 * MM, 0.3 * MM), 0.1 * MM), rect(0.6, 0.6, 0.8, 0.8)])
+    o = g.build_outline(
+        [rect(0, 0, 1, 1)], [((0.3 * MM, 0.3 * MM), 0.1 * MM), rect(0.6, 0.6, 0.8, 0.8)]
+    )
     assert o.area == pytest.approx((1 - 0.04) * MM**2 - math.pi * (0.1 * MM) ** 2, rel=REL)
 
 
@@ -62,7 +64,10 @@ def test_l_shape_concave_fillet() -> None:
     # Quarter arc, clockwise along the CCW outer contour: bulge = tan(−π/8).
     assert c.bulges[i] == pytest.approx(math.tan(-math.pi / 8), rel=1e-6)
     # Tangent points at distance r from the corner (0.1, 0.1) mm along both edges.
-    ends = {tuple(np.round(c.vertices[i] / MM, 9)), tuple(np.round(c.vertices[(i + 1) % len(c.vertices)] / MM, 9))}
+    ends = {
+        tuple(np.round(c.vertices[i] / MM, 9)),
+        tuple(np.round(c.vertices[(i + 1) % len(c.vertices)] / MM, 9)),
+    }
     assert ends == {(0.12, 0.1), (0.1, 0.12)}
     # 6 corners, all sharp except the filleted one: 7 vertices.
     assert len(c.vertices) == 7
@@ -92,7 +97,9 @@ def test_kerf_rectangle_closed_form() -> None:
     o = g.build_outline([rect(0, 0, 1, 0.5)], kerf=k)
     assert o.area == pytest.approx(0.5 * MM**2 + 3.0 * MM * k / 2 + math.pi * (k / 2) ** 2, rel=REL)
     assert o.n_arcs == 4
-    np.testing.assert_allclose(o.bounds, [[-k / 2, -k / 2], [1 * MM + k / 2, 0.5 * MM + k / 2]], atol=1e-15)
+    np.testing.assert_allclose(
+        o.bounds, [[-k / 2, -k / 2], [1 * MM + k / 2, 0.5 * MM + k / 2]], atol=1e-15
+    )
     assert o.kerf == k
 
 
@@ -167,14 +174,17 @@ def test_disjoint_rectangles_raise() -> None:
 
 
 def test_hole_splitting_the_part_raises() -> None:
-    with pytest.raises(g.GeometryError, match="solids minus holes.*found 2"):
+    with pytest.raises(g.GeometryError, match=r"solids minus holes.*found 2"):
         g.build_outline([rect(0, 0, 1, 0.2)], [rect(0.4, -0.1, 0.6, 0.3)])
 
 
 def test_too_narrow_strip_raises_with_location() -> None:
     # A 20 µm bridge between two pads: located at its centre (0.75, 0.25) mm.
     solids = [rect(0, 0, 0.5, 0.5), rect(0.5, 0.24, 1.0, 0.26), rect(1.0, 0, 1.5, 0.5)]
-    with pytest.raises(g.GeometryError, match=r"material narrower than min_feature = 25 µm.*\(0\.7500, 0\.2500\) mm"):
+    with pytest.raises(
+        g.GeometryError,
+        match=r"material narrower than min_feature = 25 µm.*\(0\.7500, 0\.2500\) mm",
+    ):
         g.build_outline(solids, min_feature=MIN_FEATURE)
     # Exactly 25 µm passes.
     solids[1] = rect(0.5, 0.235, 1.0, 0.26)
@@ -188,7 +198,11 @@ def test_too_narrow_dead_end_tab_raises() -> None:
 
 def test_thin_wall_between_hole_and_edge_raises() -> None:
     with pytest.raises(g.GeometryError, match=r"material narrower.*\(0\.5000, 0\.0"):
-        g.build_outline([rect(0, 0, 1, 1)], [g.Circle((0.5 * MM, 0.16 * MM), 0.15 * MM)], min_feature=MIN_FEATURE)
+        g.build_outline(
+            [rect(0, 0, 1, 1)],
+            [g.Circle((0.5 * MM, 0.16 * MM), 0.15 * MM)],
+            min_feature=MIN_FEATURE,
+        )
 
 
 def test_too_narrow_gap_raises() -> None:
@@ -202,7 +216,9 @@ def test_too_narrow_gap_raises() -> None:
 
 def test_tiny_hole_is_a_gap_below_min_feature() -> None:
     with pytest.raises(g.GeometryError, match="gap narrower"):
-        g.build_outline([rect(0, 0, 1, 1)], [g.Circle((0.5 * MM, 0.5 * MM), 10e-6)], min_feature=MIN_FEATURE)
+        g.build_outline(
+            [rect(0, 0, 1, 1)], [g.Circle((0.5 * MM, 0.5 * MM), 10e-6)], min_feature=MIN_FEATURE
+        )
 
 
 def test_fillet_radius_too_large_for_gap() -> None:
@@ -236,8 +252,12 @@ def test_bad_arguments(kwargs: dict[str, float], match: str) -> None:
 
 @pytest.mark.parametrize(
     ("solids", "match"),
-    [([], "at least one"), ([[[0, 0], [1, 1]]], "at least 3"), ([[[0, 0], [1, 0], [2, 0]]], "zero area"),
-     ([np.zeros((3, 3))], r"shape \(k, 2\)")],
+    [
+        ([], "at least one"),
+        ([[[0, 0], [1, 1]]], "at least 3"),
+        ([[[0, 0], [1, 0], [2, 0]]], "zero area"),
+        ([np.zeros((3, 3))], r"shape \(k, 2\)"),
+    ],
 )
 def test_bad_polygons(solids: list[object], match: str) -> None:
     with pytest.raises(g.GeometryError, match=match):

@@ -52,7 +52,9 @@ def test_stl_in_mm(serpentine: g.Outline, tmp_path: Path) -> None:
         g.write_solid(solid, tmp_path / "part.obj")
 
 
-def test_triangle_mesh_quality_size_area(serpentine: g.Outline, serpentine_mesh: g.TriMesh2D) -> None:
+def test_triangle_mesh_quality_size_area(
+    serpentine: g.Outline, serpentine_mesh: g.TriMesh2D
+) -> None:
     m = serpentine_mesh
     assert 8000 < len(m.triangles) < 20000
     assert np.all(m.areas > 0)  # counter-clockwise
@@ -109,7 +111,9 @@ def test_tet_mesh_volume_orientation_conformity(serpentine: g.Outline) -> None:
         )
         # Conforming: each triangular face belongs to 1 (boundary) or 2 tets, and the
         # boundary faces are exactly top + bottom + 2 triangles per side quad.
-        faces = np.sort(tm.tets[:, [[0, 1, 2], [0, 1, 3], [0, 2, 3], [1, 2, 3]]].reshape(-1, 3), axis=1)
+        faces = np.sort(
+            tm.tets[:, [[0, 1, 2], [0, 1, 3], [0, 2, 3], [1, 2, 3]]].reshape(-1, 3), axis=1
+        )
         _, counts = np.unique(faces, axis=0, return_counts=True)
         assert set(counts.tolist()) <= {1, 2}
         edges = np.sort(m2.triangles[:, [[0, 1], [1, 2], [2, 0]]].reshape(-1, 2), axis=1)
@@ -117,7 +121,9 @@ def test_tet_mesh_volume_orientation_conformity(serpentine: g.Outline) -> None:
         n_boundary_edges = int(np.sum(ec == 1))
         assert np.sum(counts == 1) == 2 * len(m2.triangles) + 2 * n_boundary_edges * layers
         # Tags carried over: each triangle's tag on its 3·layers tets.
-        np.testing.assert_array_equal(np.bincount(tm.cell_tags), layers * 3 * np.bincount(m2.cell_tags))
+        np.testing.assert_array_equal(
+            np.bincount(tm.cell_tags), layers * 3 * np.bincount(m2.cell_tags)
+        )
         assert tm.tag_names == m2.tag_names
 
 
@@ -130,9 +136,18 @@ def test_tet10_and_prisms(serpentine: g.Outline) -> None:
     # Mid-edge nodes in VTK order 01, 12, 02, 03, 13, 23, shared between elements.
     for k, (a, b) in enumerate([(0, 1), (1, 2), (0, 2), (0, 3), (1, 3), (2, 3)]):
         np.testing.assert_allclose(
-            q.points[q.tets[:, 4 + k]], 0.5 * (q.points[q.tets[:, a]] + q.points[q.tets[:, b]]), atol=1e-18
+            q.points[q.tets[:, 4 + k]],
+            0.5 * (q.points[q.tets[:, a]] + q.points[q.tets[:, b]]),
+            atol=1e-18,
         )
-    n_edges = len(np.unique(np.sort(tm.tets[:, [[0, 1], [1, 2], [0, 2], [0, 3], [1, 3], [2, 3]]].reshape(-1, 2), axis=1), axis=0))
+    n_edges = len(
+        np.unique(
+            np.sort(
+                tm.tets[:, [[0, 1], [1, 2], [0, 2], [0, 3], [1, 3], [2, 3]]].reshape(-1, 2), axis=1
+            ),
+            axis=0,
+        )
+    )
     assert len(q.points) == len(tm.points) + n_edges
     assert q.volume == pytest.approx(tm.volume, rel=1e-12)
     pm = g.extrude_prisms(m2, THICKNESS, layers=3)

@@ -47,7 +47,11 @@ def net_area(polys: list[NDArray[np.float64]], signed: list[float] | None = None
 def _arc_green(c: NDArray[np.float64], r: float, a1: float, dth: float) -> float:
     """∮ x dy − y dx along a circular arc, exactly."""
     a2 = a1 + dth
-    return r * r * dth + r * c[0] * (math.sin(a2) - math.sin(a1)) - r * c[1] * (math.cos(a2) - math.cos(a1))
+    return (
+        r * r * dth
+        + r * c[0] * (math.sin(a2) - math.sin(a1))
+        - r * c[1] * (math.cos(a2) - math.cos(a1))
+    )
 
 
 def dxf_polygons(
@@ -89,12 +93,16 @@ def test_dxf_round_trip(serpentine: g.Outline, tmp_path: Path) -> None:
     assert len(polys) == len(serpentine.contours)
     # Coordinates in mm, 1:1.
     allp = np.vstack(polys)
-    np.testing.assert_allclose([allp.min(axis=0), allp.max(axis=0)], serpentine.bounds / MM, atol=1e-9)
+    np.testing.assert_allclose(
+        [allp.min(axis=0), allp.max(axis=0)], serpentine.bounds / MM, atol=1e-9
+    )
     area = net_area(polys, areas) * MM**2
     assert area == pytest.approx(serpentine.area, rel=1e-6)
     # Independently, ezdxf.path with Bézier arcs agrees to its own ~1e-5.
-    bez = [np.array([(q.x, q.y) for q in dxf_path.make_path(e).flattening(distance=1e-6)])
-           for e in doc.modelspace()]
+    bez = [
+        np.array([(q.x, q.y) for q in dxf_path.make_path(e).flattening(distance=1e-6)])
+        for e in doc.modelspace()
+    ]
     assert net_area(bez) * MM**2 == pytest.approx(serpentine.area, rel=1e-4)
     # True arcs: one bulge per fillet / half circle, and nothing else.
     bulges = [p[0] for e in doc.modelspace() for p in e.get_points("b")]
@@ -207,8 +215,10 @@ def test_png(serpentine: g.Outline, tmp_path: Path) -> None:
     f = g.write_png(
         serpentine,
         tmp_path / "part.png",
-        dimensions=[((-0.05 * MM, 0.5 * MM), (0.05 * MM, 0.5 * MM), "beam 100 µm"),
-                    ((0.05 * MM, 0.3 * MM), (0.15 * MM, 0.3 * MM), "")],
+        dimensions=[
+            ((-0.05 * MM, 0.5 * MM), (0.05 * MM, 0.5 * MM), "beam 100 µm"),
+            ((0.05 * MM, 0.3 * MM), (0.15 * MM, 0.3 * MM), ""),
+        ],
         title="serpentine",
         dpi=60,
     )
