@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import itertools
 import time
+from collections.abc import Callable
 
 import numpy as np
 
@@ -19,6 +20,7 @@ from fem import (
     FrameModel,
     RectangularSection,
     frame_condensed_stiffness,
+    frame_modes,
     frame_stresses,
     solve_frame,
     solve_frame_nonlinear,
@@ -65,43 +67,48 @@ def serpentine(n_per_beam: int = 17, n_beams: int = 8) -> tuple[FrameModel, Fram
     return model, loads, 0
 
 
-def _best(fn, repeat: int = 5) -> float:  # type: ignore[no-untyped-def]
-    best = np.inf
+def _best(fn: Callable[[], object], repeat: int = 5) -> tuple[float, float]:
+    """Best wall-clock and best CPU time (s) of ``repeat`` runs (CPU time is less sensitive
+    to other jobs on this shared 2-core machine)."""
+    wall = cpu = np.inf
     for _ in range(repeat):
-        t = time.perf_counter()
+        t, c = time.perf_counter(), time.process_time()
         fn()
-        best = min(best, time.perf_counter() - t)
-    return float(best)
+        wall = min(wall, time.perf_counter() - t)
+        cpu = min(cpu, time.process_time() - c)
+    return float(wall), float(cpu)
+
+
+def _fmt(t: tuple[float, float]) -> str:
+    return f"{1e3 * t[0]:8.2f} ms wall ({1e3 * t[1]:7.2f} ms CPU)"
 
 
 def main() -> None:
+    """Print the timings."""
     model, loads, master = serpentine()
-    print(f"serpentine: {model.n_elements} elements, {model.n_nodes} nodes")
-    t_build = _best(lambda: serpentine())
-    print(f"model build:            {1e3 * t_build:8.2f} ms")
-    t_lin = _best(lambda: solve_frame(model, loads))
+    print(f"serpentine: {model.n_elements} elements, {model.n_nodes} nodes, 12 steps to 60 deg")
+    print(f"model build:             {_fmt(_best(lambda: serpentine()))}")
     lin = solve_frame(model, loads)
     k_lin = lin.reactions[master, 3] / (np.pi / 3)
-    print(
-        f"linear solve:           {1e3 * t_lin:8.2f} ms   k_t(linear) = {1e6 * k_lin:.3f} uNm/rad"
-    )
+    t_lin = _best(lambda: solve_frame(model, loads))
+    print(f"linear solve:            {_fmt(t_lin)}   k_t(linear) = {1e6 * k_lin:.3f} uNm/rad")
     factors = np.linspace(1 / 12, 1, 12)
     t_nl = _best(lambda: solve_frame_nonlinear(model, loads, factors), repeat=3)
     res = solve_frame_nonlinear(model, loads, factors)
     m60 = res.final.reactions[master, 3]
     print(
-        f"nonlinear 12 steps 60deg: {1e3 * t_nl:6.1f} ms   {int(res.iterations.sum())} iterations,"
-        f" M(60deg) = {1e6 * m60:.3f} uNm, secant k = {1e6 * m60 / (np.pi / 3):.3f} uNm/rad"
+        f"nonlinear to 60 deg:     {_fmt(t_nl)}   {int(res.iterations.sum())} Newton iterations, "
+        f"M(60) = {1e6 * m60:.3f} uNm (secant {1e6 * m60 / (np.pi / 3):.3f} uNm/rad)"
     )
     t_s = _best(lambda: frame_stresses(model, res.final))
     st = frame_stresses(model, res.final)
-    print(
-        f"stress recovery:        {1e3 * t_s:8.2f} ms   "
-        f"peak von Mises {st.peak_value / 1e9:.3f} GPa"
-    )
+    print(f"stress recovery:         {_fmt(t_s)}   peak von Mises {st.peak_value / 1e9:.3f} GPa")
     t_c = _best(lambda: frame_condensed_stiffness(model, loads, master, res.final))
     kc = frame_condensed_stiffness(model, loads, master, res.final)
-    print(f"condensed 6x6 at 60deg: {1e3 * t_c:8.2f} ms   k_xx = {1e6 * kc[3, 3]:.3f} uNm/rad")
+    print(f"condensed 6x6 at 60 deg: {_fmt(t_c)}   k_xx = {1e6 * kc[3, 3]:.3f} uNm/rad")
+    t_m = _best(lambda: frame_modes(model, loads, 6), repeat=2)
+    modes = frame_modes(model, loads, 6)
+    print(f"6 modes (sparse):        {_fmt(t_m)}   f1 = {modes.frequencies[0]:.1f} Hz")
 
 
 if __name__ == "__main__":

@@ -14,21 +14,29 @@ SI units everywhere (m, N, Pa, kg, rad, s); unit strings only at the edges.
 from __future__ import annotations
 
 from fem import ConvergenceError
+from flexure import _dynamics
 from flexure._designfile import design_from_dict, design_to_dict, load_design, save_design
 from flexure._designs import LeafPivot, PivotDesign, SerpentinePivot
-from flexure import _dynamics
 from flexure._dynamics import *  # noqa: F403
 from flexure._errors import DesignError, FlexureError, UnitError
+from flexure._export import EXPORT_FORMATS, export, pivot_meshes
 from flexure._layout import Layout, layout
 from flexure._materials import STEEL_301, Material, Temper, steel_301
 from flexure._network import BeamNetwork, BodyRole, RigidBody, Segment, SegmentRole
+from flexure._outline import DesignSummary, outline, summarize
 from flexure._presets import PRESETS, bhushan_tomlin, preset
 from flexure._units import format_quantity, parse_quantity, to_unit
 
 __version__ = "0.1.0"
 
 __all__ = [
+    "EXPORT_FORMATS",
     "PRESETS",
+    "DesignSummary",
+    "export",
+    "outline",
+    "pivot_meshes",
+    "summarize",
     "STEEL_301",
     "BeamNetwork",
     "BodyRole",

@@ -37,7 +37,13 @@ _AREA_SLACK = 1.05  # allowance for the polygonal round joins
 
 
 def closing(cs: m3d.CrossSection, radius: float, segments: int) -> m3d.CrossSection:
-    """Dilate then erode by ``radius`` (µm) with round joins of ``segments`` per turn."""
+    """Dilate then erode by ``radius`` (µm) with round joins of ``segments`` per turn.
+
+    Eroding the dilation's polygonal convex arcs leaves chamfer-like dents at
+    convex corners (inside the region, so harmless after a union with it).
+    (Finer dilation joins would shrink them but make Clipper's erosion
+    quadratic: 22 s at 16× for the serpentine.)
+    """
     return cs.offset(radius, _ROUND, circular_segments=segments).offset(
         -radius, _ROUND, circular_segments=segments
     )

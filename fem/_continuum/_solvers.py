@@ -73,7 +73,7 @@ def available_solvers() -> tuple[str, ...]:
     names = ["superlu"]
     if _has_scikits() and importlib.util.find_spec("scikits.umfpack") is not None:
         names.append("umfpack")
-    if importlib.util.find_spec("sksparse") is not None:
+    if _cholmod_provider() is not None:
         names.append("cholmod")
     if importlib.util.find_spec("pyamg") is not None:
         names.append("amg")
@@ -82,6 +82,15 @@ def available_solvers() -> tuple[str, ...]:
 
 def _has_scikits() -> bool:
     return importlib.util.find_spec("scikits") is not None
+
+
+def _cholmod_provider() -> str | None:
+    """``"sksparse"`` (scikit-sparse) or ``"cvxopt"`` (its bundled CHOLMOD), or None."""
+    if importlib.util.find_spec("sksparse") is not None:
+        return "sksparse"
+    if importlib.util.find_spec("cvxopt") is not None:
+        return "cvxopt"
+    return None
 
 
 def rigid_body_modes(points: np.ndarray) -> np.ndarray:

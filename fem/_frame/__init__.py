@@ -1,11 +1,21 @@
 """Generic 3D beam-network (frame) finite elements.
 
-Two-node beams with 6 DOF per node ``(ux, uy, uz, rx, ry, rz)``: axial, biaxial
-Euler-Bernoulli (optionally Timoshenko) bending and Saint-Venant torsion; rigid links and
-rigid bodies (exact also for large rotations); linear statics; co-rotational geometrically
-nonlinear statics with Newton-Raphson, load and displacement control and automatic step
-cutting; condensed nodal stiffness; stress recovery for rectangular sections; modal
-analysis with consistent and lumped masses. SI units throughout.
+Two-node beams with 6 DOF per node ``(ux, uy, uz, rx, ry, rz)`` (global axes, SI units):
+axial, biaxial Euler-Bernoulli (optionally Timoshenko) bending and Saint-Venant torsion,
+local axes from an orientation vector per element (local z = its part normal to the axis).
+
+* Model: :class:`FrameModel` (nodes, elements, sections, E, G, rho, orientation, rigid
+  links ``(master, slave)`` and rigid bodies), :class:`FrameLoadCase` (fixed DOFs,
+  prescribed values, nodal forces/moments), :class:`RectangularSection` (exact
+  Saint-Venant ``J`` and shear-stress factors) or :class:`GeneralSection`.
+* Linear statics: :func:`solve_frame`. Nonlinear statics (co-rotational, Newton-Raphson
+  with the consistent tangent, load/displacement control, step cutting):
+  :func:`solve_frame_nonlinear`. Rigid links are exact in both (``x_s = x_m + R_m r0``,
+  ``R_s = R_m``); a node with all three rotations prescribed reaches exactly
+  ``R = exp(lambda theta)``.
+* Post-processing: :func:`frame_stresses` (von Mises at corners and mid-sides),
+  :func:`frame_condensed_stiffness` (6x6 Schur complement at a node, linear or tangent),
+  :func:`frame_modes` (consistent mass plus :class:`FramePointMass`).
 """
 
 from __future__ import annotations

@@ -9,6 +9,7 @@ assembled straight into the reduced (independent-node) numbering. The sparsity p
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from typing import Any
 
 import numpy as np
@@ -225,7 +226,7 @@ class FreeSolver:
 
     The pattern is reordered once by reverse Cuthill-McKee; if the resulting half
     bandwidth is small (beam networks are chain-like: typically 6-20) every solve is a
-    LAPACK banded LU with partial pivoting (``dgbsv``), otherwise SuperLU.
+    LAPACK banded LU with partial pivoting (``dgbtrf``), otherwise SuperLU.
     """
 
     def __init__(self, sub: tuple[_I, _I, _I, int, int], max_band: int = 80) -> None:
@@ -234,7 +235,7 @@ class FreeSolver:
         keep, indices, indptr, nr, _ = sub
         self.keep, self.indices, self.indptr, self.n = keep, indices, indptr, nr
         cols = np.repeat(np.arange(nr), np.diff(indptr))
-        pat = sp.csr_matrix((np.ones(indices.size), (indices, cols)), shape=(nr, nr))
+        pat = sp.csc_matrix((np.ones(indices.size), indices, indptr), shape=(nr, nr))
         perm = np.asarray(reverse_cuthill_mckee(pat, symmetric_mode=True), dtype=np.int64)
         inv = np.empty(nr, dtype=np.int64)
         inv[perm] = np.arange(nr)
@@ -245,26 +246,41 @@ class FreeSolver:
         self.ab_row = 2 * bw + pr - pc
         self.ab_col = pc
 
-    def solve(self, data: _F, rhs: _F) -> _F:
-        """Solve ``K_ff x = rhs`` given the full CSC data of the reduced matrix."""
+    def factor(self, data: _F) -> Callable[[_F], _F]:
+        """Factorise ``K_ff`` from the full CSC data; returns ``solve(rhs) -> x``."""
         if self.n == 0:
-            return np.zeros(0)
+            return lambda rhs: np.zeros(0)
         vals = data[self.keep]
         if not self.banded:
             mat = sp.csc_matrix((vals, self.indices, self.indptr), shape=(self.n, self.n))
-            out: _F = factorize(mat).solve(rhs)
-            return out
-        from scipy.linalg.lapack import dgbsv
+            lu = factorize(mat)
+            return lambda rhs: np.asarray(lu.solve(rhs), dtype=float)
+        from scipy.linalg.lapack import dgbtrf, dgbtrs
 
-        bw = self.bw
+        bw, perm = self.bw, self.perm
         ab = np.zeros((3 * bw + 1, self.n))
         ab[self.ab_row, self.ab_col] = vals
-        _, _, x, info = dgbsv(bw, bw, ab, rhs[self.perm], overwrite_ab=True)
-        if info != 0 or not np.all(np.isfinite(x)):
+        diag = np.abs(ab[2 * bw])
+        lub, piv, info = dgbtrf(ab, bw, bw, overwrite_ab=True)
+        # Pivots relative to the original diagonal (unit-independent): ~eps for a singular
+        # matrix (mechanism, unsupported rigid-body motion), O(1) otherwise.
+        ratio = np.abs(lub[2 * bw]) / np.maximum(diag, np.finfo(float).tiny)
+        if info != 0 or not np.all(np.isfinite(lub[2 * bw])) or np.min(ratio) < 1e-12:
             raise ModelError("singular stiffness (insufficient supports or a mechanism?)")
-        res = np.empty(self.n)
-        res[self.perm] = x
-        return res
+
+        def solve(rhs: _F) -> _F:
+            x, inf = dgbtrs(lub, bw, bw, rhs[perm], piv)
+            if inf != 0 or not np.all(np.isfinite(x)):
+                raise ModelError("singular stiffness (insufficient supports or a mechanism?)")
+            res = np.empty(self.n)
+            res[perm] = x
+            return res
+
+        return solve
+
+    def solve(self, data: _F, rhs: _F) -> _F:
+        """Solve ``K_ff x = rhs`` given the full CSC data of the reduced matrix."""
+        return self.factor(data)(rhs)
 
 
 def factorize(mat: sp.csc_matrix) -> Any:

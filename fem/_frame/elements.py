@@ -112,9 +112,7 @@ def local_stiffness(
     return k
 
 
-def local_mass(
-    length: _F, rho: _F, A: _F, Iy: _F, Iz: _F, Ip: _F, rotary: bool = True
-) -> _F:
+def local_mass(length: _F, rho: _F, A: _F, Iy: _F, Iz: _F, Ip: _F, rotary: bool = True) -> _F:
     """Consistent local mass matrices (translation, rotary and torsional inertia).
 
     Przemieniecki §11.4: translational ``rho A L/420 [156 22L 54 -13L ...]``, rotary

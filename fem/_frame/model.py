@@ -72,7 +72,8 @@ class FrameModel:
         Axial strain of the co-rotational element: ``"shallow_arch"`` adds the bending
         contribution ``(1/30)(2 t1^2 - t1 t2 + 2 t2^2)`` of each plane (Crisfield 1991, vol. 1,
         §7.3), which removes the O(theta_e^2) chord-length error of the linear local element
-        (tip errors ~1e-7 instead of ~1e-4 for a 32-element cantilever rolled to a circle).
+        (32-element cantilever under an end moment, theta = pi: tip error 3e-8 L instead of
+        2.6e-4 L).
         The linear analysis is the same for both.
 
     Attributes (derived)

@@ -9,11 +9,12 @@ Convergence needs *both*
 * ``||W r_free||_2 <= force_tol * max(||W lambda F||_2, ||W reactions||_2)`` (relative
   residual norm; ``W`` multiplies forces by ``L_ref`` so that forces and moments are
   compared in N m; reactions include the reaction moments of prescribed rotations), and
-* ``max(|du| / L_ref, |dtheta|) <= disp_tol`` for the last correction (``L_ref`` the
-  diagonal of the model's bounding box).
+* ``max(|du| / L_ref, |dtheta|) <= disp_tol`` for the Newton correction computed *at*
+  the accepted state (an estimate of its remaining error; the correction is not applied),
+  with ``L_ref`` the diagonal of the model's bounding box.
 
-When the disp. criterion holds, the force criterion is also met by a residual below the
-floating-point floor ``64 eps ||W |K| (|x| + L_ref)||`` (axially stiff beams under small
+When the displacement criterion holds, the force criterion is also met by a residual below
+the floating-point floor ``64 eps ||W |K| (|x| + L_ref)||`` (axially stiff beams under small
 reactions cannot reach ``force_tol`` otherwise).
 A step that fails (``max_iterations``, non-finite values, singular tangent) is halved and
 retried from the last converged state; below ``min_step`` a :class:`ConvergenceError` is raised
@@ -49,17 +50,18 @@ class FrameNewtonOptions:
     force_tol : float
         Relative residual tolerance (see module docstring).
     disp_tol : float
-        Tolerance on the last correction, translations relative to the model size, rotations
-        in rad.
+        Tolerance on the Newton correction from the accepted state, translations relative
+        to the model size, rotations in rad.
     max_iterations : int
         Newton iterations per (sub)step before the step is cut.
     min_step : float
         Smallest load-factor increment tried before giving up.
     predictor : {"secant", "tangent", "none"}
         Starting guess of each increment: ``"tangent"`` (default) solves with the converged
-        tangent and the prescribed increments; ``"secant"`` scales the previous converged
-        increment (tangent for the first one; poorer near large prescribed rotations of
-        offset rigid bodies); ``"none"`` moves only the prescribed DOFs.
+        tangent and the prescribed increments; ``"secant"`` repeats the previous converged
+        increment of each node, turned by that node's rotation increment (exact for rigid
+        rotation about a fixed axis; tangent for the first increment; in practice it needs
+        more iterations on flexure networks); ``"none"`` moves only the prescribed DOFs.
     """
 
     force_tol: float = 1e-9
@@ -85,7 +87,8 @@ class FrameState:
         prescribed rotation, the moment that holds it). Zero at free DOFs and slaves.
     strain_energy : float, J
     iterations : int
-        Newton iterations spent reaching this step (all substeps).
+        Newton iterations (residual and tangent evaluations, the converged one included)
+        spent reaching this step, over all substeps and failed attempts.
     substeps : int
         Number of increments used (1 unless the step was cut).
     residual : float, N m
@@ -276,9 +279,12 @@ def solve_frame_nonlinear(
 
     Raises
     ------
+    ModelError
+        Singular initial stiffness (a mechanism or missing supports) or bad inputs.
     ConvergenceError
         When a step cannot be completed even with increments of ``min_step``;
-        ``last_converged`` holds the last converged load factor.
+        ``last_converged`` holds the last converged load factor (0.0 for the initial,
+        undeformed state).
     """
     opt = options or FrameNewtonOptions()
     ev = Evaluator(model, loads)
@@ -286,9 +292,12 @@ def solve_frame_nonlinear(
     x = np.array(model.nodes, dtype=float)
     rot = np.broadcast_to(np.eye(3), (model.n_nodes, 3, 3)).copy()
     fi, fe, kdat, loc = ev.evaluate(x, rot, 0.0)
+    assert kdat is not None
     lam = 0.0
     steps: list[FrameState] = []
     cache: dict[str, Any] = {"fi": fi, "fe": fe, "k": kdat, "loc": loc}
+    if s.free_idx.size:
+        cache["lu"] = s.solver.factor(kdat)  # raises ModelError for a mechanism
     for target in _factors(load_factors, n_steps):
         iters = subs = 0
         inc = target - lam
@@ -304,7 +313,7 @@ def solve_frame_nonlinear(
                     raise ConvergenceError(
                         f"no convergence from load factor {lam:.6g} towards {target:.6g} "
                         f"with increments down to {abs(dl):.3g} ({exc.args[0]})",
-                        last_converged=lam if steps or lam != 0.0 else None,
+                        last_converged=lam,
                     ) from None
                 continue
             x, rot, cache = xn, rn, new
@@ -349,20 +358,27 @@ def _increment(
     prev = cache.get("inc")
     ratio = (lam1 - lam0) / prev[0] if prev is not None else 0.0
     if opt.predictor == "secant" and prev is not None and ratio > 0.0:
-        delta[free] = ratio * prev[1][free]
+        # Rotated secant: the previous increment of each node, turned by that node's own
+        # rotation increment (exact for rigid rotation about any fixed axis).
+        inc = prev[1].reshape(-1, 6)
+        dth = ratio * inc[:, 3:]
+        step = np.concatenate(
+            [ratio * np.einsum("kij,kj->ki", rotation_matrix(dth), inc[:, :3]), dth], axis=1
+        ).ravel()
+        delta[free] = step[free]
     elif opt.predictor != "none" and s.free_idx.size:
         data = cache["k"]
         r = cache["fi"] - lam1 * cache["fe"]
         rhs = -(r[free] + s.matrix(data, "fp") @ dp)
         try:
-            delta[free] = s.solver.solve(data, rhs)
+            lu = cache.get("lu") or s.solver.factor(data)  # reuse the converged LU
+            delta[free] = lu(rhs)
         except ModelError as exc:
             raise _NotConverged(f"singular tangent: {exc}", 0) from None
     ev.apply(x, rot, delta, lam1)
-    last = delta
     sc = np.tile([1.0 / ev.l_ref] * 3 + [1.0] * 3, s.ndof // 6)
     w = 1.0 / sc  # forces weighted by L_ref: residual norm in N m, work-conjugate to sc
-    wf = w[free]
+    wf, scf = w[free], sc[free]
     for it in range(1, opt.max_iterations + 1):
         fi, fe, data, loc = ev.evaluate(x, rot, lam1)
         assert data is not None
@@ -374,27 +390,33 @@ def _increment(
         react = r * w
         react[free] = 0.0
         ref = max(float(np.linalg.norm(lam1 * fe * w)), float(np.linalg.norm(react)))
-        dmax = float(np.max(np.abs(last[free] * sc[free]))) if s.free_idx.size else 0.0
-        ok = dmax <= opt.disp_tol and (rn <= opt.force_tol * ref or rn == 0.0)
-        if not ok and dmax <= opt.disp_tol:
-            ok = rn <= _roundoff_floor(ev, x, data, w)
-        if ok:
+        force_ok = rn <= opt.force_tol * ref or rn == 0.0
+        if s.free_idx.size:
+            try:
+                lu = s.solver.factor(data)
+                corr = lu(-rf)
+            except ModelError as exc:
+                raise _NotConverged(f"singular tangent: {exc}", it) from None
+            dmax = float(np.max(np.abs(corr * scf)))
+        else:
+            corr, dmax = np.zeros(0), 0.0
+        # Converged: the Newton correction *from this state* (its error estimate) is below
+        # disp_tol and the residual meets force_tol (or the round-off floor).
+        if dmax <= opt.disp_tol and (force_ok or rn <= _roundoff_floor(ev, x, data, w)):
             nd = s.indep
             inc = np.concatenate(
                 [x[nd] - x0[nd], rotation_vector(rot[nd] @ np.swapaxes(rot0[nd], 1, 2))], axis=1
             ).ravel()
             new = {"fi": fi, "fe": fe, "k": data, "loc": loc, "inc": (lam1 - lam0, inc)}
+            if s.free_idx.size:
+                new["lu"] = lu
             return x, rot, new, it, rn
         if it == opt.max_iterations:
             break
-        try:
-            corr = s.solver.solve(data, -rf)
-        except ModelError as exc:
-            raise _NotConverged(f"singular tangent: {exc}", it) from None
         last = np.zeros(s.ndof)
         last[free] = corr
         ev.apply(x, rot, last, lam1)
-    raise _NotConverged(f"residual {rn:.3e} N after {opt.max_iterations} iterations", it)
+    raise _NotConverged(f"residual {rn:.3e} N m after {opt.max_iterations} iterations", it)
 
 
 def _roundoff_floor(ev: Evaluator, x: _F, data: _F, w: _F) -> float:

@@ -186,10 +186,3 @@ def ts_inv_kh(theta: _F, m: _F | None) -> tuple[_F, _F | None]:
         - 0.5 * skew(m)
     )
     return tinv, inner @ tinv
-
-
-def kh_matrix(theta: _F, m: _F, tinv: _F) -> _F:
-    """``K_h(theta, m)`` (see :func:`ts_inv_kh`; ``tinv`` is accepted for compatibility)."""
-    kh = ts_inv_kh(theta, m)[1]
-    assert kh is not None
-    return kh

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import itertools
 import math
 
 import numpy as np
@@ -108,3 +109,36 @@ def test_builders_are_consistent() -> None:
     assert z.master[1] == master and cl == [z.n_nodes - 1]
     q = random_rotation(np.random.default_rng(0))
     assert np.allclose(q @ q.T, np.eye(3), atol=1e-14) and np.isclose(np.linalg.det(q), 1.0)
+
+
+def serpentine(n_per_beam: int = 8, n_beams: int = 8) -> tuple[FrameModel, int, list[int]]:
+    """Centred serpentine pivot (pivot-layout-notes.md): 2 mirrored branches of ``n_beams``
+    beams 1 mm x 0.1 mm x 38 um spanning y in [-L/2, L/2], pitch 0.2 mm, joined by 0.2 mm
+    connectors; central rigid pad (master 0 on the x axis), outer ends clamped."""
+    pitch = 2e-4
+    pts: list[list[float]] = [[0.0, 0.0, 0.0]]
+    el: list[tuple[int, int]] = []
+    pad, clamped = [0], []
+    for side in (1.0, -1.0):
+        prev = -1
+        for k in range(n_beams):
+            x = side * pitch * (k + 1)
+            ys = np.linspace(-L / 2, L / 2, n_per_beam + 1)
+            if k % 2:
+                ys = ys[::-1]
+            ids = []
+            for y in ys:
+                pts.append([x, float(y), 0.0])
+                ids.append(len(pts) - 1)
+            if k == 0:
+                pad.append(ids[0])
+            else:
+                pts.append([x - side * pitch / 2, float(ys[0]), 0.0])
+                el += [(prev, len(pts) - 1), (len(pts) - 1, ids[0])]
+            el += list(itertools.pairwise(ids))
+            prev = ids[-1]
+        clamped.append(prev)
+    model = FrameModel(
+        np.array(pts), np.array(el), SEC, E, G, rho=RHO, orientation=(0, 0, 1), rigid_bodies=[pad]
+    )
+    return model, 0, clamped

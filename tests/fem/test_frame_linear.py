@@ -115,3 +115,18 @@ def test_200_elements_linear_is_fast() -> None:
     res = solve_frame(model, lc)
     assert time.perf_counter() - t < 0.25
     assert res.displacements[200, 2] == pytest.approx(1e-3 * L**3 / (3 * E * SEC.Iy), rel=1e-7)
+
+
+def test_mechanisms_are_reported() -> None:
+    # A free-floating beam and a beam with an unconnected node: both singular.
+    from fem import solve_frame_nonlinear
+
+    model = cantilever(3)
+    with pytest.raises(ModelError):
+        solve_frame(model, FrameLoadCase.create(4, fixed={0: [0, 1, 2]}))  # rotations free
+    with pytest.raises(ModelError):
+        solve_frame_nonlinear(model, FrameLoadCase.create(4, fixed={0: [0, 1, 2, 3, 4]}))
+    nodes = np.vstack([model.nodes, [[5 * L, 0, 0]]])
+    loose = FrameModel(nodes, model.elements, SEC, E, G)
+    with pytest.raises(ModelError):
+        solve_frame(loose, FrameLoadCase.create(5, clamped=[0]))

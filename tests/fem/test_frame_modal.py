@@ -114,3 +114,29 @@ def test_prestressed_state_modes() -> None:
     # axial tension stiffens bending: frequencies rise
     st1 = solve_frame_nonlinear(model, lc, [1.0]).final
     assert frame_modes(model, lc, n_modes=1, state=st1).frequencies[0] > lin.frequencies[0]
+
+
+def test_point_masses_on_rigid_arm_slaves() -> None:
+    # Massless cantilever with a rigid cross arm at the tip carrying masses m at +-r (local
+    # y): torsion sees the rotary inertia 2 m r^2 (f = sqrt(G J/(L 2 m r^2))/2 pi) and
+    # out-of-plane bending the mass 2 m (f = sqrt(3 E Iy/(2 m L^3))/2 pi), exactly (beam
+    # theory, decoupled by symmetry).
+    from fem import FrameModel
+    from tests.fem.test_frame_helpers import G
+
+    base = cantilever(4, rho=0.0)
+    r, mass = 3e-4, 1e-7
+    nodes = np.vstack([base.nodes, base.nodes[4] + [0, r, 0], base.nodes[4] - [0, r, 0]])
+    model = FrameModel(
+        nodes, base.elements, SEC, E, G, rho=0.0, orientation=(0, 0, 1), rigid_bodies=[[4, 5, 6]]
+    )
+    res = frame_modes(
+        model,
+        FrameLoadCase.create(7, clamped=[0]),
+        n_modes=4,
+        point_masses=[FramePointMass(5, mass), FramePointMass(6, mass)],
+    )
+    f_t = np.sqrt(G * SEC.J / (L * 2 * mass * r**2)) / (2 * np.pi)
+    f_b = np.sqrt(3 * E * SEC.Iy / (2 * mass * L**3)) / (2 * np.pi)
+    assert f_t in [pytest.approx(f, rel=1e-9) for f in res.frequencies]
+    assert f_b in [pytest.approx(f, rel=1e-9) for f in res.frequencies]

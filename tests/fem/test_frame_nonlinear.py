@@ -99,7 +99,7 @@ def test_requested_factors_and_step_cutting() -> None:
         solve_frame_nonlinear(
             model, lc, [0.5, 1.0], options=FrameNewtonOptions(max_iterations=2, min_step=0.05)
         )
-    assert exc.value.last_converged is None or exc.value.last_converged < 1.0
+    assert exc.value.last_converged is not None and 0.0 <= exc.value.last_converged < 0.5
 
 
 def test_consistent_tangent_with_rigid_links_and_slave_loads() -> None:
@@ -137,3 +137,93 @@ def test_consistent_tangent_with_rigid_links_and_slave_loads() -> None:
         kfd[:, j] = (out[0] - out[1]) / (2 * h * sc[j])
     w = np.outer(sc, sc)  # compare in consistent units
     assert np.max(np.abs((k - kfd) * w)) <= 1e-6 * np.max(np.abs(k * w))
+
+
+def test_planar_constraints_and_partial_rotation_prescription() -> None:
+    # In-plane end moment with rx, ry fixed at zero everywhere (partial rotation constraints,
+    # imposed as zero spin components): same exact circle, rotation stays about z.
+    n = 16
+    model = cantilever(n)
+    m = np.pi * E * SEC.Iz / L
+    fixed = {i: [2, 3, 4] for i in range(1, n + 1)}
+    lc = FrameLoadCase.create(n + 1, clamped=[0], fixed=fixed, forces={n: [0, 0, 0, 0, 0, m]})
+    res = solve_frame_nonlinear(model, lc, n_steps=4)
+    assert np.allclose(res.final.positions[n], [0, 2 * L / np.pi, 0], atol=1e-6 * L)
+    assert np.allclose(res.final.rotation_vectors[:, :2], 0.0, atol=1e-15)
+    # only rz of the tip prescribed (translations and rx, ry free): spin increments about z
+    # accumulate exactly for this planar problem.
+    lc2 = FrameLoadCase.create(
+        n + 1, clamped=[0], fixed=fixed, prescribed={n: [np.nan] * 5 + [np.pi]}
+    )
+    res2 = solve_frame_nonlinear(model, lc2, n_steps=4)
+    assert res2.final.rotation_vectors[n, 2] == pytest.approx(np.pi, rel=1e-12)
+    assert res2.final.reactions[n, 5] == pytest.approx(m, rel=1e-6)
+
+
+def test_unloading_returns_to_reference() -> None:
+    # Elastic, path-independent: load to 1 and back to 0 recovers the reference state.
+    model = cantilever(8)
+    f = 0.02 * E * SEC.Iy / L**2
+    lc = FrameLoadCase.create(9, clamped=[0], forces={8: [0, f, 3 * f, 0, 0, 0]})
+    res = solve_frame_nonlinear(model, lc, [0.5, 1.0, 0.5, 0.0])
+    assert np.allclose(res.steps[0].positions, res.steps[2].positions, rtol=0, atol=1e-14)
+    assert np.allclose(res.final.positions, model.nodes, rtol=0, atol=1e-15)
+    assert res.final.strain_energy < 1e-12 * res.steps[1].strain_energy
+
+
+def test_serpentine_pivot_to_60_degrees() -> None:
+    # The centred 16-beam serpentine (pivot-layout-notes.md) turned 60 deg about x: each
+    # beam bends ~60/8 = 7.5 deg, sigma ~ E t theta/(2 L) = 0.48 GPa, and the stiffness is
+    # close to the paper's 20 uNm/rad (peer CalculiX result quoted in the notes). Loose
+    # tolerances: the notes give approximate values.
+    from fem import frame_stresses, solve_frame
+    from tests.fem.test_frame_helpers import serpentine
+
+    model, master, clamped = serpentine()
+    lc = rotation_case(model, master, clamped, np.array([np.pi / 3, 0.0, 0.0]))
+    k_lin = solve_frame(model, lc).reactions[master, 3] / (np.pi / 3)
+    res = solve_frame_nonlinear(model, lc, n_steps=12)
+    m60 = res.final.reactions[master, 3]
+    assert 15e-6 < k_lin < 25e-6
+    assert m60 / (np.pi / 3) == pytest.approx(k_lin, rel=0.1)
+    sigma = frame_stresses(model, res.final).peak_value
+    assert sigma == pytest.approx(E * SEC.thickness * np.radians(7.5) / (2 * L), rel=0.1)
+    # mirror symmetry x -> -x: the two clamps carry mirrored reactions
+    r1, r2 = res.final.reactions[clamped[0]], res.final.reactions[clamped[1]]
+    assert np.allclose(r1[[1, 2, 3]], r2[[1, 2, 3]], rtol=1e-6, atol=1e-12)
+
+
+@pytest.mark.slow
+def test_end_moment_convergence_orders() -> None:
+    # Mesh convergence at theta = pi: the linear local strain converges as h^2 (chord error
+    # theta_e^2/24 per element), the shallow-arch strain as h^4 (observed orders 2 and 4
+    # within 0.15).
+    m_half = np.pi * E * SEC.Iy / L
+    errs: dict[str, list[float]] = {"linear": [], "shallow_arch": []}
+    ns = [8, 16, 32, 64]
+    for strain, out in errs.items():
+        for n in ns:
+            model = cantilever(n, local_strain=strain)
+            lc = FrameLoadCase.create(n + 1, clamped=[0], forces={n: [0, 0, 0, 0, -m_half, 0]})
+            tight = FrameNewtonOptions(force_tol=1e-13, disp_tol=1e-13)
+            res = solve_frame_nonlinear(model, lc, n_steps=8, options=tight)
+            out.append(float(np.linalg.norm(res.final.positions[n] - _circle_tip(np.pi))) / L)
+    for strain, order in (("linear", 2.0), ("shallow_arch", 4.0)):
+        rates = np.log2(np.array(errs[strain][:-1]) / np.array(errs[strain][1:]))
+        assert np.all(np.abs(rates - order) < 0.15), (strain, rates)
+
+
+def test_timoshenko_small_load_matches_linear() -> None:
+    # The co-rotational element reuses the (Timoshenko) local stiffness: for a small load the
+    # nonlinear tip deflection equals P L^3/(3EI) + P L/(kappa G A) to O(load).
+    from fem import RectangularSection, solve_frame
+
+    sec = RectangularSection(1e-4, 2e-4)
+    model = cantilever(5, length=4e-4, section=sec, shear_deformation=True)
+    p = 1e-6
+    lc = FrameLoadCase.create(6, clamped=[0], forces={5: [0, 0, p, 0, 0, 0]})
+    lin = solve_frame(model, lc).displacements[5, 2]
+    nl = solve_frame_nonlinear(model, lc, [1.0], options=FrameNewtonOptions(force_tol=1e-12))
+    assert nl.final.positions[5, 2] == pytest.approx(lin, rel=1e-6)
+    ref = p * 4e-4**3 / (3 * E * sec.Iy) + p * 4e-4 / (G * sec.shear_coefficient * sec.area)
+    assert lin == pytest.approx(ref, rel=1e-10)

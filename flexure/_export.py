@@ -1,0 +1,113 @@
+"""Write the files of a design: cut files, solids, FE meshes and a drawing."""
+
+from __future__ import annotations
+
+import os
+import tempfile
+from collections.abc import Sequence
+from pathlib import Path
+
+import numpy as np
+from numpy.typing import NDArray
+
+import geometry
+from flexure._designs import LeafPivot, PivotDesign, SerpentinePivot
+from flexure._errors import DesignError
+from flexure._layout import Layout, layout
+from flexure._outline import outline
+
+__all__ = ["EXPORT_FORMATS", "default_mesh_size", "export", "mesh_regions", "pivot_meshes"]
+
+#: What :func:`export` can write.
+EXPORT_FORMATS = ("dxf", "svg", "stl", "mesh", "png")
+
+
+def default_mesh_size(design: PivotDesign) -> float:
+    """Default FE mesh size, m: a quarter of the narrowest beam or gap."""
+    if isinstance(design, SerpentinePivot):
+        return min(design.beam_width, design.gap) / 4
+    if isinstance(design, LeafPivot):
+        return design.width / 4
+    raise TypeError(design)  # pragma: no cover
+
+
+def mesh_regions(lay: Layout) -> dict[str, NDArray[np.float64]]:
+    """Named pad polygons for mesh tagging: ``output``, ``base-0``, ``base-1``, ..."""
+    regions: dict[str, NDArray[np.float64]] = {}
+    for role, polys in lay.regions.items():
+        for i, poly in enumerate(polys):
+            regions[role if role == "output" else f"{role}-{i}"] = poly
+    return regions
+
+
+def pivot_meshes(design: PivotDesign, mesh_size: float | None = None,
+                 layers: int = 2) -> tuple[geometry.TriMesh2D, geometry.TetMesh]:
+    """Return the 2D triangle mesh and 3D tetrahedral mesh of a design, pads tagged.
+
+    Parameters
+    ----------
+    design : PivotDesign
+    mesh_size : float, m, optional
+        Largest element edge (default :func:`default_mesh_size`).
+    layers : int
+        Element layers through the thickness (>= 2).
+    """
+    h = default_mesh_size(design) if mesh_size is None else mesh_size
+    if not (np.isfinite(h) and h > 0):
+        raise DesignError(f"mesh_size = {h!r} must be a finite length > 0", field="mesh_size")
+    out = outline(design)
+    tri = geometry.mesh_outline(out, h, regions=mesh_regions(layout(design)))
+    return tri, geometry.extrude_mesh(tri, design.thickness, layers=layers)
+
+
+def _check_writable(folder: Path) -> None:
+    folder.mkdir(parents=True, exist_ok=True)
+    fd, probe = tempfile.mkstemp(prefix=".flexure-probe-", dir=folder)
+    os.close(fd)
+    os.unlink(probe)
+
+
+def export(design: PivotDesign, out_dir: str | os.PathLike[str], *,
+           formats: Sequence[str] = EXPORT_FORMATS, name: str = "pivot",
+           mesh_size: float | None = None) -> list[Path]:
+    """Write the chosen files of a design into ``out_dir`` (created); return their paths.
+
+    Every file is written atomically.  All geometry is built and checked
+    before the first file is written, so an invalid design writes nothing.
+
+    Files
+    -----
+    ``dxf``: ``NAME.dxf`` cut file (mm, layer CUT, true arcs, kerf-compensated
+    when ``design.kerf > 0``); ``svg``: ``NAME.svg`` (mm); ``stl``:
+    ``NAME.stl``, ``NAME.ply``, ``NAME.glb`` of the solid (in mm);
+    ``mesh``: ``NAME-2d.{vtu,xdmf,msh}`` triangle and ``NAME-3d.{vtu,xdmf,msh}``
+    tetrahedral FE meshes (in m, pad regions tagged); ``png``: ``NAME.png``
+    drawing with the main dimensions.
+    """
+    unknown = [f for f in formats if f not in EXPORT_FORMATS]
+    if unknown:
+        raise DesignError(f"unknown export format(s) {unknown} (allowed: {EXPORT_FORMATS})")
+    folder = Path(out_dir)
+    designed = outline(design)
+    cut = outline(design, cutting=True) if design.kerf > 0 else designed
+    lay = layout(design)
+    solid = geometry.extrude(designed, design.thickness) if "stl" in formats else None
+    meshes = pivot_meshes(design, mesh_size) if "mesh" in formats else None
+    _check_writable(folder)
+    written: list[Path] = []
+    if "dxf" in formats:
+        written.append(geometry.write_dxf(cut, folder / f"{name}.dxf"))
+    if "svg" in formats:
+        written.append(geometry.write_svg(cut, folder / f"{name}.svg"))
+    if solid is not None:
+        for ext in ("stl", "ply", "glb"):
+            written.append(geometry.write_solid(solid, folder / f"{name}.{ext}", units="mm"))
+    if meshes is not None:
+        for label, mesh in zip(("2d", "3d"), meshes, strict=True):
+            for ext in ("vtu", "xdmf", "msh"):
+                written.append(geometry.write_mesh(mesh, folder / f"{name}-{label}.{ext}"))
+    if "png" in formats:
+        title = f"{design.kind} pivot, t = {design.thickness * 1e6:.4g} um"
+        written.append(geometry.write_png(designed, folder / f"{name}.png",
+                                          dimensions=lay.dimensions, title=title))
+    return [Path(p) for p in written]
