@@ -15,6 +15,9 @@ from __future__ import annotations
 
 from fem import ConvergenceError
 from flexure import _dynamics
+from flexure._analysis import AnalysisOptions
+from flexure._analyze import analyze
+from flexure._beam_model import BeamModel, BeamModelOptions, build_beam_model
 from flexure._designfile import design_from_dict, design_to_dict, load_design, save_design
 from flexure._designs import LeafPivot, PivotDesign, SerpentinePivot
 from flexure._dynamics import *  # noqa: F403
@@ -25,12 +28,20 @@ from flexure._materials import STEEL_301, Material, Temper, steel_301
 from flexure._network import BeamNetwork, BodyRole, RigidBody, Segment, SegmentRole
 from flexure._outline import DesignSummary, outline, summarize
 from flexure._presets import PRESETS, bhushan_tomlin, preset
+from flexure._results import PivotAnalysis, StrokeCurve
 from flexure._units import format_quantity, parse_quantity, to_unit
 
 __version__ = "0.1.0"
 
 __all__ = [
     "EXPORT_FORMATS",
+    "AnalysisOptions",
+    "BeamModel",
+    "BeamModelOptions",
+    "PivotAnalysis",
+    "StrokeCurve",
+    "analyze",
+    "build_beam_model",
     "PRESETS",
     "DesignSummary",
     "export",

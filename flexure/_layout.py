@@ -110,7 +110,7 @@ class _Builder:
         network = BeamNetwork(
             segments=tuple(self.segments),
             bodies=tuple(self.bodies),
-            axis_point=np.zeros(3),
+            axis_point=next(b.points[0] for b in self.bodies if b.role is BodyRole.OUTPUT),
             axis_direction=np.array([1.0, 0.0, 0.0]),
         )
         return Layout(
@@ -232,10 +232,11 @@ def _leaf(d: LeafPivot) -> Layout:
           d.hole_diameter)
     b.segment((-L / 2, 0.0), (L / 2, 0.0), w, SegmentRole.BEAM)
     b.body("base-0", BodyRole.BASE, [(-L / 2 - d.pad_length / 2, 0.0), (-L / 2, 0.0)])
-    # The output body's reference point is the axis point (origin); for a
-    # torsion bar it lies on the bar, for a bending leaf at its mid-point.
-    b.body("output", BodyRole.OUTPUT, [(0.0, 0.0), (L / 2, 0.0)] if d.orientation == "across"
-           else [(0.0, 0.0), (L / 2, 0.0)])
+    # The output body's reference point must lie on the axis (the x axis) but
+    # off the bar: the pad centre for a torsion bar (on the axis), a point
+    # beside the bar's mid-point for a bending leaf (the bar crosses the axis).
+    ref = (L / 2 + d.pad_length / 2, 0.0) if d.orientation == "along" else (0.0, d.pad_width)
+    b.body("output", BodyRole.OUTPUT, [ref, (L / 2, 0.0)])
     b.dim((-L / 2, -d.pad_width / 2), (L / 2, -d.pad_width / 2), "bar length")
     return b.build()
 

@@ -76,6 +76,10 @@ class PivotAnalysis:
         arm), at 0 and at the maximum angle.
     modes_hz : tuple of float
         First natural frequencies with the resonant mass attached, Hz.
+    rotary_inertia : float or None, kg m^2
+        Effective rotary inertia of the pivot itself about the axis (output
+        pad plus Rayleigh estimate of the flexible members), to add to
+        m_r L^2 in the stroke model.
     details : dict
         Model-specific settings and sizes (elements per beam, mesh, solver).
     """
@@ -95,6 +99,7 @@ class PivotAnalysis:
     pad_stiffness: NDArray[np.float64] | None = None
     parasitic_ratios: dict[str, float] = field(default_factory=dict)
     modes_hz: tuple[float, ...] = ()
+    rotary_inertia: float | None = None
     details: dict[str, Any] = field(default_factory=dict)
 
     @property

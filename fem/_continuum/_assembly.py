@@ -1,11 +1,11 @@
 r"""Vectorised assembly of vector-valued (3 DOF per node) element matrices.
 
 The global sparsity pattern is built once per mesh at the *node* level (one entry per
-coupled node pair, ``np.unique`` of ``nelems * nloc**2`` keys) and expanded to 3 x 3
-blocks analytically, so the CSR arrays (sorted, no duplicates) and a map ``perm`` from
-every element-matrix entry to its slot in the CSR ``data`` array are known in advance.
-Every later assembly (linear stiffness, each Newton tangent) is a single
-``np.bincount(perm, weights=Ke, minlength=nnz)``.  Dirichlet condensation (all three
+coupled node pair, one ``argsort`` of the ``nelems * nloc**2`` pair keys) and expanded to
+3 x 3 blocks analytically, so the CSR arrays (sorted, no duplicates) and the CSR slot of
+every node-pair block are known in advance.  Every later assembly (linear stiffness, each
+Newton tangent) is one sparse product ``S @ Ke`` (summing the element blocks of each node
+pair) and one scatter into the CSR ``data`` array.  Dirichlet condensation (all three
 DOFs of a node fixed or free together) is a precomputed gather of the free–free slots.
 
 Element matrices of elasticity are written as ``sum_q w_q B_q^T D B_q`` (Voigt form of
@@ -36,6 +36,26 @@ def elasticity_matrix(lam: float, mu: float) -> np.ndarray:
     return D
 
 
+def _block_csr(nind: np.ndarray, m: np.ndarray, rows: np.ndarray, cols: np.ndarray
+               ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """CSR arrays of the scalar matrix whose 3 x 3 blocks are the node pairs
+    ``(rows[k], cols[k])`` (sorted by row, then column; ``nind`` the row pointer of the pairs,
+    ``m`` pairs per row).  Returns ``(indptr, indices, slots)`` with ``slots[k, i, j]`` the
+    CSR position of entry ``(3 rows[k] + i, 3 cols[k] + j)``."""
+    nrow = nind.size - 1
+    ij = np.arange(3)
+    k = np.arange(rows.size, dtype=np.int64)
+    base = 9 * nind[rows] + 3 * (k - nind[rows])
+    stride = 3 * m[rows]
+    slots = base[:, None, None] + ij[None, :, None] * stride[:, None, None] + ij[None, None, :]
+    indptr = np.empty(3 * nrow + 1, dtype=np.int64)
+    indptr[:-1] = (9 * nind[:-1, None] + 3 * m[:, None] * ij).ravel()
+    indptr[-1] = 9 * nind[-1]
+    indices = np.empty(int(indptr[-1]), dtype=np.int64)
+    indices[slots] = 3 * cols[:, None, None] + ij[None, None, :]
+    return indptr, indices, slots
+
+
 class BlockPattern:
     """CSR pattern of a matrix with 3 x 3 node blocks assembled from element blocks.
 
@@ -50,9 +70,16 @@ class BlockPattern:
     Attributes
     ----------
     indptr, indices : ndarray
-        CSR arrays of the full (3 nnodes)^2 matrix, sorted column indices.
-    perm : ndarray, shape (ne * (3 nloc)^2,), intp
-        Slot in ``data`` of entry ``(e, a, i, b, j)`` (C order) of the element matrices.
+        CSR arrays of the full (3 nnodes)^2 matrix, sorted column indices, no duplicates.
+    ff_indptr, ff_indices, ff_take : ndarray
+        CSR arrays of the free–free block and the positions in the full ``data`` of its
+        entries.
+
+    Notes
+    -----
+    Assembly sums the element blocks of each node pair with one sparse matrix product
+    ``S @ Ke`` (``S`` the 0/1 matrix from element block to node pair, built from one
+    ``argsort`` of the pair keys) and scatters the 3 x 3 sums into their CSR slots.
     """
 
     def __init__(self, edofs: np.ndarray, nnodes: int, free_nodes: np.ndarray) -> None:
@@ -60,68 +87,52 @@ class BlockPattern:
         ne, nl = ed.shape
         N = int(nnodes)
         self.n = 3 * N
+        self.shape_e = (ne, nl)
         key = (ed[:, :, None] * N + ed[:, None, :]).ravel()
-        uk, inv = np.unique(key, return_inverse=True)
+        order = np.argsort(key)
+        ks = key[order]
+        first = np.empty(ks.size, dtype=bool)
+        first[0] = True
+        np.not_equal(ks[1:], ks[:-1], out=first[1:])
+        starts = np.flatnonzero(first)
+        uk = ks[starts]
+        npairs = uk.size
+        idx_t = np.int32 if 9 * npairs < 2**31 - 1 and key.size < 2**31 - 1 else np.int64
+        # S[k, (e, a, b)] = 1 if element block (e, a, b) belongs to node pair k
+        self._S = sp.csr_matrix(
+            (np.ones(key.size), order.astype(idx_t), np.append(starts, key.size).astype(idx_t)),
+            shape=(npairs, key.size))
         r = uk // N
         c = uk - r * N
-        nind = np.zeros(N + 1, dtype=np.int64)
-        np.cumsum(np.bincount(r, minlength=N), out=nind[1:])
-        m = np.diff(nind)  # node pairs per node row
-        kk = np.arange(uk.size, dtype=np.int64)
-        base = 9 * nind[r] + 3 * (kk - nind[r])  # slot of (k, i=0, j=0)
-        stride = 3 * m[r]  # slot offset per dof-row i
-        indptr = np.empty(3 * N + 1, dtype=np.int64)
-        indptr[:-1] = (9 * nind[:-1, None] + 3 * m[:, None] * np.arange(3)).ravel()
-        indptr[-1] = 9 * nind[-1]
+        nind = np.searchsorted(r, np.arange(N + 1))
+        indptr, indices, slots = _block_csr(nind, np.diff(nind), r, c)
         self.nnz = int(indptr[-1])
-        ij = np.arange(3)
-        slots = (base[:, None, None] + ij[None, :, None] * stride[:, None, None]
-                 + ij[None, None, :])  # (npairs, i, j)
-        indices = np.empty(self.nnz, dtype=np.int64)
-        indices[slots.ravel()] = np.broadcast_to(3 * c[:, None, None] + ij[None, None, :],
-                                                 slots.shape).ravel()
-        idx_t = np.int32 if self.nnz < 2**31 - 1 and self.n < 2**31 - 1 else np.int64
         self.indptr = indptr.astype(idx_t)
         self.indices = indices.astype(idx_t)
-        inv = inv.reshape(ne, nl, nl)
-        bk = base[inv]  # (ne, a, b)
-        sk = stride[inv]
-        self.perm = (bk[:, :, None, :, None] + ij[None, None, :, None, None] * sk[:, :, None, :, None]
-                     + ij[None, None, None, None, :]).ravel()
+        self._slots = slots.reshape(-1).astype(idx_t)
         # ---- free-free sub-pattern (condensed Dirichlet DOFs) ---------------------------
         free = np.zeros(N, dtype=bool)
         free[np.asarray(free_nodes, dtype=np.int64)] = True
-        newid = np.full(N, -1, dtype=np.int64)
-        newid[free] = np.arange(int(free.sum()))
-        ff = np.flatnonzero(free[r] & free[c])
-        rf, cf = newid[r[ff]], newid[c[ff]]
         Nf = int(free.sum())
+        newid = np.cumsum(free) - 1
+        ff = np.flatnonzero(free[r] & free[c])
+        rf = newid[r[ff]]
+        find = np.searchsorted(rf, np.arange(Nf + 1))
+        fptr, fidx, fslots = _block_csr(find, np.diff(find), rf, newid[c[ff]])
         self.nf = 3 * Nf
-        find = np.zeros(Nf + 1, dtype=np.int64)
-        np.cumsum(np.bincount(rf, minlength=Nf), out=find[1:])
-        mf = np.diff(find)
-        kf = np.arange(ff.size, dtype=np.int64)
-        nbase = 9 * find[rf] + 3 * (kf - find[rf])
-        nstride = 3 * mf[rf]
-        fptr = np.empty(3 * Nf + 1, dtype=np.int64)
-        fptr[:-1] = (9 * find[:-1, None] + 3 * mf[:, None] * np.arange(3)).ravel()
-        fptr[-1] = 9 * find[-1]
-        nnz_f = int(fptr[-1])
-        nslots = (nbase[:, None, None] + ij[None, :, None] * nstride[:, None, None]
-                  + ij[None, None, :]).ravel()
-        oslots = (base[ff, None, None] + ij[None, :, None] * stride[ff, None, None]
-                  + ij[None, None, :]).ravel()
-        self.ff_take = np.empty(nnz_f, dtype=np.int64)
-        self.ff_take[nslots] = oslots
-        fidx = np.empty(nnz_f, dtype=np.int64)
-        fidx[nslots] = np.broadcast_to(3 * cf[:, None, None] + ij[None, None, :],
-                                       (ff.size, 3, 3)).ravel()
+        take = np.empty(int(fptr[-1]), dtype=idx_t)
+        take[fslots.reshape(-1)] = slots[ff].reshape(-1)
+        self.ff_take = take
         self.ff_indptr = fptr.astype(idx_t)
         self.ff_indices = fidx.astype(idx_t)
 
     def assemble(self, Ke: np.ndarray) -> sp.csr_matrix:
         """Global CSR matrix from element matrices ``Ke`` of shape (ne, nloc, 3, nloc, 3)."""
-        data = np.bincount(self.perm, weights=Ke.ravel(), minlength=self.nnz)
+        ne, nl = self.shape_e
+        blocks = np.ascontiguousarray(Ke.transpose(0, 1, 3, 2, 4)).reshape(ne * nl * nl, 9)
+        sums = self._S @ blocks  # (npairs, 9)
+        data = np.empty(self.nnz)
+        data[self._slots] = sums.reshape(-1)
         return self.matrix(data)
 
     def matrix(self, data: np.ndarray) -> sp.csr_matrix:

@@ -53,6 +53,7 @@ from skfem import (
     asm,
 )
 
+from fem._continuum._assembly import BlockPattern, svk_element_arrays
 from fem._continuum._common import (
     IsotropicMaterial,
     RigidRotation,
@@ -62,7 +63,7 @@ from fem._continuum._common import (
     region_elements,
     rotation_matrix,
 )
-from fem._continuum._solvers import SolverOptions, rigid_body_modes, solve_spd
+from fem._continuum._solvers import SolverOptions, SPDSolver, rigid_body_modes
 from fem._errors import ConvergenceError, ModelError
 
 __all__ = [
@@ -266,11 +267,14 @@ class SolidModel:
         self.G = np.stack([b.basis[i][0].grad for i in range(b.Nbfun)])
         self.dx = b.dx  # (ne, nq)
         self.volumes = self.dx.sum(axis=1)
+        # the same, laid out for the vectorised kernels: (nq, ne, nloc, 3) and (nq, ne)
+        self._Gq = np.ascontiguousarray(self.G.transpose(3, 2, 0, 1))
+        self._dxq = np.ascontiguousarray(self.dx.T)
         nloc = b.Nbfun
         gd = (3 * self.edofs.T[:, :, None] + np.arange(3)[None, None, :]).reshape(-1, 3 * nloc)
         self.gdofs = gd  # (ne, 3 nloc)
-        self._rows = np.repeat(gd, 3 * nloc, axis=1).ravel()
-        self._cols = np.tile(gd, (1, 3 * nloc)).ravel()
+        self._pattern: BlockPattern | None = None
+        self._Klin: sp.csr_matrix | None = None
 
         fixed = np.zeros(self.nnodes, dtype=bool)
         for reg in clamped_regions:
@@ -295,6 +299,9 @@ class SolidModel:
         mask = np.ones(self.ndof, dtype=bool)
         mask[self.fixed_dofs] = False
         self.free_dofs = np.flatnonzero(mask)
+        nmask = np.ones(self.nnodes, dtype=bool)
+        nmask[fn] = False
+        self.free_nodes = np.flatnonzero(nmask)
         self.f_ext = np.zeros(self.ndof)
         for facets, trac in tractions:
             fb = FacetBasis(m, self.element, facets=np.asarray(facets, dtype=np.int64),
@@ -319,55 +326,38 @@ class SolidModel:
         Rm = rotation_matrix(self.axis, angle)
         return r @ (Rm - np.eye(3)).T
 
-    def _assemble(self, Ke: np.ndarray) -> sp.csr_matrix:
-        K = sp.coo_matrix((Ke.ravel(), (self._rows, self._cols)), shape=(self.ndof,) * 2)
-        return K.tocsr()
+    @property
+    def pattern(self) -> BlockPattern:
+        """Sparsity pattern and element-to-CSR map (built on first use, then reused)."""
+        if self._pattern is None:
+            self._pattern = BlockPattern(self.edofs, self.nnodes, self.free_nodes)
+        return self._pattern
 
     def linear_stiffness(self) -> sp.csr_matrix:
-        """Global linear stiffness matrix, shape (3n, 3n), N/m."""
-        lam, mu = self.material.lame
-        G, dx = self.G, self.dx
-        nloc, ne = G.shape[0], G.shape[2]
-        Ke = np.zeros((ne, nloc, 3, nloc, 3))
-        eye = np.eye(3)
-        for q in range(dx.shape[1]):
-            g = G[:, :, :, q] * np.sqrt(dx[None, None, :, q])  # (nloc, 3, ne)
-            Ke += lam * np.einsum("aie,bje->eaibj", g, g)
-            Ke += mu * np.einsum("aje,bie->eaibj", g, g)
-            Ke += mu * np.einsum("ake,bke->eab", g, g)[:, :, None, :, None] * eye[None, None,
-                                                                                  :, None, :]
-        return self._assemble(Ke)
+        """Global linear stiffness matrix, shape (3n, 3n), N/m.
+
+        Computed once per model; each call returns a fresh matrix (own ``data``, shared
+        read-only pattern arrays)."""
+        if self._Klin is None:
+            lam, mu = self.material.lame
+            _, Ke = svk_element_arrays(self._Gq, self._dxq, lam, mu, None)
+            assert Ke is not None
+            self._Klin = self.pattern.assemble(Ke)
+        return self.pattern.matrix(self._Klin.data.copy())
+
+    def free_block(self, K: sp.csr_matrix) -> sp.csr_matrix:
+        """``K[free][:, free]`` of a matrix assembled by this model (index gather)."""
+        return self.pattern.free_block(K)
 
     def internal_force_and_tangent(self, u: np.ndarray, tangent: bool = True
                                    ) -> tuple[np.ndarray, sp.csr_matrix | None]:
         """Total-Lagrangian SVK internal force (3n,) N and consistent tangent (3n, 3n)."""
         lam, mu = self.material.lame
-        G, dx = self.G, self.dx
-        nloc, ne = G.shape[0], G.shape[2]
-        U = u.reshape(-1, 3)[self.edofs]  # (nloc, ne, 3)
-        fe = np.zeros((ne, nloc, 3))
-        Ke = np.zeros((ne, nloc, 3, nloc, 3)) if tangent else None
-        eye = np.eye(3)
-        for q in range(dx.shape[1]):
-            g = G[:, :, :, q]  # (nloc, 3, ne)
-            F = eye[None] + np.einsum("aei,aJe->eiJ", U, g)
-            E = 0.5 * (np.einsum("ekI,ekJ->eIJ", F, F) - eye[None])
-            S = lam * np.trace(E, axis1=1, axis2=2)[:, None, None] * eye[None] + 2 * mu * E
-            P = np.einsum("eiK,eKJ->eiJ", F, S)
-            w = dx[:, q]
-            fe += np.einsum("eiJ,aJe,e->eai", P, g, w)
-            if Ke is not None:
-                v = np.einsum("eiI,aIe->eai", F, g)
-                gg = np.einsum("aKe,bKe->eab", g, g)
-                FFt = np.einsum("eiK,ejK->eij", F, F)
-                gSg = np.einsum("aIe,eIJ,bJe->eab", g, S, g)
-                Ke += np.einsum("e,eai,ebj->eaibj", lam * w, v, v)
-                Ke += np.einsum("e,eij,eab->eaibj", mu * w, FFt, gg)
-                Ke += np.einsum("e,ebi,eaj->eaibj", mu * w, v, v)
-                Ke += (w[:, None, None] * gSg)[:, :, None, :, None] * eye[None, None, :, None, :]
-        f = np.zeros(self.ndof)
-        np.add.at(f, self.gdofs.ravel(), fe.reshape(ne, -1).ravel())
-        return f, (self._assemble(Ke) if Ke is not None else None)
+        U = u.reshape(-1, 3)[self.edofs.T]  # (ne, nloc, 3)
+        fe, Ke = svk_element_arrays(self._Gq, self._dxq, lam, mu, U, tangent=tangent)
+        assert fe is not None
+        f = np.bincount(self.gdofs.ravel(), weights=fe.ravel(), minlength=self.ndof)
+        return f, (self.pattern.assemble(Ke) if Ke is not None else None)
 
     def torque(self, reactions: np.ndarray, u: np.ndarray | None = None) -> float:
         """Torque about the drive axis of the driven-node reactions (3n,), N·m."""
@@ -459,14 +449,19 @@ def solve_solid(
         u.reshape(-1, 3)[model.driven_nodes] = model.prescribed(angle, linear=True)
     rhs = model.f_ext - K @ u
     free = model.free_dofs
+    Kff = model.free_block(K)
+    t_bc = time.perf_counter() - t0 - t_asm
     info: dict = {}
-    u[free] = solve_spd(K[free][:, free], rhs[free], model.options.solver,
-                        near_nullspace=model.near_nullspace(), info=info)
+    solver = SPDSolver(model.options.solver, near_nullspace=model.near_nullspace())
+    u[free] = solver.solve(Kff, rhs[free], info=info)
+    t_solve = time.perf_counter() - t0 - t_asm - t_bc
     R = K @ u - model.f_ext
     R[free] = 0.0
     T = model.torque(R)
+    t_lin = time.perf_counter() - t0
     stress = model.stress_at_nodes(u)
-    info.update(assembly_time=t_asm, total_time=time.perf_counter() - t0)
+    info.update(assembly_time=t_asm, bc_time=t_bc, solve_time=t_solve, linear_time=t_lin,
+                total_time=time.perf_counter() - t0)
     return SolidResult(
         points=model.points,
         cells=model.output_cells(),
@@ -526,8 +521,7 @@ def solve_solid_nonlinear(
     angles, torques, iters = [0.0], [0.0], [0]
     theta = 0.0
     step = min(nl.initial_step, nl.max_step, abs(target))
-    solver = model.options.solver
-    B = model.near_nullspace()
+    solver = SPDSolver(model.options.solver, near_nullspace=model.near_nullspace())
     while abs(theta) < abs(target) * (1 - 1e-14):
         step = min(step, abs(target) - abs(theta))
         trial = target if abs(abs(theta) + step - abs(target)) < 1e-12 * abs(target) \
@@ -537,7 +531,7 @@ def solve_solid_nonlinear(
         if len(angles) > 1:
             ratio = (trial - theta) / (angles[-1] - angles[-2])
             u_start[free] += ratio * (u[free] - u_prev[free])
-        ok, u_new, n_it, f_int = _newton(model, u_start, trial, dn3, free, nl, solver, B)
+        ok, u_new, n_it, f_int = _newton(model, u_start, trial, dn3, free, nl, solver)
         if not ok:
             step *= 0.5
             if step < nl.min_step:
@@ -571,7 +565,7 @@ def solve_solid_nonlinear(
 
 
 def _newton(model: SolidModel, u0: np.ndarray, angle: float, dn3: np.ndarray,
-            free: np.ndarray, nl: NonlinearOptions, solver: SolverOptions, B: np.ndarray
+            free: np.ndarray, nl: NonlinearOptions, solver: SPDSolver
             ) -> tuple[bool, np.ndarray, int, np.ndarray]:
     u = u0.copy()
     u[dn3] = model.prescribed(angle, linear=False).ravel()
@@ -585,7 +579,7 @@ def _newton(model: SolidModel, u0: np.ndarray, angle: float, dn3: np.ndarray,
         if not np.isfinite(rn) or (it > 3 and rn > 1e3 * prev):
             return False, u0, it, f_int
         try:
-            du = solve_spd(K[free][:, free], r, solver, near_nullspace=B)
+            du = solver.solve(model.free_block(K), r)
         except (ConvergenceError, ModelError, RuntimeError):
             return False, u0, it, f_int
         u[free] += du

@@ -4,8 +4,12 @@ Back-ends, measured on this machine class (2 cores; see ``bench/bench_solid.py``
 ``/work/shared/reference/fe-performance-notes.md``):
 
 ``"cholmod"``
-    scikit-sparse CHOLMOD supernodal Cholesky, used when importable (needs Debian's
-    ``libsuitesparse-dev``; not installed by default).
+    CHOLMOD supernodal Cholesky, through scikit-sparse when importable (needs Debian's
+    ``libsuitesparse-dev``), else through the CHOLMOD bundled in the ``cvxopt`` wheel
+    (PyPI, ~20 MB, with its own OpenBLAS).  Neither is installed by default.  Measured on
+    the serpentine TetP2 bench (75k free DOF, loaded machine): 1.1 s analysis + numeric
+    factorisation vs 3.9 s for SuperLU; 130k DOF: 2.5 s vs 8.9 s.  The symbolic analysis is
+    reused across Newton iterations (:class:`SPDSolver`).
 ``"superlu"``
     SciPy's SuperLU with the symmetric-mode options (``diag_pivot_thresh=0``,
     ``MMD_AT_PLUS_A`` ordering), always available.  Fast enough below ~1e5 DOF.
@@ -19,13 +23,20 @@ Back-ends, measured on this machine class (2 cores; see ``bench/bench_solid.py``
     ``||b - K x|| / ||b||`` does not reach ``rtol`` within ``maxiter`` iterations.
 
 ``"auto"`` chooses CHOLMOD if available, else SuperLU below ``amg_threshold`` DOF, else
-AMG-CG if pyamg is installed, else SuperLU.
+AMG-CG if pyamg is installed, else SuperLU.  (AMG-CG with rigid-body modes on the thin
+38 um sheets was measured at 15-20 s for 75k DOF, 4x slower than SuperLU, hence the
+high threshold.)
+
+All direct solves are done on the symmetrically Jacobi-scaled matrix and followed by up
+to 3 steps of iterative refinement towards ``rtol``; the normwise backward error is then
+checked against ``direct_rtol``.
 """
 
 from __future__ import annotations
 
 import importlib.util
 import time
+from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Literal
 
@@ -35,7 +46,7 @@ import scipy.sparse.linalg as spla
 
 from fem._errors import ConvergenceError, ModelError
 
-__all__ = ["SolverOptions", "available_solvers", "rigid_body_modes", "solve_spd"]
+__all__ = ["SPDSolver", "SolverOptions", "available_solvers", "rigid_body_modes", "solve_spd"]
 
 SolverName = Literal["auto", "superlu", "umfpack", "cholmod", "amg"]
 
@@ -166,81 +177,187 @@ def solve_spd(
     ------
     ConvergenceError
         If AMG-CG does not reach ``options.rtol``, or a direct solve has a residual above
-        ``options.direct_rtol`` (numerically singular matrix).
+        ``options.direct_rtol`` (numerically singular / indefinite matrix).
     ModelError
         If the matrix contains non-finite values or the back-end is unavailable.
     """
-    opts = options or SolverOptions()
-    K = sp.csr_matrix(K)
-    b = np.asarray(b, dtype=float)
-    n = K.shape[0]
-    if K.shape != (n, n) or b.shape[0] != n:
-        raise ModelError(f"incompatible shapes K {K.shape}, b {b.shape}")
-    if n == 0:
-        return np.zeros_like(b)
-    if not np.all(np.isfinite(K.data)):
-        raise ModelError("matrix contains non-finite entries")
-    method = _resolve(opts.method, n, opts)
-    t0 = time.perf_counter()
-    bnorm = np.linalg.norm(b, axis=0)
-    it = None
-    if method == "superlu":
+    return SPDSolver(options, near_nullspace=near_nullspace).solve(K, b, info=info)
+
+
+class SPDSolver:
+    """:func:`solve_spd` with reuse across matrices of one sparsity pattern (Newton).
+
+    The fill-reducing ordering and symbolic analysis (CHOLMOD) or the multigrid hierarchy
+    (AMG, used as preconditioner of later matrices while CG still converges within
+    ``maxiter``; rebuilt otherwise) are kept between calls of :meth:`solve` for matrices
+    with the same pattern.  Private helper of the solid solver; the checks and errors
+    are those of :func:`solve_spd`.
+    """
+
+    def __init__(self, options: SolverOptions | None = None, *,
+                 near_nullspace: np.ndarray | None = None) -> None:
+        self.opts = options or SolverOptions()
+        self.B = near_nullspace
+        self._pattern: tuple[np.ndarray, np.ndarray] | None = None
+        self._sym: object = None  # CHOLMOD symbolic factor
+        self._upper: np.ndarray | None = None  # CSR slots of the upper triangle
+        self._rows: np.ndarray | None = None
+        self._I: np.ndarray | None = None  # CHOLMOD (cvxopt) triplet indices
+        self._J: np.ndarray | None = None
+        self._ml: object = None  # AMG hierarchy
+        self._amg_iters = 0  # CG iterations with the fresh hierarchy
+
+    def _same_pattern(self, K: sp.csr_matrix) -> bool:
+        if self._pattern is None:
+            return False
+        ip, ix = self._pattern
+        return ((ip is K.indptr and ix is K.indices)
+                or (ip.shape == K.indptr.shape and ix.shape == K.indices.shape
+                    and np.array_equal(ip, K.indptr) and np.array_equal(ix, K.indices)))
+
+    def solve(self, K: sp.spmatrix | sp.sparray, b: np.ndarray,
+              info: dict | None = None) -> np.ndarray:
+        """Solve ``K x = b`` (see :func:`solve_spd`)."""
+        opts = self.opts
+        K = K if isinstance(K, sp.csr_matrix) else sp.csr_matrix(K)
+        b = np.asarray(b, dtype=float)
+        n = K.shape[0]
+        if K.shape != (n, n) or b.shape[0] != n:
+            raise ModelError(f"incompatible shapes K {K.shape}, b {b.shape}")
+        if n == 0:
+            return np.zeros_like(b)
+        if not K.has_canonical_format:
+            K = K.copy()
+            K.sum_duplicates()
+        if not np.all(np.isfinite(K.data)):
+            raise ModelError("matrix contains non-finite entries")
+        method = _resolve(opts.method, n, opts)
+        t0 = time.perf_counter()
+        if not self._same_pattern(K):
+            self._pattern = (K.indptr, K.indices)
+            self._sym = self._upper = self._rows = self._I = self._J = self._ml = None
+        bnorm = np.linalg.norm(b, axis=0)
+        it = None
+        if method == "amg":
+            x, it = self._amg(K, b)
+        else:
+            x = self._direct(method, K, b, bnorm)
+        r = b - K @ x
+        rel = np.max(np.linalg.norm(r, axis=0) / np.where(bnorm > 0, bnorm, 1.0))
+        if method != "amg":
+            # normwise backward error ||r|| / (||K|| ||x|| + ||b||) (inf-norms)
+            knorm = float(np.max(np.add.reduceat(np.abs(K.data), K.indptr[:-1]))
+                          if K.nnz else 0.0)
+            berr = np.max(np.abs(r)) / (knorm * np.max(np.abs(x)) + np.max(np.abs(b)) + 1e-300)
+            if not np.isfinite(berr) or berr > opts.direct_rtol:
+                raise ConvergenceError(
+                    f"direct solve ({method}) backward error {berr:.3e} exceeds "
+                    f"{opts.direct_rtol:.1e}: "
+                    "matrix numerically singular (insufficient supports?)"
+                )
+        if info is not None:
+            info.update(method=method, time=time.perf_counter() - t0, iterations=it,
+                        residual=rel)
+        return x
+
+    # ---------------------------------------------------------------------------------
+    def _direct(self, method: str, K: sp.csr_matrix, b: np.ndarray, bnorm: np.ndarray
+                ) -> np.ndarray:
+        opts = self.opts
+        if method == "umfpack":
+            return np.asarray(spla.spsolve(K.tocsc(), b, use_umfpack=True))
         d = K.diagonal()
         if np.any(d <= 0):
             raise ModelError("matrix has non-positive diagonal entries: not SPD")
         sc = 1.0 / np.sqrt(d)  # symmetric Jacobi scaling (mixed w / theta units)
-        Ks = sp.diags(sc) @ K @ sp.diags(sc)
-        lu0 = spla.splu(
-            Ks.tocsc(),
-            permc_spec="MMD_AT_PLUS_A",
-            diag_pivot_thresh=0.0,
-            options={"SymmetricMode": True},
-        )
+        if self._rows is None:
+            self._rows = np.repeat(np.arange(K.shape[0], dtype=K.indices.dtype),
+                                   np.diff(K.indptr))
+        Ks = sp.csr_matrix((K.data * sc[self._rows] * sc[K.indices], K.indices, K.indptr),
+                           shape=K.shape)
         scb = sc if b.ndim == 1 else sc[:, None]
+        if method == "superlu":
+            lu0 = spla.splu(
+                Ks.tocsc(),
+                permc_spec="MMD_AT_PLUS_A",
+                diag_pivot_thresh=0.0,
+                options={"SymmetricMode": True},
+            )
+            inner = lu0.solve
+        else:
+            inner = self._cholmod(Ks)
 
-        class _Scaled:
-            @staticmethod
-            def solve(r: np.ndarray) -> np.ndarray:
-                return scb * lu0.solve(scb * r)
+        def solve(r: np.ndarray) -> np.ndarray:
+            return scb * inner(scb * r)
 
-        lu = _Scaled()
-        x = lu.solve(b)
+        x = solve(b)
         for _ in range(3):  # iterative refinement for ill-conditioned (thin-plate) systems
             r = b - K @ x
             if np.max(np.linalg.norm(r, axis=0) / np.where(bnorm > 0, bnorm, 1.0)) <= opts.rtol:
                 break
-            x = x + lu.solve(r)
-    elif method == "umfpack":
-        x = spla.spsolve(K.tocsc(), b, use_umfpack=True)
-    elif method == "cholmod":
-        from sksparse.cholmod import cholesky
+            x = x + solve(r)
+        return x
 
-        x = cholesky(K.tocsc())(b)
-    else:  # amg
-        x, it = _amg_cg(K, b, opts, near_nullspace)
-    res = np.linalg.norm(b - K @ x, axis=0)
-    rel = np.max(res / np.where(bnorm > 0, bnorm, 1.0))
-    # normwise backward error ||r|| / (||K|| ||x|| + ||b||) (inf-norms) for direct solves
-    knorm = float(abs(K).sum(axis=1).max())
-    r_inf = np.max(np.abs(b - K @ x))
-    berr = r_inf / (knorm * np.max(np.abs(x)) + np.max(np.abs(b)) + 1e-300)
-    if method != "amg" and (not np.isfinite(berr) or berr > opts.direct_rtol):
-        raise ConvergenceError(
-            f"direct solve ({method}) backward error {berr:.3e} exceeds "
-            f"{opts.direct_rtol:.1e}: "
-            "matrix numerically singular (insufficient supports?)"
-        )
-    if info is not None:
-        info.update(method=method, time=time.perf_counter() - t0, iterations=it, residual=rel)
-    return x
+    def _cholmod(self, Ks: sp.csr_matrix) -> Callable[[np.ndarray], np.ndarray]:
+        """Factor ``Ks`` with CHOLMOD; returns a solve function."""
+        if _cholmod_provider() == "sksparse":
+            from sksparse.cholmod import CholmodNotPositiveDefiniteError, analyze
+
+            A = Ks.tocsc()
+            if self._sym is None:
+                self._sym = analyze(A)
+            try:
+                fac = self._sym.cholesky(A)  # type: ignore[attr-defined]
+            except CholmodNotPositiveDefiniteError as exc:
+                raise ConvergenceError(f"CHOLMOD: matrix not positive definite ({exc})") from exc
+            return lambda r: np.asarray(fac(r))
+        import cvxopt
+        import cvxopt.cholmod as cc
+
+        if self._upper is None:
+            assert self._rows is not None
+            self._upper = np.flatnonzero(Ks.indices >= self._rows)
+            self._I = Ks.indices[self._upper].astype(np.int64)
+            self._J = self._rows[self._upper].astype(np.int64)
+        assert self._I is not None and self._J is not None
+        n = Ks.shape[0]
+        # lower triangle in CSC = upper triangle of the symmetric CSR matrix
+        A = cvxopt.spmatrix(Ks.data[self._upper], self._I, self._J, size=(n, n))
+        if self._sym is None:
+            self._sym = cc.symbolic(A, uplo="L")
+        F = self._sym
+        try:
+            cc.numeric(A, F)
+        except ArithmeticError as exc:
+            self._sym = None
+            raise ConvergenceError(f"CHOLMOD: matrix not positive definite ({exc})") from exc
+
+        def solve(r: np.ndarray) -> np.ndarray:
+            B = cvxopt.matrix(np.asfortranarray(r, dtype=float))
+            cc.solve(F, B)
+            return np.array(B).reshape(r.shape)
+
+        return solve
+
+    def _amg(self, K: sp.csr_matrix, b: np.ndarray) -> tuple[np.ndarray, int]:
+        if self._ml is not None:
+            # a hierarchy of a previous matrix (Newton) is accepted while CG needs at
+            # most twice the iterations it needed when fresh
+            cap = min(self.opts.maxiter, max(20, 2 * self._amg_iters))
+            try:
+                return _amg_cg(K, b, self.opts, self._ml, maxiter=cap)
+            except ConvergenceError:
+                pass  # stale hierarchy: rebuild below
+        self._ml = _amg_hierarchy(K, self.B)
+        x, it = _amg_cg(K, b, self.opts, self._ml)
+        self._amg_iters = it // max(1, b.reshape(b.shape[0], -1).shape[1])
+        return x, it
 
 
-def _amg_cg(
-    K: sp.csr_matrix, b: np.ndarray, opts: SolverOptions, B: np.ndarray | None
-) -> tuple[np.ndarray, int]:
+def _amg_hierarchy(K: sp.csr_matrix, B: np.ndarray | None) -> object:
     import pyamg
 
-    ml = pyamg.smoothed_aggregation_solver(
+    return pyamg.smoothed_aggregation_solver(
         K,
         B=B,
         symmetry="symmetric",
@@ -249,7 +366,14 @@ def _amg_cg(
         max_coarse=500,
         coarse_solver="splu",
     )
-    M = ml.aspreconditioner(cycle="V")
+
+
+def _amg_cg(
+    K: sp.csr_matrix, b: np.ndarray, opts: SolverOptions, ml: object,
+    maxiter: int | None = None,
+) -> tuple[np.ndarray, int]:
+    maxiter = opts.maxiter if maxiter is None else maxiter
+    M = ml.aspreconditioner(cycle="V")  # type: ignore[attr-defined]
     cols = b.reshape(b.shape[0], -1)
     xs = np.zeros_like(cols)
     total = 0
@@ -262,7 +386,7 @@ def _amg_cg(
         def cb(_xk: np.ndarray, count: list[int] = count) -> None:
             count[0] += 1
 
-        xj, flag = spla.cg(K, rhs, rtol=opts.rtol, atol=0.0, maxiter=opts.maxiter, M=M,
+        xj, flag = spla.cg(K, rhs, rtol=opts.rtol, atol=0.0, maxiter=maxiter, M=M,
                            callback=cb)
         rel = np.linalg.norm(rhs - K @ xj) / np.linalg.norm(rhs)
         if flag != 0 or rel > opts.rtol * 1.0001:
