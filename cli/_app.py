@@ -38,7 +38,7 @@ def build_parser() -> argparse.ArgumentParser:
     parser.add_argument("--version", action="store_true", help="print the version and exit")
     sub = parser.add_subparsers(dest="command", parser_class=_Parser, metavar="COMMAND")
     _cmd_design.register(sub)
-    for name in ("_cmd_analysis", "_cmd_dynamics"):
+    for name in ("_cmd_analysis", "_cmd_sweep", "_cmd_dynamics"):
         try:
             module = __import__(f"cli.{name}", fromlist=["register"])
         except ModuleNotFoundError as exc:  # sub-command not built yet
