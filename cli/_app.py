@@ -66,6 +66,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     except (UsageError, FlexureError) as exc:
         _fail(str(exc))
         return 2
+    except BrokenPipeError:  # output piped into `head`: not an error of ours
+        return 0
     except OSError as exc:  # unwritable output folder, missing design file, ...
         target = f" {exc.filename!s}" if getattr(exc, "filename", None) else ""
         _fail(f"{exc.strerror or exc}:{target}")

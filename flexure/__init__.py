@@ -28,6 +28,8 @@ from flexure._materials import STEEL_301, Material, Temper, steel_301
 from flexure._network import BeamNetwork, BodyRole, RigidBody, Segment, SegmentRole
 from flexure._outline import DesignSummary, outline, summarize
 from flexure._presets import PRESETS, bhushan_tomlin, preset
+from flexure._report import DesignReport, report, versions
+from flexure._report_files import write_report
 from flexure._resonance import ResonanceOptions, ResonanceSummary, resonance, torque_curve
 from flexure._results import PivotAnalysis, StrokeCurve
 from flexure._units import format_quantity, parse_quantity, to_unit
@@ -36,6 +38,10 @@ __version__ = "0.1.0"
 
 __all__ = [
     "EXPORT_FORMATS",
+    "DesignReport",
+    "report",
+    "versions",
+    "write_report",
     "ResonanceOptions",
     "ResonanceSummary",
     "resonance",

@@ -20,7 +20,7 @@ from flexure._beam_model import BeamModel, BeamModelOptions, build_beam_model, i
 from flexure._designs import PivotDesign
 from flexure._errors import DesignError
 from flexure._layout import layout
-from flexure._results import PivotAnalysis, StrokeCurve
+from flexure._results import PivotAnalysis, StressField, StrokeCurve
 
 __all__ = ["AnalysisOptions", "analyze_beam"]
 
@@ -248,9 +248,15 @@ def analyze_beam(design: PivotDesign, options: AnalysisOptions | None = None,
     details["rotary_inertia_kg_m2"] = i_spring
     details["output_pad_inertia_kg_m2"] = i_pad
 
+    field_at_max = StressField(
+        angle=opt.max_rotation,
+        values=np.asarray(stresses[-1].element_max, dtype=float),
+        segments=m.nodes[m.elements],
+    )
     return PivotAnalysis(
         design=design,
         model="beam",
+        stress_field=field_at_max,
         max_rotation=opt.max_rotation,
         stiffness_linear=k_lin,
         curve=curve,

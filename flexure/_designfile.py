@@ -22,7 +22,6 @@ save -> load gives back exactly the same floats.
 from __future__ import annotations
 
 import os
-import tempfile
 from collections.abc import Mapping
 from dataclasses import fields
 from pathlib import Path
@@ -32,6 +31,7 @@ import tomli_w
 
 from flexure._designs import LeafPivot, PivotDesign, SerpentinePivot
 from flexure._errors import DesignError, FlexureError
+from flexure._io import atomic_write_text
 from flexure._materials import STEEL_301, Material, steel_301
 from flexure._units import exact_string, parse_quantity
 
@@ -188,14 +188,4 @@ def save_design(design: PivotDesign, path: str | os.PathLike[str]) -> Path:
     p = Path(path)
     text = "# flexure design file: lengths take unit strings (\"1 mm\", \"38 um\")\n"
     text += tomli_w.dumps(design_to_dict(design))
-    fd, tmp = tempfile.mkstemp(prefix=f".{p.name}.", suffix=".tmp", dir=p.parent or ".")
-    try:
-        with os.fdopen(fd, "w", encoding="utf-8") as fh:
-            fh.write(text)
-            fh.flush()
-            os.fsync(fh.fileno())
-        os.replace(tmp, p)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
-    return p
+    return atomic_write_text(p, text)

@@ -215,10 +215,9 @@ def _serpentine(d: SerpentinePivot) -> Layout:
         b.pad("base", u_lo, u_hi, v_edge, v_out, d.hole_diameter)
         pts = [p for branch in base_pts for p in branch]
         b.body("base-0", BodyRole.BASE, [(0.0, (v_edge + v_out) / 2), *pts])
-    v_all = [v for r in b.solids for v in (r[:, 0] if b.across else r[:, 1])]
-    v_min, v_max = min(v_all), max(v_all)
-    b.dim((u_lo, v_min), (u_lo, v_max), "overall")
-    b.dim((u_lo, branches[0][1] * half_pad), (u_hi, branches[0][1] * half_pad), "pad length")
+    uc0, s0, _ = branches[0]
+    v_slot = s0 * (half_pad + d.gap / 2)
+    b.dim((uc0 - L / 2, v_slot), (uc0 + L / 2, v_slot), f"beam {L * 1e3:.4g} mm")
     return b.build()
 
 

@@ -10,7 +10,7 @@ from numpy.typing import NDArray
 
 from flexure._designs import PivotDesign
 
-__all__ = ["PivotAnalysis", "StrokeCurve"]
+__all__ = ["PivotAnalysis", "StressField", "StrokeCurve"]
 
 
 @dataclass(frozen=True, eq=False)
@@ -38,6 +38,33 @@ class StrokeCurve:
     secant_stiffness: NDArray[np.float64]
     peak_von_mises: NDArray[np.float64]
     strain_energy: NDArray[np.float64]
+
+
+@dataclass(frozen=True, eq=False)
+class StressField:
+    """Von Mises stress over the pivot at one angle, for pictures.
+
+    Either per beam-network segment (``segments``) or per mesh node
+    (``points`` with ``triangles``), in undeformed sheet coordinates.
+
+    Attributes
+    ----------
+    angle : float, rad
+    segments : (m, 2, 3) float or None, m
+        Element end points (beam model).
+    points : (n, 2) float or None, m
+        Mesh nodes (plate and solid models, projected on the sheet).
+    triangles : (e, 3) int or None
+        Surface triangles over ``points``.
+    values : (m,) or (n,) float, Pa
+        Peak von Mises stress per segment or per node.
+    """
+
+    angle: float
+    values: NDArray[np.float64]
+    segments: NDArray[np.float64] | None = None
+    points: NDArray[np.float64] | None = None
+    triangles: NDArray[np.int64] | None = None
 
 
 @dataclass(frozen=True, eq=False)
@@ -80,6 +107,8 @@ class PivotAnalysis:
         Effective rotary inertia of the pivot itself about the axis (output
         pad plus Rayleigh estimate of the flexible members), to add to
         m_r L^2 in the stroke model.
+    stress_field : StressField or None
+        Von Mises field at the maximum angle.
     details : dict
         Model-specific settings and sizes (elements per beam, mesh, solver).
     """
@@ -100,6 +129,7 @@ class PivotAnalysis:
     parasitic_ratios: dict[str, float] = field(default_factory=dict)
     modes_hz: tuple[float, ...] = ()
     rotary_inertia: float | None = None
+    stress_field: StressField | None = None
     details: dict[str, Any] = field(default_factory=dict)
 
     @property

@@ -96,7 +96,7 @@ def parse_quantity(value: object, dimension: str, *, field: str = "value") -> fl
                 factor = _factor(str(q.units), target)
             except pint.DimensionalityError:
                 raise UnitError(
-                    f"{field}: {value!r} is not a {dimension.replace('_', ' ')} "
+                    f"{field}: {value!r} is not {_article(dimension)} {dimension.replace('_', ' ')} "
                     f"(expected units compatible with {target or 'dimensionless'})"
                 ) from None
             if factor is None:  # offset units (degC): let pint convert
@@ -117,6 +117,10 @@ def parse_quantity(value: object, dimension: str, *, field: str = "value") -> fl
 
 
 _NUMBER = re.compile(r"^\s*([+-]?(?:\d+\.?\d*|\.\d+)(?:[eE][+-]?\d+)?)(?=\s|[a-zA-Z]|$)")
+
+
+def _article(word: str) -> str:
+    return "an" if word[:1] in "aeiou" else "a"
 
 
 def _decimal(x: float) -> decimal.Decimal:

@@ -4,9 +4,11 @@ The global sparsity pattern is built once per mesh at the *node* level (one entr
 coupled node pair, one ``argsort`` of the ``nelems * nloc**2`` pair keys) and expanded to
 3 x 3 blocks analytically, so the CSR arrays (sorted, no duplicates) and the CSR slot of
 every node-pair block are known in advance.  Every later assembly (linear stiffness, each
-Newton tangent) is one sparse product ``S @ Ke`` (summing the element blocks of each node
-pair) and one scatter into the CSR ``data`` array.  Dirichlet condensation (all three
-DOFs of a node fixed or free together) is a precomputed gather of the free–free slots.
+Newton tangent) is ``np.add.at(data, perm, Ke)`` into the CSR ``data`` array, done in
+chunks of elements fused with the element kernel so that no global element-matrix array
+is ever formed (on this machine class fresh large arrays cost more than the arithmetic).
+Dirichlet condensation (all three DOFs of a node fixed or free together) is a
+precomputed gather of the free–free slots.
 
 Element matrices of elasticity are written as ``sum_q w_q B_q^T D B_q`` (Voigt form of
 the Green–Lagrange strain variation, engineering shear strains, ``D`` the isotropic /
@@ -20,7 +22,7 @@ from __future__ import annotations
 import numpy as np
 import scipy.sparse as sp
 
-__all__ = ["BlockPattern", "elasticity_matrix", "svk_element_arrays"]
+__all__ = ["BlockPattern", "assemble_svk", "elasticity_matrix", "svk_element_arrays"]
 
 # Voigt index pairs (I, J) of the strain vector (11, 22, 33, 23, 13, 12)
 _VI = np.array([0, 1, 2, 1, 0, 0])
@@ -43,16 +45,17 @@ def _block_csr(nind: np.ndarray, m: np.ndarray, rows: np.ndarray, cols: np.ndarr
     ``m`` pairs per row).  Returns ``(indptr, indices, slots)`` with ``slots[k, i, j]`` the
     CSR position of entry ``(3 rows[k] + i, 3 cols[k] + j)``."""
     nrow = nind.size - 1
-    ij = np.arange(3)
-    k = np.arange(rows.size, dtype=np.int64)
-    base = 9 * nind[rows] + 3 * (k - nind[rows])
-    stride = 3 * m[rows]
+    it = np.int32 if 9 * int(nind[-1]) < 2**31 - 1 else np.int64
+    ij = np.arange(3, dtype=it)
+    nr = nind[rows].astype(it)
+    base = 9 * nr + 3 * (np.arange(rows.size, dtype=it) - nr)
+    stride = (3 * m[rows]).astype(it)
     slots = base[:, None, None] + ij[None, :, None] * stride[:, None, None] + ij[None, None, :]
-    indptr = np.empty(3 * nrow + 1, dtype=np.int64)
+    indptr = np.empty(3 * nrow + 1, dtype=it)
     indptr[:-1] = (9 * nind[:-1, None] + 3 * m[:, None] * ij).ravel()
     indptr[-1] = 9 * nind[-1]
-    indices = np.empty(int(indptr[-1]), dtype=np.int64)
-    indices[slots] = 3 * cols[:, None, None] + ij[None, None, :]
+    indices = np.empty(int(indptr[-1]), dtype=it)
+    indices[slots] = 3 * cols.astype(it)[:, None, None] + ij[None, None, :]
     return indptr, indices, slots
 
 
@@ -75,11 +78,10 @@ class BlockPattern:
         CSR arrays of the free–free block and the positions in the full ``data`` of its
         entries.
 
-    Notes
-    -----
-    Assembly sums the element blocks of each node pair with one sparse matrix product
-    ``S @ Ke`` (``S`` the 0/1 matrix from element block to node pair, built from one
-    ``argsort`` of the pair keys) and scatters the 3 x 3 sums into their CSR slots.
+    perm : ndarray, shape (ne, (3 nloc)^2), int
+        CSR slot of element-matrix entry ``(e, a, i, b, j)``; assembly is
+        ``np.add.at(data, perm, Ke)`` (chunks of elements: the slots of neighbouring
+        elements are close, which keeps the scatter in cache).
     """
 
     def __init__(self, edofs: np.ndarray, nnodes: int, free_nodes: np.ndarray) -> None:
@@ -97,43 +99,44 @@ class BlockPattern:
         starts = np.flatnonzero(first)
         uk = ks[starts]
         npairs = uk.size
-        idx_t = np.int32 if 9 * npairs < 2**31 - 1 and key.size < 2**31 - 1 else np.int64
-        # S[k, (e, a, b)] = 1 if element block (e, a, b) belongs to node pair k
-        self._S = sp.csr_matrix(
-            (np.ones(key.size), order.astype(idx_t), np.append(starts, key.size).astype(idx_t)),
-            shape=(npairs, key.size))
+        idx_t = np.int32 if 9 * npairs < 2**31 - 1 else np.int64
+        inv = np.empty(key.size, dtype=idx_t)  # node pair of element block (e, a, b)
+        inv[order] = (np.cumsum(first) - 1).astype(idx_t)
         r = uk // N
         c = uk - r * N
         nind = np.searchsorted(r, np.arange(N + 1))
         indptr, indices, slots = _block_csr(nind, np.diff(nind), r, c)
         self.nnz = int(indptr[-1])
-        self.indptr = indptr.astype(idx_t)
-        self.indices = indices.astype(idx_t)
-        self._slots = slots.reshape(-1).astype(idx_t)
+        self.indptr = indptr.astype(idx_t, copy=False)
+        self.indices = indices.astype(idx_t, copy=False)
+        slots = slots.astype(idx_t, copy=False)
+        # CSR slot of element-matrix entry (e, a, i, b, j)
+        self.perm = np.ascontiguousarray(
+            slots[inv.reshape(ne, nl, nl)].transpose(0, 1, 3, 2, 4)).reshape(ne, -1)
         # ---- free-free sub-pattern (condensed Dirichlet DOFs) ---------------------------
-        free = np.zeros(N, dtype=bool)
-        free[np.asarray(free_nodes, dtype=np.int64)] = True
-        Nf = int(free.sum())
-        newid = np.cumsum(free) - 1
-        ff = np.flatnonzero(free[r] & free[c])
-        rf = newid[r[ff]]
-        find = np.searchsorted(rf, np.arange(Nf + 1))
-        fptr, fidx, fslots = _block_csr(find, np.diff(find), rf, newid[c[ff]])
-        self.nf = 3 * Nf
-        take = np.empty(int(fptr[-1]), dtype=idx_t)
-        take[fslots.reshape(-1)] = slots[ff].reshape(-1)
-        self.ff_take = take
-        self.ff_indptr = fptr.astype(idx_t)
-        self.ff_indices = fidx.astype(idx_t)
+        # deleting rows and columns keeps the CSR order: the free-free entries are the
+        # slots whose row and column are both free, in increasing order
+        freed = np.zeros(self.n, dtype=bool)
+        freed[(3 * np.asarray(free_nodes, dtype=np.int64)[:, None] + np.arange(3)).ravel()] = True
+        newdof = (np.cumsum(freed) - 1).astype(idx_t)
+        rowfree = np.repeat(freed, np.diff(indptr))
+        keep = rowfree & freed[self.indices]
+        self.ff_take = np.flatnonzero(keep).astype(idx_t)
+        self.nf = int(freed.sum())
+        cs = np.zeros(self.nnz + 1, dtype=np.int64)
+        np.cumsum(keep, out=cs[1:])
+        self.ff_indptr = np.append(0, cs[indptr[1:]][freed]).astype(idx_t)
+        self.ff_indices = newdof[self.indices[self.ff_take]]
 
     def assemble(self, Ke: np.ndarray) -> sp.csr_matrix:
         """Global CSR matrix from element matrices ``Ke`` of shape (ne, nloc, 3, nloc, 3)."""
-        ne, nl = self.shape_e
-        blocks = np.ascontiguousarray(Ke.transpose(0, 1, 3, 2, 4)).reshape(ne * nl * nl, 9)
-        sums = self._S @ blocks  # (npairs, 9)
-        data = np.empty(self.nnz)
-        data[self._slots] = sums.reshape(-1)
+        data = np.zeros(self.nnz)
+        self.add(data, slice(None), Ke)
         return self.matrix(data)
+
+    def add(self, data: np.ndarray, elements: slice, Ke: np.ndarray) -> None:
+        """Add the element matrices ``Ke`` of ``elements`` into the CSR ``data`` (in place)."""
+        np.add.at(data, self.perm[elements].reshape(-1), Ke.reshape(-1))
 
     def matrix(self, data: np.ndarray) -> sp.csr_matrix:
         """CSR matrix on this pattern with the given ``data`` (no copy of the pattern)."""
@@ -218,3 +221,40 @@ def svk_element_arrays(
             for i in range(3):
                 Ke[:, :, i, :, i] += Ssum
     return fe, Ke
+
+
+CHUNK = 1024  # elements per kernel call: keeps the element arrays (~10 MB) in cache
+
+
+def assemble_svk(
+    pattern: BlockPattern, G: np.ndarray, dx: np.ndarray, gdofs: np.ndarray, lam: float,
+    mu: float, U: np.ndarray | None, tangent: bool = True, chunk: int = CHUNK,
+) -> tuple[np.ndarray | None, np.ndarray | None]:
+    """Chunked :func:`svk_element_arrays` + assembly.
+
+    Parameters
+    ----------
+    pattern : BlockPattern
+    G, dx, lam, mu, tangent : see :func:`svk_element_arrays` (all elements)
+    gdofs : ndarray, shape (ne, 3 nloc), int
+        Global DOF of each element DOF (for the internal force).
+    U : ndarray, shape (ne, nloc, 3), or None (linear stiffness)
+
+    Returns
+    -------
+    f : ndarray, shape (3 nnodes,), N, or None (linear)
+    data : ndarray, shape (pattern.nnz,), N/m, or None
+        CSR data of the global tangent (``pattern.matrix(data)``).
+    """
+    ne = G.shape[1]
+    f = None if U is None else np.zeros(pattern.n)
+    data = np.zeros(pattern.nnz) if tangent else None
+    for e0 in range(0, ne, chunk):
+        sl = slice(e0, min(ne, e0 + chunk))
+        fe, Ke = svk_element_arrays(G[:, sl], dx[:, sl], lam, mu,
+                                    None if U is None else U[sl], tangent=tangent)
+        if f is not None and fe is not None:
+            np.add.at(f, gdofs[sl].reshape(-1), fe.reshape(-1))
+        if data is not None and Ke is not None:
+            pattern.add(data, sl, Ke)
+    return f, data

@@ -53,7 +53,7 @@ from skfem import (
     asm,
 )
 
-from fem._continuum._assembly import BlockPattern, svk_element_arrays
+from fem._continuum._assembly import BlockPattern, assemble_svk
 from fem._continuum._common import (
     IsotropicMaterial,
     RigidRotation,
@@ -340,9 +340,9 @@ class SolidModel:
         read-only pattern arrays)."""
         if self._Klin is None:
             lam, mu = self.material.lame
-            _, Ke = svk_element_arrays(self._Gq, self._dxq, lam, mu, None)
-            assert Ke is not None
-            self._Klin = self.pattern.assemble(Ke)
+            _, data = assemble_svk(self.pattern, self._Gq, self._dxq, self.gdofs, lam, mu, None)
+            assert data is not None
+            self._Klin = self.pattern.matrix(data)
         return self.pattern.matrix(self._Klin.data.copy())
 
     def free_block(self, K: sp.csr_matrix) -> sp.csr_matrix:
@@ -354,10 +354,10 @@ class SolidModel:
         """Total-Lagrangian SVK internal force (3n,) N and consistent tangent (3n, 3n)."""
         lam, mu = self.material.lame
         U = u.reshape(-1, 3)[self.edofs.T]  # (ne, nloc, 3)
-        fe, Ke = svk_element_arrays(self._Gq, self._dxq, lam, mu, U, tangent=tangent)
-        assert fe is not None
-        f = np.bincount(self.gdofs.ravel(), weights=fe.ravel(), minlength=self.ndof)
-        return f, (self.pattern.assemble(Ke) if Ke is not None else None)
+        f, data = assemble_svk(self.pattern, self._Gq, self._dxq, self.gdofs, lam, mu, U,
+                               tangent=tangent)
+        assert f is not None
+        return f, (self.pattern.matrix(data) if data is not None else None)
 
     def torque(self, reactions: np.ndarray, u: np.ndarray | None = None) -> float:
         """Torque about the drive axis of the driven-node reactions (3n,), N·m."""

@@ -1,0 +1,92 @@
+"""``flexure report``: analyse a design, check it against the paper, write the report."""
+
+from __future__ import annotations
+
+import argparse
+import dataclasses
+import math
+from typing import Any
+
+import flexure
+from cli._common import add_design_arguments, design_from_args
+
+__all__ = ["register"]
+
+MODELS = ("beam",)
+
+
+def register(sub: Any) -> None:
+    """Add ``report`` to the sub-commands."""
+    p = sub.add_parser("report", help="analyse a design and write its report "
+                                      "(default: the paper's pivot)")
+    add_design_arguments(p)
+    p.add_argument("--model", choices=MODELS, default="beam",
+                   help="finite-element model (default: beam network)")
+    p.add_argument("--angle", default="60deg", metavar="ANGLE",
+                   help="largest rotation of the output pad (default 60deg)")
+    p.add_argument("--steps", type=int, default=12, help="nonlinear steps (default 12)")
+    p.add_argument("--temper", metavar="TEMPER",
+                   help="AISI 301 temper (annealed, 1/4-hard, 1/2-hard, 3/4-hard, full-hard)")
+    p.add_argument("--elements-per-beam", type=int, default=8, metavar="N")
+    p.add_argument("--mass", default="2mg", metavar="MASS",
+                   help="resonant mass m_r (default 2mg; ignored with --drive-frequency)")
+    p.add_argument("--arm", default="2.5mm", metavar="LENGTH", help="radius L of m_r")
+    p.add_argument("--z-max", default="0.8mm", metavar="LENGTH",
+                   help="actuator amplitude (default 0.8mm)")
+    p.add_argument("--wing-arm", default="4.4mm", metavar="LENGTH", help="L_w (default 4.4mm)")
+    p.add_argument("--drive-frequency", metavar="FREQ",
+                   help="drive frequency; m_r is then chosen to resonate there")
+    p.add_argument("--out", default="report", metavar="DIR",
+                   help="output folder (default ./report)")
+    p.add_argument("--json", action="store_true", help="print the JSON report to stdout")
+    p.set_defaults(func=_report)
+
+
+def _with_temper(design: flexure.PivotDesign, temper: str | None) -> flexure.PivotDesign:
+    if temper is None:
+        return design
+    if design.material.temper is None:
+        raise flexure.DesignError("--temper applies to AISI 301 designs only (this design has a "
+                                  f"user-defined material {design.material.name!r})")
+    return dataclasses.replace(design, material=flexure.steel_301(temper))
+
+
+def _report(args: argparse.Namespace) -> int:
+    design = _with_temper(design_from_args(args), args.temper)
+    q = flexure.parse_quantity
+    angle = q(args.angle, "angle", field="--angle")
+    ropt = flexure.ResonanceOptions(
+        z_max=q(args.z_max, "length", field="--z-max"),
+        resonant_mass=q(args.mass, "mass", field="--mass"),
+        arm=q(args.arm, "length", field="--arm"),
+        wing_arm=q(args.wing_arm, "length", field="--wing-arm"),
+        drive_frequency=(None if args.drive_frequency is None
+                         else q(args.drive_frequency, "frequency", field="--drive-frequency")),
+    )
+    aopt = flexure.AnalysisOptions(max_rotation=angle, n_steps=args.steps,
+                                   resonant_mass=ropt.resonant_mass, resonant_arm=ropt.arm)
+    model = flexure.BeamModelOptions(elements_per_beam=args.elements_per_beam)
+    rep = flexure.report(design, model, aopt, ropt)
+    written = flexure.write_report(rep, args.out)
+    if args.json:
+        from flexure._report_files import report_json
+
+        print(report_json(rep))
+        return 0
+    a, r = rep.analysis, rep.resonance
+    print(f"{design.kind} pivot, {a.model} model, to {math.degrees(a.max_rotation):.4g} deg")
+    print(f"  k_t (linear)        {a.stiffness_linear * 1e6:.4g} uN*m/rad")
+    print(f"  torque at max       {a.torque_at_max * 1e6:.4g} uN*m")
+    print(f"  peak von Mises      {a.peak_von_mises / 1e9:.4g} GPa")
+    sf = a.yield_safety_factor, a.fatigue_safety_factor
+    print("  safety (yield, fatigue)  "
+          + ", ".join("unknown" if v is None else f"{v:.3g}" for v in sf))
+    if a.axis_drift is not None:
+        print(f"  axis drift          {a.axis_drift * 1e6:.4g} um")
+    if r is not None:
+        print(f"  stroke              +-{math.degrees(r.stroke_amplitude):.4g} deg at "
+              f"{r.frequency:.4g} Hz (steady state, m_r = {r.resonant_mass * 1e6:.4g} mg)")
+    for c in rep.comparisons:
+        print(f"  paper: {c['claim']:24s} {c['verdict']}")
+    print(f"wrote {len(written)} files to {args.out}/ (report.md, report.json, pictures, DXF, SVG)")
+    return 0

@@ -1,0 +1,213 @@
+"""The design report: one analysis, its margins and its resonance, as data.
+
+:func:`report` runs the analysis and the stroke model and returns a
+:class:`DesignReport`; :meth:`DesignReport.as_dict` is the JSON document
+(SI units, every key names its unit); :func:`write_report` writes it with
+the Markdown report, the pictures and the files to cut.
+"""
+
+from __future__ import annotations
+
+import math
+import platform
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+from flexure._analysis import AnalysisOptions
+from flexure._analyze import ModelOptions, analyze
+from flexure._beam_model import BeamModelOptions
+from flexure._designfile import design_to_dict
+from flexure._designs import PivotDesign
+from flexure._outline import DesignSummary, summarize
+from flexure._resonance import ResonanceOptions, ResonanceSummary, resonance
+from flexure._results import PivotAnalysis
+
+__all__ = ["PAPER_CLAIMS", "DesignReport", "PaperClaim", "report", "versions"]
+
+
+@dataclass(frozen=True)
+class PaperClaim:
+    """A number Bhushan & Tomlin state, and how to compare it."""
+
+    key: str
+    text: str
+    value: float
+    unit: str
+    kind: str  # "equal" (within tolerance) or "below"
+    tolerance: float = 0.1
+
+
+#: The paper's claims about the pivot and the stroke (section II).
+PAPER_CLAIMS = (
+    PaperClaim("stiffness", "k_t = 20 uN*m/rad", 20e-6, "uN*m/rad", "equal"),
+    PaperClaim("torque_at_60deg", "60 deg at 20 uN*m", 20e-6, "uN*m", "equal"),
+    PaperClaim("peak_stress", "stresses below 0.8 GPa", 0.8e9, "GPa", "below"),
+    PaperClaim("stroke", "+-60 deg stroke", math.radians(60.0), "deg", "equal", 0.02),
+)
+
+
+def versions() -> dict[str, str]:
+    """Versions of flexure and the numerical libraries it ran with."""
+    import manifold3d
+    import scipy
+    import skfem
+
+    import flexure
+
+    def v(mod: Any) -> str:
+        return str(getattr(mod, "__version__", "unknown"))
+
+    return {"flexure": flexure.__version__, "python": platform.python_version(),
+            "numpy": np.__version__, "scipy": scipy.__version__, "skfem": v(skfem),
+            "manifold3d": v(manifold3d)}
+
+
+@dataclass(frozen=True, eq=False)
+class DesignReport:
+    """Everything the report says about one design.
+
+    Attributes
+    ----------
+    design : PivotDesign
+    summary : DesignSummary
+    analysis : PivotAnalysis
+    resonance : ResonanceSummary or None
+    comparisons : tuple of dict
+        The paper's claims beside the computed values.
+    versions : dict
+    """
+
+    design: PivotDesign
+    summary: DesignSummary
+    analysis: PivotAnalysis
+    resonance: ResonanceSummary | None
+    comparisons: tuple[dict[str, Any], ...]
+    versions: dict[str, str] = field(default_factory=versions)
+
+    def as_dict(self) -> dict[str, Any]:
+        """The JSON document of the report (SI units; keys carry the unit)."""
+        a = self.analysis
+        m = self.design.material
+        res: dict[str, Any] | None = None
+        if self.resonance is not None:
+            r = self.resonance
+            res = {
+                "frequency_Hz": r.frequency,
+                "natural_frequency_Hz": r.natural_frequency,
+                "stroke_amplitude_deg": math.degrees(r.stroke_amplitude),
+                "steady_state": r.steady_state,
+                "stability": r.stability,
+                "resonant_mass_kg": r.resonant_mass,
+                "mass_for_target_amplitude_kg": r.mass_for_target,
+                "target_amplitude_deg": (None if r.target_amplitude is None
+                                         else math.degrees(r.target_amplitude)),
+                "torque_curve_extrapolated": r.extrapolated,
+                "shooting_residual_rad": float(r.solution.residual),
+                "note": r.note,
+            }
+        c = a.curve
+        return {
+            "design": design_to_dict(self.design),
+            "derived": self.summary.as_dict(),
+            "material": {
+                "name": m.name, "temper": m.temper, "E_Pa": m.youngs_modulus,
+                "nu": m.poissons_ratio, "G_Pa": m.shear_modulus, "density_kg_per_m3": m.density,
+                "yield_Pa": m.yield_strength,
+                "compressive_yield_Pa": m.compressive_yield_strength,
+                "design_yield_Pa": m.design_yield_strength,
+                "ultimate_Pa": m.ultimate_strength, "fatigue_Pa": m.fatigue_strength,
+                "source": m.source,
+            },
+            "model": a.model,
+            "max_rotation_deg": math.degrees(a.max_rotation),
+            "stiffness_linear_Nm_per_rad": a.stiffness_linear,
+            "stiffness_secant_Nm_per_rad": a.stiffness_secant,
+            "stiffness_pure_torque_Nm_per_rad": a.stiffness_pure_torque,
+            "torque_at_max_Nm": a.torque_at_max,
+            "peak_von_mises_Pa": a.peak_von_mises,
+            "peak_location_m": [float(x) for x in a.peak_location],
+            "peak_angle_deg": math.degrees(a.peak_angle),
+            "yield_safety_factor": a.yield_safety_factor,
+            "fatigue_safety_factor": a.fatigue_safety_factor,
+            "axis_drift_m": a.axis_drift,
+            "parasitic_stiffness_ratios": dict(a.parasitic_ratios),
+            "modes_Hz": list(a.modes_hz),
+            "rotary_inertia_kg_m2": a.rotary_inertia,
+            "curve": {
+                "angle_deg": np.degrees(c.angles).tolist(),
+                "torque_Nm": c.torques.tolist(),
+                "tangent_stiffness_Nm_per_rad": c.tangent_stiffness.tolist(),
+                "secant_stiffness_Nm_per_rad": c.secant_stiffness.tolist(),
+                "peak_von_mises_Pa": c.peak_von_mises.tolist(),
+                "strain_energy_J": c.strain_energy.tolist(),
+            },
+            "resonance": res,
+            "paper_comparison": list(self.comparisons),
+            "details": dict(a.details),
+            "mesh": a.details.get("mesh"),
+            "versions": dict(self.versions),
+        }
+
+
+def _compare(analysis: PivotAnalysis, res: ResonanceSummary | None) -> tuple[dict[str, Any], ...]:
+    at_60 = math.isclose(analysis.max_rotation, math.radians(60.0), rel_tol=1e-9)
+    computed = {
+        "stiffness": analysis.stiffness_linear,
+        "torque_at_60deg": analysis.torque_at_max if at_60 else None,
+        "peak_stress": analysis.peak_von_mises if at_60 else None,
+        "stroke": None if res is None else res.stroke_amplitude,
+    }
+    scale = {"uN*m/rad": 1e6, "uN*m": 1e6, "GPa": 1e-9, "deg": 180 / math.pi}
+    rows = []
+    for claim in PAPER_CLAIMS:
+        value = computed[claim.key]
+        if value is None:
+            verdict, diff = "not computed (needs the 60 deg analysis / resonance)", None
+        else:
+            diff = value / claim.value - 1
+            if claim.kind == "below":
+                verdict = ("agrees (below)" if value < claim.value
+                           else f"differs: {diff:+.1%} above the claim")
+            else:
+                verdict = ("agrees" if abs(diff) <= claim.tolerance
+                           else f"differs by {diff:+.1%}")
+                if abs(diff) <= claim.tolerance:
+                    verdict += f" ({diff:+.1%})"
+        s = scale[claim.unit]
+        rows.append({"claim": claim.text, "paper": claim.value * s,
+                     "computed": None if value is None else value * s, "unit": claim.unit,
+                     "relative_difference": diff, "verdict": verdict})
+    return tuple(rows)
+
+
+def report(design: PivotDesign, model: ModelOptions | None = None,
+           options: AnalysisOptions | None = None,
+           resonance_options: ResonanceOptions | None = None, *,
+           with_resonance: bool = True) -> DesignReport:
+    """Analyse a design and put it in the paper's transmission.
+
+    Parameters
+    ----------
+    design : PivotDesign
+    model : BeamModelOptions, optional
+        The model (default the beam network).
+    options : AnalysisOptions, optional
+    resonance_options : ResonanceOptions, optional
+        The stroke set-up (paper defaults); its resonant mass and arm are also
+        used for the modes when ``options`` is not given.
+    with_resonance : bool
+        Run the stroke model.
+
+    Raises
+    ------
+    fem.ConvergenceError
+        A solver did not converge (no partial report is returned).
+    """
+    ropt = resonance_options or ResonanceOptions()
+    aopt = options or AnalysisOptions(resonant_mass=ropt.resonant_mass, resonant_arm=ropt.arm)
+    analysis = analyze(design, model or BeamModelOptions(), aopt)
+    res = resonance(analysis, ropt) if with_resonance else None
+    return DesignReport(design=design, summary=summarize(design), analysis=analysis,
+                        resonance=res, comparisons=_compare(analysis, res))

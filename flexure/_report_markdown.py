@@ -1,0 +1,115 @@
+"""The Markdown text of a design report, readable on its own."""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+
+from flexure._designfile import design_to_dict
+from flexure._report import DesignReport
+
+__all__ = ["markdown"]
+
+
+def _f(value: float | None, scale: float = 1.0, digits: int = 4, unit: str = "") -> str:
+    if value is None or (isinstance(value, float) and not math.isfinite(value)):
+        return "n/a"
+    return f"{value * scale:.{digits}g}{' ' + unit if unit else ''}"
+
+
+def markdown(rep: DesignReport, pictures: Sequence[str] = ()) -> str:
+    """Return the report as Markdown (pictures linked by file name)."""
+    a, d, s, r = rep.analysis, rep.design, rep.summary, rep.resonance
+    m = d.material
+    deg = math.degrees(a.max_rotation)
+    lines = [
+        f"# Pivot design report: {d.kind} pivot",
+        "",
+        f"Model: **{a.model}**; output pad turned about the fixed axis (x) to {deg:.4g} deg, "
+        "base pads clamped; geometrically nonlinear. flexure "
+        f"{rep.versions.get('flexure', '?')}.",
+        "",
+        "## Verdict",
+        "",
+    ]
+    ok_yield = a.yield_safety_factor is not None and a.yield_safety_factor > 1
+    ok_fatigue = a.fatigue_safety_factor is not None and a.fatigue_safety_factor > 1
+    lines += [
+        f"- Stiffness k_t = **{_f(a.stiffness_linear, 1e6)} uN*m/rad** (linear), torque at "
+        f"{deg:.4g} deg = **{_f(a.torque_at_max, 1e6)} uN*m**.",
+        f"- Peak von Mises stress **{_f(a.peak_von_mises, 1e-9, 3)} GPa**: yield safety "
+        f"factor {_f(a.yield_safety_factor, digits=3)} "
+        f"({'OK' if ok_yield else 'NOT OK'}), fatigue safety factor "
+        f"{_f(a.fatigue_safety_factor, digits=3)} "
+        f"({'OK' if ok_fatigue else 'NOT OK' if a.fatigue_safety_factor else 'unknown'}).",
+    ]
+    if r is not None:
+        lines.append(
+            f"- In the paper's transmission (m_r = {_f(r.resonant_mass, 1e6)} mg): steady-state "
+            f"stroke **+-{_f(r.stroke_amplitude, 180 / math.pi)} deg** at "
+            f"**{_f(r.frequency)} Hz** ({r.stability}).")
+    lines += ["", "## The paper's claims beside the computed values", "",
+              "| claim (Bhushan & Tomlin) | paper | computed | verdict |", "|---|---|---|---|"]
+    for c in rep.comparisons:
+        lines.append(f"| {c['claim']} | {_f(c['paper'])} {c['unit']} | "
+                     f"{_f(c['computed'])} {c['unit'] if c['computed'] is not None else ''} | "
+                     f"{c['verdict']} |")
+    lines += ["", "## Stiffness and stress", "", "| quantity | value |", "|---|---|"]
+    rows = [
+        ("linear k_t (fixed axis)", _f(a.stiffness_linear, 1e6, unit="uN*m/rad")),
+        ("k_t under a pure torque", _f(a.stiffness_pure_torque, 1e6, unit="uN*m/rad")),
+        (f"secant stiffness at {deg:.4g} deg", _f(a.stiffness_secant, 1e6, unit="uN*m/rad")),
+        (f"tangent stiffness at {deg:.4g} deg",
+         _f(float(a.curve.tangent_stiffness[-1]), 1e6, unit="uN*m/rad")),
+        (f"torque at {deg:.4g} deg", _f(a.torque_at_max, 1e6, unit="uN*m")),
+        ("peak von Mises", _f(a.peak_von_mises, 1e-9, 4, "GPa")),
+        ("at (x, y, z)", ", ".join(f"{v * 1e3:.4g}" for v in a.peak_location) + " mm"),
+        ("axis drift under a pure torque", _f(a.axis_drift, 1e6, unit="um")),
+        ("rotary inertia of the pivot", _f(a.rotary_inertia, 1e12, unit="mg*mm^2")),
+        ("first modes (with m_r at L)", ", ".join(f"{f:.4g}" for f in a.modes_hz) + " Hz"),
+    ]
+    lines += [f"| {k} | {v} |" for k, v in rows]
+    if a.parasitic_ratios:
+        lines += ["", "Off-axis stiffness over k_t (translations times L^2, L = resonant arm):", "",
+                  "| direction | at 0 deg | at max |", "|---|---|---|"]
+        keys = sorted({k.rsplit("_", 1)[0] for k in a.parasitic_ratios})
+        for k in keys:
+            lines.append(f"| {k.replace('_', ' ')} | {_f(a.parasitic_ratios.get(k + '_0deg'))} | "
+                         f"{_f(a.parasitic_ratios.get(k + '_max'))} |")
+    lines += ["", "## Material", "",
+              f"{m.name}, {m.temper or 'user defined'}: E = {_f(m.youngs_modulus, 1e-9)} GPa, "
+              f"nu = {m.poissons_ratio:.3g}, rho = {m.density:.5g} kg/m^3, yield used "
+              f"{_f(m.design_yield_strength, 1e-6)} MPa (lower of tensile and compressive), "
+              f"fatigue {_f(m.fatigue_strength, 1e-6, unit='MPa') if m.fatigue_strength else 'unknown'}."
+              f" Source: {m.source}.", "",
+              "## Design", "", "| parameter | value |", "|---|---|"]
+    for k, v in design_to_dict(d)["pivot"].items():
+        lines.append(f"| {k} | {v} |")
+    w, h = s.footprint * 1e3
+    lines += [f"| footprint | {w:.4g} mm x {h:.4g} mm |",
+              f"| outline area | {s.outline_area * 1e6:.5g} mm^2 |",
+              f"| mass | {s.mass * 1e6:.4g} mg |"]
+    if r is not None:
+        lines += ["", "## Resonance (paper eq. 1-2)", "",
+                  f"Drive z = {_f(r.solution.parameters.z_max, 1e3)} mm sin(wt); the pivot's "
+                  "torque-angle curve is the spring; the amplitude is the periodic steady state found by "
+                  f"shooting (residual {r.solution.residual:.2g} rad), not a transient.", "",
+                  "| quantity | value |", "|---|---|",
+                  f"| drive frequency | {_f(r.frequency)} Hz |",
+                  f"| small-angle natural frequency | {_f(r.natural_frequency)} Hz |",
+                  f"| stroke amplitude (steady state) | +-{_f(r.stroke_amplitude, 180 / math.pi)}"
+                  " deg |",
+                  f"| resonant mass m_r | {_f(r.resonant_mass, 1e6)} mg |",
+                  f"| m_r for +-{_f(r.target_amplitude, 180 / math.pi)} deg at this frequency | "
+                  f"{_f(r.mass_for_target, 1e6, unit='mg')} |"]
+        if r.extrapolated:
+            lines.append("\nThe orbit goes beyond the analysed angle; there the torque curve is "
+                         "continued with its end tangent.")
+        if r.note:
+            lines.append(f"\nNote: {r.note}")
+    if pictures:
+        lines += ["", "## Pictures", ""]
+        lines += [f"![{p}]({p})" for p in pictures]
+    lines += ["", "## Files to cut", "",
+              "`pivot.dxf` (mm, layer CUT, true arcs) and `pivot.svg` (mm), drawn 1:1.", ""]
+    return "\n".join(lines)
