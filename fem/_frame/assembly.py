@@ -278,9 +278,22 @@ class FreeSolver:
 
         return solve
 
-    def solve(self, data: _F, rhs: _F) -> _F:
-        """Solve ``K_ff x = rhs`` given the full CSC data of the reduced matrix."""
-        return self.factor(data)(rhs)
+    def solve(self, data: _F, rhs: _F, refine: int = 2) -> _F:
+        """Solve ``K_ff x = rhs`` given the full CSC data of the reduced matrix.
+
+        ``refine`` steps of iterative refinement with the same factors: pivot
+        networks mix axial stiffnesses ~1e4 times their bending ones, and one
+        refinement recovers the digits the direct solve loses to that
+        conditioning (k_t reproducible to ~1e-12 instead of ~1e-9).
+        """
+        solve = self.factor(data)
+        x = solve(rhs)
+        if refine and self.n:
+            mat = sp.csc_matrix((data[self.keep], self.indices, self.indptr),
+                                shape=(self.n, self.n))
+            for _ in range(refine):
+                x = x + solve(rhs - mat @ x)
+        return x
 
 
 def factorize(mat: sp.csc_matrix) -> Any:

@@ -106,7 +106,9 @@ def test_nonlinear_small_load_matches_linear() -> None:
         solve_frame_nonlinear(model, lc, [1.0], options=FrameNewtonOptions(force_tol=1e-12)).final,
     )
     assert nl.peak_value == pytest.approx(lin.peak_value, rel=1e-4)  # O(theta) nonlinearity
-    assert nl.peak_element == lin.peak_element
+    # The peak sits on the same element, or on one the symmetry makes equally stressed
+    # (a tie broken by round-off).
+    assert lin.element_max[nl.peak_element] == pytest.approx(lin.peak_value, rel=1e-4)
 
 
 def test_needs_rectangular_sections() -> None:
