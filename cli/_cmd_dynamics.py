@@ -19,9 +19,9 @@ import numpy as np
 from cli._common import dump_json
 from flexure._dynamics import (
     AmplitudeTuning,
+    IntegrationOptions,
     PeriodicSolution,
     PitchParameters,
-    IntegrationOptions,
     StrokeParameters,
     TorqueCurve,
     frequency_response,

@@ -19,4 +19,4 @@ from fem._continuum import *  # noqa: F403
 from fem._errors import ConvergenceError, ModelError
 from fem._frame import *  # noqa: F403
 
-__all__ = ["ConvergenceError", "ModelError", *_frame.__all__, *_continuum.__all__]  # noqa: PLE0604
+__all__ = ["ConvergenceError", "ModelError", *_frame.__all__, *_continuum.__all__]

@@ -11,6 +11,7 @@ rotation axis and carries the prescribed rotation or the applied torque.
 
 from __future__ import annotations
 
+import itertools
 from dataclasses import dataclass
 
 import numpy as np
@@ -105,9 +106,9 @@ def _network_model(net: BeamNetwork, design: PivotDesign, options: BeamModelOpti
     def node(p: NDArray[np.float64]) -> int:
         key = tuple(np.round(p, 15))
         if key not in index:
-            index[key] = len(nodes)  # type: ignore[index]
+            index[key] = len(nodes)
             nodes.append(np.asarray(p, dtype=float))
-        return index[key]  # type: ignore[index]
+        return index[key]
 
     bodies: list[list[int]] = []
     output_node = mass_node = -1
@@ -139,7 +140,7 @@ def _network_model(net: BeamNetwork, design: PivotDesign, options: BeamModelOpti
             chain.append(len(nodes) - 1)
         chain.append(node(seg.end))
         section = fem.RectangularSection(width=seg.width, thickness=seg.thickness)
-        for a, b in zip(chain[:-1], chain[1:], strict=True):
+        for a, b in itertools.pairwise(chain):
             elements.append((a, b))
             sections.append(section)
             is_beam.append(seg.role is SegmentRole.BEAM)

@@ -103,7 +103,8 @@ def export(design: PivotDesign, out_dir: str | os.PathLike[str], *,
         for ext in ("stl", "ply", "glb"):
             written.append(geometry.write_solid(solid, folder / f"{name}.{ext}", units="mm"))
     if meshes is not None:
-        for label, mesh in zip(("2d", "3d"), meshes, strict=True):
+        tri, tet = meshes
+        for label, mesh in (("2d", tri), ("3d", tet)):
             for ext in ("vtu", "xdmf", "msh"):
                 written.append(geometry.write_mesh(mesh, folder / f"{name}-{label}.{ext}"))
     if "png" in formats:

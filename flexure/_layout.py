@@ -139,7 +139,7 @@ def _serpentine_branch(b: _Builder, d: SerpentinePivot, uc: float, s: float, mir
         b.solid(U(u_rel_centre - c / 2), U(u_rel_centre + c / 2), v_from, v_to)
 
     # Beams.
-    for k, v in enumerate(vs):
+    for v in vs:
         b.solid(U(-L / 2), U(L / 2), v - w / 2, v + w / 2)
         b.segment((U(-L / 2), v), (U(L / 2), v), w, SegmentRole.BEAM)
     # Joint blocks: one at every beam end that carries a connector (all of them).
@@ -153,7 +153,7 @@ def _serpentine_branch(b: _Builder, d: SerpentinePivot, uc: float, s: float, mir
     pad_point = (U(bottom_c), v_pad_edge)
     output_ref.append(pad_point)
     joints[(0, 0)].append((U(bottom_c), vs[0] - s * w / 2))
-    b.segment(pad_point, (U(bottom_c), vs[0] - s * w / 2), d.connector_length, SegmentRole.CONNECTOR)
+    b.segment(pad_point, (U(bottom_c), vs[0] - s * w / 2), c, SegmentRole.CONNECTOR)
     # Beam k -> k + 1: top for even k, bottom for odd k.
     for k in range(d.n_beams - 1):
         end = 1 if k % 2 == 0 else 0

@@ -6,10 +6,12 @@ import json
 import math
 import os
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 from matplotlib.collections import LineCollection
 from matplotlib.figure import Figure
+from matplotlib.tri import Triangulation
 
 from flexure._dynamics import plot_time_history
 from flexure._export import export
@@ -91,16 +93,16 @@ def _field_plot(rep: DesignReport, path: Path) -> Path | None:
         ax.plot(ring_mm[:, 0], ring_mm[:, 1], color="0.5", lw=0.5, zorder=1)
     vmax = max(float(np.max(f.values)), 1.0)
     if f.segments is not None:
-        lines = LineCollection(f.segments[:, :, :2] * 1e3, array=f.values / 1e9, cmap="inferno",
-                               linewidths=2.5, zorder=2)
+        lines = LineCollection(list(f.segments[:, :, :2] * 1e3), array=f.values / 1e9,
+                               cmap="inferno", linewidths=2.5, zorder=2)
         lines.set_clim(0.0, vmax / 1e9)
         ax.add_collection(lines)
-        mappable = lines
+        mappable: Any = lines
     else:
         assert f.points is not None and f.triangles is not None
-        mappable = ax.tripcolor(f.points[:, 0] * 1e3, f.points[:, 1] * 1e3, f.triangles,
-                                f.values / 1e9, shading="gouraud", cmap="inferno",
-                                vmin=0.0, vmax=vmax / 1e9, zorder=2)
+        tri = Triangulation(f.points[:, 0] * 1e3, f.points[:, 1] * 1e3, f.triangles)
+        mappable = ax.tripcolor(tri, np.asarray(f.values) / 1e9, shading="gouraud",
+                                cmap="inferno", vmin=0.0, vmax=vmax / 1e9)
     loc = a.peak_location * 1e3
     ax.plot(loc[0], loc[1], "c+", ms=14, mew=2, zorder=3, label="peak")
     fig.colorbar(mappable, ax=ax, label="von Mises (GPa)")

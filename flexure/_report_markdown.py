@@ -80,7 +80,7 @@ def markdown(rep: DesignReport, pictures: Sequence[str] = ()) -> str:
               f"{m.name}, {m.temper or 'user defined'}: E = {_f(m.youngs_modulus, 1e-9)} GPa, "
               f"nu = {m.poissons_ratio:.3g}, rho = {m.density:.5g} kg/m^3, yield used "
               f"{_f(m.design_yield_strength, 1e-6)} MPa (lower of tensile and compressive), "
-              f"fatigue {_f(m.fatigue_strength, 1e-6, unit='MPa') if m.fatigue_strength else 'unknown'}."
+              f"fatigue {_f(m.fatigue_strength, 1e-6, unit='MPa') if m.fatigue_strength else '?'}."
               f" Source: {m.source}.", "",
               "## Design", "", "| parameter | value |", "|---|---|"]
     for k, v in design_to_dict(d)["pivot"].items():
@@ -91,8 +91,10 @@ def markdown(rep: DesignReport, pictures: Sequence[str] = ()) -> str:
               f"| mass | {s.mass * 1e6:.4g} mg |"]
     if r is not None:
         lines += ["", "## Resonance (paper eq. 1-2)", "",
-                  f"Drive z = {_f(r.solution.parameters.z_max, 1e3)} mm sin(wt); the pivot's "
-                  "torque-angle curve is the spring; the amplitude is the periodic steady state found by "
+                  f"Drive z = {_f(getattr(r.solution.parameters, 'z_max', None), 1e3)} mm "
+                  "sin(wt); the pivot's "
+                  "torque-angle curve is the spring; the amplitude is the periodic steady state "
+                  "found by "
                   f"shooting (residual {r.solution.residual:.2g} rad), not a transient.", "",
                   "| quantity | value |", "|---|---|",
                   f"| drive frequency | {_f(r.frequency)} Hz |",

@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 from flexure._dynamics import (
     IntegrationOptions,
@@ -53,7 +53,7 @@ class ResonanceOptions:
     drive_frequency: float | None = None
     target_amplitude: float | None = math.radians(60.0)
     include_pivot_inertia: bool = True
-    integration: IntegrationOptions = IntegrationOptions()
+    integration: IntegrationOptions = field(default_factory=IntegrationOptions)
 
 
 @dataclass(frozen=True, eq=False)

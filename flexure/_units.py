@@ -73,7 +73,8 @@ def parse_quantity(value: object, dimension: str, *, field: str = "value") -> fl
         raise KeyError(f"unknown dimension {dimension!r}")
     target = DIMENSIONS[dimension]
     if isinstance(value, bool):
-        raise UnitError(f"{field}: expected a quantity with units of {target or '1'}, got {value!r}")
+        raise UnitError(
+            f"{field}: expected a quantity with units of {target or '1'}, got {value!r}")
     if isinstance(value, (int, float)):
         number = float(value)
     elif isinstance(value, str):
@@ -96,7 +97,8 @@ def parse_quantity(value: object, dimension: str, *, field: str = "value") -> fl
                 factor = _factor(str(q.units), target)
             except pint.DimensionalityError:
                 raise UnitError(
-                    f"{field}: {value!r} is not {_article(dimension)} {dimension.replace('_', ' ')} "
+                    f"{field}: {value!r} is not {_article(dimension)} "
+                    f"{dimension.replace('_', ' ')} "
                     f"(expected units compatible with {target or 'dimensionless'})"
                 ) from None
             if factor is None:  # offset units (degC): let pint convert

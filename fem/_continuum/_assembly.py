@@ -10,11 +10,8 @@ is ever formed (on this machine class fresh large arrays cost more than the arit
 Dirichlet condensation (all three DOFs of a node fixed or free together) is a
 precomputed gather of the free–free slots.
 
-Element matrices of elasticity are written as ``sum_q w_q B_q^T D B_q`` (Voigt form of
-the Green–Lagrange strain variation, engineering shear strains, ``D`` the isotropic /
-Saint Venant–Kirchhoff elasticity matrix) plus, for the geometrically nonlinear case, the
-initial-stress term ``delta_ij g_a . S g_b``; the quadrature points are folded into the
-contraction so each element matrix is one batched matrix product.
+Element matrices of elasticity (see :func:`svk_element_arrays`) are batched small matrix
+products with the quadrature points folded into the contraction.
 """
 
 from __future__ import annotations
@@ -45,7 +42,7 @@ def _block_csr(nind: np.ndarray, m: np.ndarray, rows: np.ndarray, cols: np.ndarr
     ``m`` pairs per row).  Returns ``(indptr, indices, slots)`` with ``slots[k, i, j]`` the
     CSR position of entry ``(3 rows[k] + i, 3 cols[k] + j)``."""
     nrow = nind.size - 1
-    it = np.int32 if 9 * int(nind[-1]) < 2**31 - 1 else np.int64
+    it: type[np.signedinteger] = np.int32 if 9 * int(nind[-1]) < 2**31 - 1 else np.int64
     ij = np.arange(3, dtype=it)
     nr = nind[rows].astype(it)
     base = 9 * nr + 3 * (np.arange(rows.size, dtype=it) - nr)
@@ -158,7 +155,18 @@ def svk_element_arrays(
     G: np.ndarray, dx: np.ndarray, lam: float, mu: float, U: np.ndarray | None,
     tangent: bool = True,
 ) -> tuple[np.ndarray | None, np.ndarray | None]:
-    """Element internal forces and tangents of (geometrically nonlinear) elasticity.
+    r"""Element internal forces and tangents of (geometrically nonlinear) elasticity.
+
+    With ``v_ai = (F g_a)_i`` (``g_a`` the reference gradient of shape function ``a``) the
+    Saint Venant–Kirchhoff tangent is
+
+    .. math:: K_{aibj} = \sum_q w_q [\lambda v_{ai} v_{bj} + \mu v_{aj} v_{bi}
+              + \mu (F F^T)_{ij}\, g_a\cdot g_b + \delta_{ij}\, g_a\cdot S g_b],
+
+    evaluated as one batched product ``V^T V`` (``V`` stacks ``sqrt(w_q) v`` over the
+    quadrature points), its ``i <-> j`` transpose, one product ``(mu F F^T)_q^T (w g g^T)_q``
+    summed over ``q`` and the initial-stress blocks.  Linear elasticity is ``F = I``,
+    ``S = 0``.
 
     Parameters
     ----------
@@ -182,44 +190,52 @@ def svk_element_arrays(
         Consistent (symmetric) tangent / linear stiffness.
     """
     nq, ne, nl, _ = G.shape
-    D = elasticity_matrix(lam, mu)
     eye = np.eye(3)
     fe = None if U is None else np.zeros((ne, nl, 3))
-    B = np.empty((ne, nq, 6, nl, 3)) if tangent else None
-    Ssum = np.zeros((ne, nl, nl)) if (tangent and U is not None) else None
+    nt = ne if tangent else 0  # tangent work arrays are empty without tangent
+    V = np.empty((nt, nq, nl, 3))  # sqrt(w) F g_a
+    GG = np.zeros((nt, nl, nl)) if U is None else np.empty((nt, nq, nl * nl))
+    FF = np.empty((nt, nq, 9))  # mu F F^T
+    Ssum = np.zeros((nt, nl, nl))
+    sw = np.sqrt(dx)
+    Ut = None if U is None else np.swapaxes(U, 1, 2)  # (ne, 3, nl)
     for q in range(nq):
         g = G[q]  # (ne, nl, 3)
-        w = dx[q]  # (ne,)
-        if U is None:
-            F = np.broadcast_to(eye, (ne, 3, 3))
-        else:
-            F = eye + np.einsum("eai,eaJ->eiJ", U, g)
-            E = 0.5 * (np.einsum("ekI,ekJ->eIJ", F, F) - eye)
-            S = 2 * mu * E
-            S[:, [0, 1, 2], [0, 1, 2]] += lam * np.trace(E, axis1=1, axis2=2)[:, None]
-            P = F @ S
-            assert fe is not None
-            fe += np.einsum("eiJ,eaJ->eai", P * w[:, None, None], g)
-            if Ssum is not None:
-                gS = g @ (S * w[:, None, None])  # (ne, nl, 3)
-                Ssum += gS @ np.swapaxes(g, 1, 2)
-        if B is not None:
-            # dE_IJ / du_ai = sym(F_iI g_aJ); engineering shear rows 2 sym(...)
-            FI = F[:, None, :, _VI]  # (ne, 1, i, 6) -> F_iI
-            FJ = F[:, None, :, _VJ]
-            gI = g[:, :, None, _VI]  # (ne, a, 1, 6) -> g_aI
-            gJ = g[:, :, None, _VJ]
-            Bq = FI * gJ + FJ * gI  # (ne, a, i, 6)
-            Bq[..., :3] *= 0.5
-            B[:, q] = np.moveaxis(Bq, 3, 1) * np.sqrt(w)[:, None, None, None]
-    Ke = None
-    if B is not None:
-        Bm = B.reshape(ne, nq * 6, 3 * nl)
-        DB = np.einsum("mn,eqnx->eqmx", D, B.reshape(ne, nq, 6, 3 * nl)).reshape(ne, nq * 6, -1)
-        Ke = np.matmul(np.swapaxes(Bm, 1, 2), DB).reshape(ne, nl, 3, nl, 3)
-        if Ssum is not None:
-            for i in range(3):
-                Ke[:, :, i, :, i] += Ssum
+        w = dx[q][:, None, None]
+        gw = g * sw[q][:, None, None]
+        gwt = np.swapaxes(gw, 1, 2)
+        if Ut is None:
+            if tangent:
+                V[:, q] = gw
+                GG += gw @ gwt
+            continue
+        F = eye + Ut @ g  # F_iJ = delta_iJ + sum_a U_ai g_aJ
+        E = 0.5 * (np.swapaxes(F, 1, 2) @ F - eye)
+        S = 2 * mu * E
+        S[:, [0, 1, 2], [0, 1, 2]] += lam * np.trace(E, axis1=1, axis2=2)[:, None]
+        assert fe is not None
+        fe += g @ np.swapaxes(F @ (S * w), 1, 2)  # sum_J w P_iJ g_aJ
+        if tangent:
+            Ft = np.swapaxes(F, 1, 2)
+            V[:, q] = gw @ Ft
+            GG[:, q] = (gw @ gwt).reshape(ne, -1)
+            FF[:, q] = (mu * (F @ Ft)).reshape(ne, 9)
+            Ssum += gw @ S @ gwt
+    if not tangent:
+        return fe, None
+    Vm = V.reshape(ne, nq, 3 * nl)
+    VV = (np.swapaxes(Vm, 1, 2) @ Vm).reshape(ne, nl, 3, nl, 3)
+    Ke = lam * VV
+    Ke += mu * VV.transpose(0, 1, 4, 3, 2)
+    if U is None:
+        GG *= mu
+        for i in range(3):
+            Ke[:, :, i, :, i] += GG
+    else:
+        M = (np.swapaxes(FF, 1, 2) @ GG).reshape(ne, 3, 3, nl, nl)  # (e, i, j, a, b)
+        Ke += M.transpose(0, 3, 1, 4, 2)
+        for i in range(3):
+            Ke[:, :, i, :, i] += Ssum
     return fe, Ke
 
 

@@ -571,13 +571,28 @@ def _newton(model: SolidModel, u0: np.ndarray, angle: float, dn3: np.ndarray,
     u[dn3] = model.prescribed(angle, linear=False).ravel()
     prev = float("inf")
     for it in range(1, nl.max_iterations + 1):
-        f_int, K = model.internal_force_and_tangent(u)
-        assert K is not None
+        # the first iteration of an increment always needs the tangent; later ones first
+        # evaluate the (cheap, ~1/8 of the tangent) internal force alone
+        f_int, K = model.internal_force_and_tangent(u, tangent=it == 1)
         r = -f_int[free]
         rn = float(np.linalg.norm(r))
         ref = max(float(np.linalg.norm(np.delete(f_int, free))), 1e-30)
         if not np.isfinite(rn) or (it > 3 and rn > 1e3 * prev):
             return False, u0, it, f_int
+        if K is None and rn <= nl.force_tol * ref:
+            # residual converged: check the correction with the last factorisation
+            # (a tangent of the previous iterate) instead of factorising a new tangent
+            du = solver.resolve(r)
+            if du is not None and np.all(np.isfinite(du)):
+                unew = u.copy()
+                unew[free] += du
+                unorm = max(float(np.linalg.norm(unew)), 1e-300)
+                if float(np.linalg.norm(du)) <= nl.displacement_tol * unorm:
+                    f_int, _ = model.internal_force_and_tangent(unew, tangent=False)
+                    return True, unew, it, f_int
+        if K is None:
+            _, K = model.internal_force_and_tangent(u)
+        assert K is not None
         try:
             du = solver.solve(model.free_block(K), r)
         except (ConvergenceError, ModelError, RuntimeError):

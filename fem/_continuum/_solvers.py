@@ -202,10 +202,10 @@ class SPDSolver:
         self._sym: object = None  # CHOLMOD symbolic factor
         self._upper: np.ndarray | None = None  # CSR slots of the upper triangle
         self._rows: np.ndarray | None = None
-        self._I: np.ndarray | None = None  # CHOLMOD (cvxopt) triplet indices
-        self._J: np.ndarray | None = None
+        self._A: object = None  # cvxopt lower-triangular matrix on the pattern
         self._ml: object = None  # AMG hierarchy
         self._amg_iters = 0  # CG iterations with the fresh hierarchy
+        self._last: Callable[[np.ndarray], np.ndarray] | None = None  # last direct factor
 
     def _same_pattern(self, K: sp.csr_matrix) -> bool:
         if self._pattern is None:
@@ -233,9 +233,10 @@ class SPDSolver:
             raise ModelError("matrix contains non-finite entries")
         method = _resolve(opts.method, n, opts)
         t0 = time.perf_counter()
+        self._last = None
         if not self._same_pattern(K):
             self._pattern = (K.indptr, K.indices)
-            self._sym = self._upper = self._rows = self._I = self._J = self._ml = None
+            self._sym = self._upper = self._rows = self._A = self._ml = None
         bnorm = np.linalg.norm(b, axis=0)
         it = None
         if method == "amg":
@@ -260,6 +261,16 @@ class SPDSolver:
                         residual=rel)
         return x
 
+    def resolve(self, b: np.ndarray) -> np.ndarray | None:
+        """Solve with the factorisation of the last matrix passed to :meth:`solve` (direct
+        back-ends, one right-hand side), without refinement; None if there is none.
+
+        Used for the final convergence check of a Newton increment, where the residual
+        is already below tolerance and a new factorisation is not worth its cost."""
+        if self._last is None:
+            return None
+        return self._last(np.asarray(b, dtype=float))
+
     # ---------------------------------------------------------------------------------
     def _direct(self, method: str, K: sp.csr_matrix, b: np.ndarray, bnorm: np.ndarray
                 ) -> np.ndarray:
@@ -279,7 +290,7 @@ class SPDSolver:
         if method == "superlu":
             lu0 = spla.splu(
                 Ks.tocsc(),
-                permc_spec="MMD_AT_PLUS_A",
+                permc_spec="COLAMD",
                 diag_pivot_thresh=0.0,
                 options={"SymmetricMode": True},
             )
@@ -290,6 +301,8 @@ class SPDSolver:
         def solve(r: np.ndarray) -> np.ndarray:
             return scb * inner(scb * r)
 
+        if b.ndim == 1:
+            self._last = solve
         x = solve(b)
         for _ in range(3):  # iterative refinement for ill-conditioned (thin-plate) systems
             r = b - K @ x
@@ -317,12 +330,20 @@ class SPDSolver:
         if self._upper is None:
             assert self._rows is not None
             self._upper = np.flatnonzero(Ks.indices >= self._rows)
-            self._I = Ks.indices[self._upper].astype(np.int64)
-            self._J = self._rows[self._upper].astype(np.int64)
-        assert self._I is not None and self._J is not None
-        n = Ks.shape[0]
-        # lower triangle in CSC = upper triangle of the symmetric CSR matrix
-        A = cvxopt.spmatrix(Ks.data[self._upper], self._I, self._J, size=(n, n))
+        vals = cvxopt.matrix(Ks.data[self._upper])
+        if self._A is None:
+            assert self._rows is not None
+            n = Ks.shape[0]
+            # lower triangle in CSC = upper triangle of the symmetric CSR matrix; the
+            # triplets are already in CCS order, so later values are set in place
+            A0 = cvxopt.spmatrix(vals, cvxopt.matrix(Ks.indices[self._upper].astype(np.int64)),
+                                 cvxopt.matrix(self._rows[self._upper].astype(np.int64)),
+                                 size=(n, n))
+            if len(A0.V) == self._upper.size:  # no entry merged or dropped: reusable
+                self._A = A0
+        else:
+            self._A.V = vals  # type: ignore[attr-defined]
+        A = self._A if self._A is not None else A0
         if self._sym is None:
             self._sym = cc.symbolic(A, uplo="L")
         F = self._sym

@@ -7,8 +7,8 @@ import math
 import numpy as np
 
 from flexure._dynamics import (
-    PitchParameters,
     IntegrationOptions,
+    PitchParameters,
     pitch_magnitudes,
     steady_state,
     transient,

@@ -50,7 +50,8 @@ def test_custom_material_round_trip(tmp_path: Path) -> None:
 lengths = st.floats(min_value=30e-6, max_value=5e-3, allow_nan=False, allow_infinity=False)
 
 
-@settings(max_examples=40, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
+@settings(max_examples=40, deadline=None,
+          suppress_health_check=[HealthCheck.function_scoped_fixture])
 @given(L=lengths, w=lengths, g=st.floats(min_value=40e-6, max_value=1e-3), n=st.integers(1, 12),
        m=st.integers(1, 2), orient=st.sampled_from(["across", "along"]))
 def test_random_designs_round_trip(tmp_path: Path, L: float, w: float, g: float, n: int, m: int,

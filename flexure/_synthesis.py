@@ -1,0 +1,554 @@
+"""Synthesis: pivot geometries from a stiffness target and a stress limit.
+
+>>> import flexure
+>>> result = flexure.synthesize(20e-6, max_stress=0.8e9)     # doctest: +SKIP
+>>> result.best.design                                      # doctest: +SKIP
+
+The search, for each design family (:data:`flexure._synthesis_families.FAMILIES`):
+
+1. an outer loop over the integer parameters (``n_beams`` in series,
+   ``n_branches`` in parallel): the closed-form ideal pivot of each
+   combination (stress limit -> n L, stiffness -> w) screens out the ones
+   that cannot work (width below the minimum feature, too stubby, too big)
+   and ranks the rest by footprint area;
+2. for the best ``n_candidates`` combinations (and at least the best of every
+   family), SLSQP over the continuous ``beam_length`` and ``beam_width``
+   with the FE beam model (:mod:`flexure._synthesis_search`): smallest
+   footprint area with k_t on target and the peak von Mises stress at or
+   below the limit along the whole stroke to ``angle``;
+3. ranking of the feasible designs (footprint area, then stress margin; or
+   margin first), and verification of the best ``n_best`` with a finer
+   model: the plate model if :mod:`flexure` provides ``PlateModelOptions``
+   for the best one, otherwise (and for the others) the beam model with 16
+   elements per beam and 24 steps.
+
+The stiffness targeted is the **secant** stiffness T(angle) / angle by
+default (what the stroke sees at full amplitude), or the small-angle
+linear one (``stiffness="linear"``).  The gap, connector, pads, holes and
+fillets come from the template designs.
+"""
+
+from __future__ import annotations
+
+import concurrent.futures as cf
+import math
+import os
+from collections.abc import Callable, Mapping, Sequence
+from dataclasses import dataclass, replace
+from pathlib import Path
+from typing import Any
+
+import fem
+from flexure._analysis import AnalysisOptions
+from flexure._analyze import analyze
+from flexure._beam_model import BeamModelOptions
+from flexure._designfile import design_to_dict
+from flexure._designs import PivotDesign
+from flexure._errors import DesignError, FlexureError
+from flexure._materials import Material, steel_301
+from flexure._results import PivotAnalysis
+from flexure._sweep_point import _layout_geometry
+from flexure._synthesis_families import FAMILIES, Family, family
+from flexure._synthesis_search import ComboProblem, SearchOutcome, search_combo
+
+__all__ = ["DEFAULT_FAMILIES", "FAMILIES", "SynthesisCandidate", "SynthesisResult", "SynthesisTarget",
+           "Verification", "synthesize"]
+
+DEFAULT_FAMILIES: tuple[str, ...] = ("serpentine", "leaf-across", "leaf-along")
+#: The beam model of the search (the linear and nonlinear answers change by
+#: < 1e-7 relative from 4 to 8 elements per beam on the paper's pivot).
+SEARCH_MODEL = BeamModelOptions(elements_per_beam=4)
+VERIFY_MODEL = BeamModelOptions(elements_per_beam=16)
+_LENGTH_BOUNDS = (0.05e-3, 30e-3)
+_WIDTH_MAX = 3e-3
+
+
+@dataclass(frozen=True)
+class SynthesisTarget:
+    """What the synthesis aims at (SI units).
+
+    Attributes
+    ----------
+    stiffness : float, N*m/rad
+    measure : {"secant", "linear"}
+        Secant T(angle) / angle, or the small-angle k_t.
+    angle : float, rad
+        Stroke angle at which stress (and the secant stiffness) is taken.
+    allowable_stress : float, Pa
+        Limit on the peak von Mises stress along the stroke.
+    stress_basis : str
+        Where the limit comes from, in words.
+    thickness : float, m
+    material : Material
+    footprint : (float, float) or None, m
+        Largest outline width (x) and height (y).
+    tolerance : float
+        Relative tolerance on the stiffness.
+    """
+
+    stiffness: float
+    measure: str
+    angle: float
+    allowable_stress: float
+    stress_basis: str
+    thickness: float
+    material: Material
+    footprint: tuple[float, float] | None
+    tolerance: float
+
+
+@dataclass(frozen=True, eq=False)
+class Verification:
+    """A candidate re-analysed with a finer (or different) model.
+
+    Attributes
+    ----------
+    model : str
+        Which model and discretisation, in words.
+    stiffness : float, N*m/rad
+        The targeted measure.
+    peak_von_mises : float, Pa
+    stiffness_error : float
+        stiffness / target - 1.
+    stress_margin : float
+        allowable / peak - 1 (>= 0 meets the limit).
+    feasible : bool
+        Within the tolerance and the stress limit.
+    analysis : PivotAnalysis or None
+    note : str
+    """
+
+    model: str
+    stiffness: float
+    peak_von_mises: float
+    stiffness_error: float
+    stress_margin: float
+    feasible: bool
+    analysis: PivotAnalysis | None = None
+    note: str = ""
+
+
+@dataclass(frozen=True, eq=False)
+class SynthesisCandidate:
+    """A geometry found by the search (numbers from the search model, SI).
+
+    Attributes
+    ----------
+    design : PivotDesign
+    family : str
+    n_beams, n_branches : int
+    stiffness, stiffness_linear, stiffness_secant : float, N*m/rad
+    peak_von_mises : float, Pa
+    stiffness_error : float
+        stiffness / target - 1.
+    stress_margin : float
+        allowable / peak - 1.
+    yield_safety_factor, fatigue_safety_factor : float or None
+    footprint : (float, float), m
+    area : float, m^2
+        Footprint area (bounding box).
+    feasible : bool
+    evaluations : int
+        FE analyses spent on this combination.
+    message : str
+        Optimiser message.
+    verification : Verification or None
+    """
+
+    design: PivotDesign
+    family: str
+    n_beams: int
+    n_branches: int
+    stiffness: float
+    stiffness_linear: float
+    stiffness_secant: float
+    peak_von_mises: float
+    stiffness_error: float
+    stress_margin: float
+    yield_safety_factor: float | None
+    fatigue_safety_factor: float | None
+    footprint: tuple[float, float]
+    area: float
+    feasible: bool
+    evaluations: int
+    message: str
+    verification: Verification | None = None
+
+    def as_dict(self) -> dict[str, Any]:
+        """JSON-ready dict, unit-carrying keys."""
+        v = self.verification
+        return {
+            "family": self.family, "n_beams": self.n_beams, "n_branches": self.n_branches,
+            "feasible": self.feasible,
+            "stiffness_Nm_per_rad": self.stiffness,
+            "stiffness_linear_Nm_per_rad": self.stiffness_linear,
+            "stiffness_secant_Nm_per_rad": self.stiffness_secant,
+            "stiffness_error": self.stiffness_error,
+            "peak_von_mises_Pa": self.peak_von_mises, "stress_margin": self.stress_margin,
+            "yield_safety_factor": self.yield_safety_factor,
+            "fatigue_safety_factor": self.fatigue_safety_factor,
+            "footprint_m": list(self.footprint), "footprint_area_m2": self.area,
+            "evaluations": self.evaluations, "message": self.message,
+            "design": design_to_dict(self.design),
+            "verification": None if v is None else {
+                "model": v.model, "stiffness_Nm_per_rad": v.stiffness,
+                "peak_von_mises_Pa": v.peak_von_mises, "stiffness_error": v.stiffness_error,
+                "stress_margin": v.stress_margin, "feasible": v.feasible, "note": v.note},
+        }
+
+
+@dataclass(frozen=True, eq=False)
+class SynthesisResult:
+    """Ranked candidates of a synthesis.
+
+    Attributes
+    ----------
+    target : SynthesisTarget
+    candidates : tuple of SynthesisCandidate
+        Feasible ones first (ranked), then the others (closest first).
+    screened : tuple of (str, int, int, str)
+        (family, n_beams, n_branches, reason) of the combinations the closed
+        form ruled out or that were not searched.
+    n_evaluations : int
+        FE analyses in the search (verification not counted).
+    rank_by : str
+    """
+
+    target: SynthesisTarget
+    candidates: tuple[SynthesisCandidate, ...]
+    screened: tuple[tuple[str, int, int, str], ...]
+    n_evaluations: int
+    rank_by: str
+
+    @property
+    def feasible(self) -> tuple[SynthesisCandidate, ...]:
+        """The candidates that meet the targets in the search model."""
+        return tuple(c for c in self.candidates if c.feasible)
+
+    @property
+    def best(self) -> SynthesisCandidate:
+        """The best feasible candidate.
+
+        Raises
+        ------
+        DesignError
+            No candidate meets the targets (the message says what came closest).
+        """
+        if not self.feasible:
+            closest = self.candidates[0] if self.candidates else None
+            hint = "" if closest is None else (
+                f"; closest: {closest.family} n_beams={closest.n_beams} k_t error "
+                f"{closest.stiffness_error:+.2%}, stress margin {closest.stress_margin:+.2%}")
+            raise DesignError("no design of the searched families meets the targets "
+                              f"(relax the stress limit, the footprint or add families){hint}",
+                              field="target")
+        return self.feasible[0]
+
+    def export(self, out_dir: str | os.PathLike[str], formats: Sequence[str] = ("dxf",),
+               name: str = "pivot") -> list[Path]:
+        """Write the best design's files with :func:`flexure.export` (DXF by default)."""
+        from flexure._export import export
+
+        return export(self.best.design, out_dir, formats=formats, name=name)
+
+    def as_dict(self) -> dict[str, Any]:
+        """JSON-ready dict of the target and the candidates."""
+        t = self.target
+        return {
+            "target": {
+                "stiffness_Nm_per_rad": t.stiffness, "measure": t.measure,
+                "angle_rad": t.angle, "allowable_stress_Pa": t.allowable_stress,
+                "stress_basis": t.stress_basis, "thickness_m": t.thickness,
+                "material": t.material.name, "temper": t.material.temper,
+                "footprint_m": None if t.footprint is None else list(t.footprint),
+                "tolerance": t.tolerance},
+            "rank_by": self.rank_by,
+            "n_evaluations": self.n_evaluations,
+            "candidates": [c.as_dict() for c in self.candidates],
+            "screened": [{"family": f, "n_beams": n, "n_branches": m, "reason": r}
+                         for f, n, m, r in self.screened],
+        }
+
+
+def _allowable(material: Material, max_stress: float | None, safety: float | None,
+               strength: str) -> tuple[float, str]:
+    if max_stress is not None and safety is not None:
+        raise DesignError("give either max_stress or safety, not both", field="max_stress")
+    if max_stress is not None:
+        if not (math.isfinite(max_stress) and max_stress > 0):
+            raise DesignError(f"max_stress = {max_stress!r} must be > 0 Pa", field="max_stress")
+        return max_stress, f"max_stress = {max_stress / 1e6:.6g} MPa"
+    sf = 1.0 if safety is None else safety
+    if not (math.isfinite(sf) and sf > 0):
+        raise DesignError(f"safety = {safety!r} must be > 0", field="safety")
+    if strength not in ("fatigue", "yield"):
+        raise DesignError(f"strength = {strength!r} must be 'fatigue' or 'yield'",
+                          field="strength")
+    value, basis = None, strength
+    if strength == "fatigue":
+        value = material.fatigue_strength
+    if value is None:
+        value, basis = material.design_yield_strength, "design yield (fatigue unknown)" \
+            if strength == "fatigue" else "design yield"
+    if value is None:
+        raise DesignError(f"the material {material.name!r} has no strength data: give "
+                          "max_stress", field="max_stress")
+    return value / sf, f"{basis} strength {value / 1e6:.6g} MPa / safety {sf:g}"
+
+
+def _screen(fam: Family, template: PivotDesign, n: int, m: int, target: SynthesisTarget,
+            slenderness: float) -> tuple[ComboProblem | None, float, str]:
+    """Closed-form start of one combination: (problem or None, estimated area, reason)."""
+    mat, t = target.material, target.thickness
+    length, width = fam.starting_point(mat, t, n, m, target.stiffness,
+                                       target.allowable_stress, target.angle)
+    w_min = fam.width_minimum(template)
+    if not math.isfinite(width):
+        return None, math.inf, "no width gives the stiffness"
+    if width < w_min:  # narrowest beam: shorter beams for the stiffness, stress drops
+        k_at, _ = fam.closed_form(mat, t, n, m, length, w_min, target.angle)
+        length *= k_at / target.stiffness
+        width = w_min
+    if length / width < 0.7 * slenderness:
+        return None, math.inf, f"too stubby (L/w = {length / width:.3g} ideal)"
+    if not _LENGTH_BOUNDS[0] <= length <= _LENGTH_BOUNDS[1] or width > _WIDTH_MAX:
+        return None, math.inf, (f"out of bounds (L = {length * 1e3:.4g} mm, "
+                                f"w = {width * 1e3:.4g} mm ideal)")
+    try:
+        _, fw, fh = _layout_geometry(fam.design(template, length, width, n, m))
+    except FlexureError as exc:
+        return None, math.inf, f"invalid ideal design: {exc}"
+    if target.footprint is not None and (fw > 1.3 * target.footprint[0]
+                                         or fh > 1.3 * target.footprint[1]):
+        return None, math.inf, (f"too big (ideal {fw * 1e3:.3g} mm x {fh * 1e3:.3g} mm)")
+    bounds = ((max(_LENGTH_BOUNDS[0], slenderness * w_min), _LENGTH_BOUNDS[1]),
+              (w_min, _WIDTH_MAX))
+    return ComboProblem(
+        family=fam, template=template, n_beams=n, n_branches=m,
+        start=(min(max(length, bounds[0][0]), bounds[0][1]), width), bounds=bounds,
+        stiffness=target.stiffness, measure=target.measure,
+        allowable_stress=target.allowable_stress, footprint=target.footprint,
+        slenderness=slenderness,
+        options=AnalysisOptions(max_rotation=target.angle, drift=False, n_modes=0, n_steps=8),
+        model=SEARCH_MODEL), fw * fh, ""
+
+
+def _candidate(o: SearchOutcome, target: SynthesisTarget) -> SynthesisCandidate:
+    p = o.problem
+    assert o.design is not None
+    mat = target.material
+    peak = o.peak_von_mises
+    ys, fs = mat.design_yield_strength, mat.fatigue_strength
+    fp = o.footprint
+    err = o.stiffness / target.stiffness - 1
+    ok = abs(err) <= target.tolerance and peak <= target.allowable_stress
+    if target.footprint is not None:
+        ok = ok and fp[0] <= target.footprint[0] * (1 + 1e-9) \
+            and fp[1] <= target.footprint[1] * (1 + 1e-9)
+    return SynthesisCandidate(
+        design=o.design, family=p.family.name, n_beams=p.n_beams, n_branches=p.n_branches,
+        stiffness=o.stiffness, stiffness_linear=o.stiffness_linear,
+        stiffness_secant=o.stiffness_secant, peak_von_mises=peak, stiffness_error=err,
+        stress_margin=target.allowable_stress / peak - 1,
+        yield_safety_factor=None if ys is None else ys / peak,
+        fatigue_safety_factor=None if fs is None else fs / peak,
+        footprint=(float(fp[0]), float(fp[1])), area=float(fp[0] * fp[1]), feasible=ok,
+        evaluations=o.evaluations, message=o.message)
+
+
+def _verify(c: SynthesisCandidate, target: SynthesisTarget, plate: bool) -> Verification:
+    """Re-analyse a candidate: plate model if asked and available, else the fine beam model."""
+    import flexure
+
+    opts = AnalysisOptions(max_rotation=target.angle, n_steps=24, drift=True, n_modes=0)
+    note = ""
+    label = "beam, 16 elements per beam, 24 steps"
+    model: Any = VERIFY_MODEL
+    if plate:
+        plate_options = getattr(flexure, "PlateModelOptions", None)
+        if plate_options is None:
+            note = "flexure has no plate model (PlateModelOptions) yet: finer beam model used"
+        else:
+            model, label = plate_options(), "plate (PlateModelOptions defaults)"
+            opts = replace(opts, drift=False)
+    try:
+        a = analyze(c.design, model, opts)
+    except (FlexureError, fem.ConvergenceError, TypeError) as exc:
+        if model is VERIFY_MODEL:
+            return Verification(label, math.nan, math.nan, math.nan, math.nan, False,
+                                note=f"verification failed: {exc}")
+        note = f"plate verification failed ({exc}): finer beam model used"
+        label, model = "beam, 16 elements per beam, 24 steps", VERIFY_MODEL
+        a = analyze(c.design, model, replace(opts, drift=True))
+    k = a.stiffness_secant if target.measure == "secant" else a.stiffness_linear
+    err = k / target.stiffness - 1
+    margin = target.allowable_stress / a.peak_von_mises - 1
+    return Verification(label, k, a.peak_von_mises, err, margin,
+                        abs(err) <= target.tolerance and margin >= 0, a, note)
+
+
+def synthesize(target_stiffness: float, *, angle: float = math.radians(60.0),
+               max_stress: float | None = None, safety: float | None = None,
+               strength: str = "fatigue", stiffness: str = "secant",
+               thickness: float = 38e-6, temper: str = "full-hard",
+               material: Material | None = None,
+               footprint: tuple[float, float] | None = None,
+               families: Sequence[str] = DEFAULT_FAMILIES, max_beams: int = 16,
+               branches: Sequence[int] = (1, 2), n_best: int = 5,
+               n_candidates: int | None = None, tolerance: float = 0.01,
+               rank_by: str = "footprint", slenderness: float = 4.0,
+               templates: Mapping[str, PivotDesign] | None = None, verify: str = "auto",
+               jobs: int = 1, progress: Callable[[int, int], None] | None = None,
+               ) -> SynthesisResult:
+    """Search design families for pivots with a target stiffness that meet a stress limit.
+
+    Parameters
+    ----------
+    target_stiffness : float, N*m/rad
+        k_t to reach (paper: 20e-6).
+    angle : float, rad
+        Stroke amplitude at which the stress limit (and the secant stiffness)
+        applies (default 60 deg).
+    max_stress : float, Pa, optional
+        Limit on the peak von Mises stress along the stroke.
+    safety : float, optional
+        Instead of ``max_stress``: the limit is the material's ``strength``
+        divided by ``safety``.  With neither, ``safety = 1``.
+    strength : {"fatigue", "yield"}
+        Strength used with ``safety`` (fatigue falls back to the design yield
+        strength where the temper has no fatigue data).
+    stiffness : {"secant", "linear"}
+        Which k_t to match: T(angle) / angle or the small-angle one.
+    thickness : float, m
+        Sheet thickness (fixed; default 38 um).
+    temper : str
+        AISI 301 temper (ignored when ``material`` is given).
+    material : Material, optional
+    footprint : (float, float), m, optional
+        Largest outline width (x) and height (y).
+    families : sequence of str
+        Families to search (see :data:`flexure._synthesis_families.FAMILIES`).
+    max_beams : int
+        Largest ``n_beams`` tried for serpentines.
+    branches : sequence of int
+        ``n_branches`` values tried for serpentines.
+    n_best : int
+        Candidates verified and reported first.
+    n_candidates : int, optional
+        Integer combinations searched with FE (default ``max(n_best + 3, 6)``;
+        the best combination of every family is searched in any case).
+    tolerance : float
+        Relative tolerance on the stiffness (default 1 %).
+    rank_by : {"footprint", "margin"}
+        Rank feasible candidates by footprint area (then stress margin), or
+        by stress margin (then area).
+    slenderness : float
+        Smallest beam length / width accepted (beam-model validity).
+    templates : dict of str -> PivotDesign, optional
+        Per family, the design whose other fields (gap, pads, holes...) are kept.
+    verify : {"auto", "beam", "none"}
+        ``"auto"``: the best with the plate model if available (else the fine
+        beam model), the other reported ones with the fine beam model.
+    jobs : int
+        Worker processes for the FE searches.
+    progress : callable, optional
+        ``progress(done, total)`` after each searched combination.
+
+    Returns
+    -------
+    SynthesisResult
+
+    Raises
+    ------
+    DesignError
+        Bad targets or options.  Finding no feasible design is not an error
+        here; :attr:`SynthesisResult.best` raises then.
+    """
+    if not (math.isfinite(target_stiffness) and target_stiffness > 0):
+        raise DesignError(f"target stiffness = {target_stiffness!r} must be > 0 N*m/rad",
+                          field="stiffness")
+    if not (math.isfinite(angle) and 0 < angle <= math.pi):
+        raise DesignError(f"angle = {angle!r} rad must be in (0, 180] deg", field="angle")
+    if stiffness not in ("secant", "linear"):
+        raise DesignError(f"stiffness = {stiffness!r} must be 'secant' or 'linear'",
+                          field="stiffness")
+    if rank_by not in ("footprint", "margin"):
+        raise DesignError(f"rank_by = {rank_by!r} must be 'footprint' or 'margin'",
+                          field="rank_by")
+    if verify not in ("auto", "beam", "none"):
+        raise DesignError(f"verify = {verify!r} must be 'auto', 'beam' or 'none'",
+                          field="verify")
+    if not 0 < tolerance < 0.5:
+        raise DesignError(f"tolerance = {tolerance!r} must be in (0, 0.5)", field="tolerance")
+    if footprint is not None:
+        footprint = (float(footprint[0]), float(footprint[1]))
+        if not all(math.isfinite(v) and v > 0 for v in footprint):
+            raise DesignError(f"footprint = {footprint!r} must be two lengths > 0",
+                              field="footprint")
+    mat = material if material is not None else steel_301(temper)
+    allow, basis = _allowable(mat, max_stress, safety, strength)
+    target = SynthesisTarget(target_stiffness, stiffness, angle, allow, basis, thickness, mat,
+                             footprint, tolerance)
+    fams = [family(f) for f in families]
+    if not fams:
+        raise DesignError("give at least one family", field="families")
+
+    screened: list[tuple[str, int, int, str]] = []
+    viable: list[tuple[float, ComboProblem]] = []
+    for fam in fams:
+        template = fam.template((templates or {}).get(fam.name), mat, thickness)
+        for n, m in fam.integer_combinations(max_beams, tuple(branches)):
+            problem, area, reason = _screen(fam, template, n, m, target, slenderness)
+            if problem is None:
+                screened.append((fam.name, n, m, reason))
+            else:
+                viable.append((area, problem))
+    viable.sort(key=lambda t: t[0])
+    budget = n_candidates if n_candidates is not None else max(n_best + 3, 6)
+    chosen = [p for _, p in viable[:budget]]
+    for fam in fams:  # the best of every family, too
+        best_of = next((p for _, p in viable if p.family == fam), None)
+        if best_of is not None and best_of not in chosen:
+            chosen.append(best_of)
+    for _, p in viable:
+        if p not in chosen:
+            screened.append((p.family.name, p.n_beams, p.n_branches,
+                             "not searched (larger ideal footprint)"))
+
+    outcomes: list[SearchOutcome] = []
+    if jobs > 1 and len(chosen) > 1:
+        with cf.ProcessPoolExecutor(max_workers=min(jobs, len(chosen))) as pool:
+            futures = [pool.submit(search_combo, p, tolerance) for p in chosen]
+            for i, fut in enumerate(futures):
+                outcomes.append(fut.result())
+                if progress is not None:
+                    progress(i + 1, len(chosen))
+    else:
+        for i, p in enumerate(chosen):
+            outcomes.append(search_combo(p, tolerance))
+            if progress is not None:
+                progress(i + 1, len(chosen))
+
+    cands = [_candidate(o, target) for o in outcomes if o.design is not None]
+    for o in outcomes:
+        if o.design is None:
+            screened.append((o.problem.family.name, o.problem.n_beams, o.problem.n_branches,
+                             f"search failed: {o.message}"))
+    good = [c for c in cands if c.feasible]
+    if rank_by == "footprint":
+        good.sort(key=lambda c: (round(c.area / 1e-9, 3), -c.stress_margin))
+    else:
+        good.sort(key=lambda c: (-round(c.stress_margin, 4), c.area))
+    bad = sorted((c for c in cands if not c.feasible),
+                 key=lambda c: abs(c.stiffness_error) + max(0.0, -c.stress_margin))
+    ranked = good + bad
+    if verify != "none":
+        for i, c in enumerate(ranked[:n_best]):
+            if c.feasible:
+                ranked[i] = replace(c, verification=_verify(c, target,
+                                                            plate=verify == "auto" and i == 0))
+    return SynthesisResult(target, tuple(ranked), tuple(screened),
+                           sum(o.evaluations for o in outcomes), rank_by)
+
+
+

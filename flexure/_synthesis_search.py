@@ -1,0 +1,268 @@
+"""The continuous search of one (family, n_beams, n_branches) combination.
+
+Unknowns x = (ln(L / L0), ln(w / w0)) about the closed-form starting point.
+Problem solved with SLSQP (:func:`scipy.optimize.minimize`, bounds on L and
+w), every FE evaluation memoised::
+
+    minimise   footprint area(x) / area(0)              (layout bounding box)
+    subject to ln(k(x) / k_target)            = 0       (FE, secant or linear)
+               ln(sigma_allow / sigma(x))    >= margin  (FE peak von Mises)
+               ln(W_max / W(x)), ln(H_max / H(x)) >= 0  (footprint box, if any)
+               ln(L / w) - ln(slenderness)   >= 0       (beam-model validity)
+
+Gradients of the FE quantities are forward differences with a step of 1e-3
+in x (the nonlinear solve converges to ~1e-9 relative, so the difference
+quotient is good to ~1e-6); the geometry is exact, its differences use 1e-6.
+The area grows with L and w, so at the optimum the stress constraint is
+usually active: the result is the smallest pivot of this combination that
+meets k_t and the stress limit.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+from scipy.optimize import minimize
+
+import fem
+from flexure._analysis import AnalysisOptions
+from flexure._analyze import analyze
+from flexure._beam_model import BeamModelOptions
+from flexure._designs import PivotDesign
+from flexure._errors import FlexureError
+from flexure._sweep_point import _layout_geometry
+from flexure._synthesis_families import Family
+
+__all__ = ["ComboProblem", "SearchOutcome", "search_combo"]
+
+_FE_STEP = 1e-3
+_GEOM_STEP = 1e-6
+#: Stress kept this far (relative, in log) inside the limit, so that the FE
+#: tolerance cannot put the answer a hair above it.
+STRESS_MARGIN = 1e-4
+
+
+@dataclass(frozen=True)
+class ComboProblem:
+    """One combination to search (picklable: it goes to worker processes).
+
+    Attributes
+    ----------
+    family : Family
+    template : PivotDesign
+    n_beams, n_branches : int
+    start : (float, float), m
+        (L0, w0), the closed-form starting point.
+    bounds : ((float, float), (float, float)), m
+        Bounds on L and w.
+    stiffness : float, N*m/rad
+        Target k_t.
+    measure : {"secant", "linear"}
+    allowable_stress : float, Pa
+    footprint : (float, float) or None, m
+        Largest (width x, height y).
+    slenderness : float
+        Smallest L / w.
+    options : AnalysisOptions
+    model : BeamModelOptions
+    max_iterations : int
+    """
+
+    family: Family
+    template: PivotDesign
+    n_beams: int
+    n_branches: int
+    start: tuple[float, float]
+    bounds: tuple[tuple[float, float], tuple[float, float]]
+    stiffness: float
+    measure: str
+    allowable_stress: float
+    footprint: tuple[float, float] | None
+    slenderness: float
+    options: AnalysisOptions
+    model: BeamModelOptions
+    max_iterations: int = 20
+
+
+@dataclass(frozen=True, eq=False)
+class SearchOutcome:
+    """What the search of one combination found (search model numbers).
+
+    Attributes
+    ----------
+    problem : ComboProblem
+    design : PivotDesign or None
+        The chosen geometry (None if no FE evaluation succeeded).
+    stiffness, stiffness_linear, stiffness_secant : float, N*m/rad
+        ``stiffness`` is the targeted measure.
+    peak_von_mises : float, Pa
+    footprint : (float, float), m
+    evaluations : int
+        FE analyses run.
+    message : str
+        The optimiser's message (and any failure).
+    """
+
+    problem: ComboProblem
+    design: PivotDesign | None
+    stiffness: float = math.nan
+    stiffness_linear: float = math.nan
+    stiffness_secant: float = math.nan
+    peak_von_mises: float = math.nan
+    footprint: tuple[float, float] = (math.nan, math.nan)
+    evaluations: int = 0
+    message: str = ""
+    history: tuple[tuple[float, float, float, float], ...] = field(default=(), repr=False)
+
+
+class _Abort(Exception):
+    """An FE evaluation failed inside the optimiser (the combination is given up)."""
+
+
+class _Evaluator:
+    def __init__(self, p: ComboProblem) -> None:
+        self.p = p
+        self.fe_memo: dict[tuple[float, float], tuple[float, float, float, float]] = {}
+        self.geo_memo: dict[tuple[float, float], tuple[float, float]] = {}
+        self.failure = ""
+
+    def dims(self, x: NDArray[np.float64]) -> tuple[float, float]:
+        return self.p.start[0] * math.exp(x[0]), self.p.start[1] * math.exp(x[1])
+
+    def design(self, x: NDArray[np.float64]) -> PivotDesign:
+        length, width = self.dims(x)
+        return self.p.family.design(self.p.template, length, width, self.p.n_beams,
+                                    self.p.n_branches)
+
+    def fe(self, x: NDArray[np.float64]) -> tuple[float, float, float, float]:
+        """(k targeted, sigma, k linear, k secant) at x."""
+        key = (float(x[0]), float(x[1]))
+        if key not in self.fe_memo:
+            try:
+                a = analyze(self.design(x), self.p.model, self.p.options)
+            except (FlexureError, fem.ModelError, fem.ConvergenceError) as exc:
+                self.failure = f"{type(exc).__name__} at L, w = {self.dims(x)}: {exc}"
+                raise _Abort(self.failure) from None
+            k = a.stiffness_secant if self.p.measure == "secant" else a.stiffness_linear
+            self.fe_memo[key] = (k, a.peak_von_mises, a.stiffness_linear, a.stiffness_secant)
+        return self.fe_memo[key]
+
+    def geometry(self, x: NDArray[np.float64]) -> tuple[float, float]:
+        key = (float(x[0]), float(x[1]))
+        if key not in self.geo_memo:
+            try:
+                _, w, h = _layout_geometry(self.design(x))
+            except FlexureError as exc:
+                raise _Abort(f"invalid geometry at L, w = {self.dims(x)}: {exc}") from None
+            self.geo_memo[key] = (w, h)
+        return self.geo_memo[key]
+
+    # -- functions of x for SLSQP --------------------------------------------------------
+    def fe_residuals(self, x: NDArray[np.float64]) -> NDArray[np.float64]:
+        k, s, _, _ = self.fe(x)
+        return np.array([math.log(k / self.p.stiffness),
+                         math.log(self.p.allowable_stress / s) - STRESS_MARGIN])
+
+    def fe_jacobian(self, x: NDArray[np.float64]) -> NDArray[np.float64]:
+        r0 = self.fe_residuals(x)
+        jac = np.empty((2, 2))
+        for i in range(2):
+            xi = np.array(x, dtype=float)
+            xi[i] += _FE_STEP
+            jac[:, i] = (self.fe_residuals(xi) - r0) / _FE_STEP
+        return jac
+
+    def area(self, x: NDArray[np.float64]) -> float:
+        w, h = self.geometry(x)
+        return w * h
+
+    def geo_residuals(self, x: NDArray[np.float64]) -> NDArray[np.float64]:
+        w, h = self.geometry(x)
+        fp = self.p.footprint
+        assert fp is not None
+        return np.array([math.log(fp[0] / w), math.log(fp[1] / h)])
+
+    def fd(self, f: Any, x: NDArray[np.float64]) -> NDArray[np.float64]:
+        f0 = np.atleast_1d(f(x))
+        jac = np.empty((f0.size, 2))
+        for i in range(2):
+            xi = np.array(x, dtype=float)
+            xi[i] += _GEOM_STEP
+            jac[:, i] = (np.atleast_1d(f(xi)) - f0) / _GEOM_STEP
+        return jac
+
+
+def _feasible(p: ComboProblem, k: float, s: float, fp: tuple[float, float], tol: float) -> bool:
+    ok = abs(k / p.stiffness - 1) <= tol and s <= p.allowable_stress
+    if p.footprint is not None:
+        ok = ok and fp[0] <= p.footprint[0] * (1 + 1e-9) and fp[1] <= p.footprint[1] * (1 + 1e-9)
+    return ok
+
+
+def search_combo(p: ComboProblem, tolerance: float) -> SearchOutcome:
+    """Run SLSQP for one combination; return the best geometry found.
+
+    The answer is SLSQP's end point if it meets the targets (k_t within
+    ``tolerance``, stress at or below the limit, footprint), otherwise the
+    smallest-footprint FE point evaluated on the way that does, otherwise the
+    point closest to the stiffness target.
+    """
+    ev = _Evaluator(p)
+    (l_lo, l_hi), (w_lo, w_hi) = p.bounds
+    bounds = [(math.log(l_lo / p.start[0]), math.log(l_hi / p.start[0])),
+              (math.log(w_lo / p.start[1]), math.log(w_hi / p.start[1]))]
+    x0 = np.array([min(max(0.0, b[0]), b[1]) for b in bounds])
+    area0 = 1.0
+    message = ""
+    try:
+        area0 = ev.area(x0)
+        slender = math.log(p.start[0] / p.start[1]) - math.log(p.slenderness)
+        cons: list[dict[str, Any]] = [
+            {"type": "eq", "fun": lambda x: ev.fe_residuals(x)[0],
+             "jac": lambda x: ev.fe_jacobian(x)[0]},
+            {"type": "ineq", "fun": lambda x: ev.fe_residuals(x)[1],
+             "jac": lambda x: ev.fe_jacobian(x)[1]},
+            {"type": "ineq", "fun": lambda x: np.array([x[0] - x[1] + slender]),
+             "jac": lambda x: np.array([[1.0, -1.0]])},
+        ]
+        if p.footprint is not None:
+            cons.append({"type": "ineq", "fun": ev.geo_residuals,
+                         "jac": lambda x: ev.fd(ev.geo_residuals, x)})
+        res = minimize(lambda x: ev.area(x) / area0, x0,
+                       jac=lambda x: ev.fd(lambda y: ev.area(y) / area0, x)[0],
+                       method="SLSQP", bounds=bounds, constraints=cons,
+                       options={"maxiter": p.max_iterations, "ftol": 1e-9})
+        message = str(res.message)
+        end: tuple[float, float] | None = (float(res.x[0]), float(res.x[1]))
+        ev.fe(np.array(end))
+        ev.geometry(np.array(end))
+    except _Abort as exc:
+        message = f"search stopped: {exc}"
+        end = None
+    if not ev.fe_memo:
+        return SearchOutcome(p, None, evaluations=0, message=message)
+    tried = []
+    for key, (k, s, kl, ks) in ev.fe_memo.items():
+        try:
+            fp = ev.geometry(np.array(key))
+        except _Abort:
+            continue
+        tried.append((key, k, s, kl, ks, fp))
+    feasible = [t for t in tried if _feasible(p, t[1], t[2], t[5], tolerance)]
+    pick = None
+    if end is not None:
+        pick = next((t for t in feasible if t[0] == end), None)
+    if pick is None and feasible:
+        pick = min(feasible, key=lambda t: t[5][0] * t[5][1])
+        message += "; took the smallest feasible point evaluated"
+    if pick is None:
+        pick = min(tried, key=lambda t: abs(math.log(t[1] / p.stiffness)))
+    key, k, s, kl, ks, fp = pick
+    history = tuple((*ev.dims(np.array(t[0])), t[1], t[2]) for t in tried)
+    return SearchOutcome(p, ev.design(np.array(key)), stiffness=k, stiffness_linear=kl,
+                         stiffness_secant=ks, peak_von_mises=s, footprint=fp,
+                         evaluations=len(ev.fe_memo), message=message, history=history)

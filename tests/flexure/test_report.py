@@ -1,0 +1,90 @@
+"""The design report: JSON schema (keys, units, types) and consistency with the material."""
+
+from __future__ import annotations
+
+import json
+import math
+from pathlib import Path
+
+import pytest
+
+import flexure
+from flexure._report_files import report_json
+
+
+@pytest.fixture(scope="module")
+def paper_report() -> flexure.DesignReport:
+    return flexure.report(flexure.bhushan_tomlin())
+
+
+SCHEMA: dict[str, type | tuple[type, ...]] = {
+    "design": dict, "derived": dict, "material": dict, "model": str,
+    "max_rotation_deg": float, "stiffness_linear_Nm_per_rad": float,
+    "stiffness_secant_Nm_per_rad": float, "torque_at_max_Nm": float,
+    "peak_von_mises_Pa": float, "peak_location_m": list, "yield_safety_factor": float,
+    "fatigue_safety_factor": float, "axis_drift_m": float,
+    "parasitic_stiffness_ratios": dict, "modes_Hz": list, "resonance": dict, "versions": dict,
+    "paper_comparison": list, "curve": dict,
+}
+
+
+def test_json_schema(paper_report: flexure.DesignReport) -> None:
+    data = json.loads(report_json(paper_report))
+    for key, kind in SCHEMA.items():
+        assert isinstance(data[key], kind), key
+    assert set(data["material"]) >= {"name", "temper", "E_Pa", "nu", "yield_Pa", "fatigue_Pa"}
+    assert len(data["peak_location_m"]) == 3
+    assert set(data["resonance"]) >= {"frequency_Hz", "stroke_amplitude_deg", "steady_state",
+                                      "resonant_mass_kg"}
+    assert data["resonance"]["steady_state"] is True
+    assert set(data["versions"]) >= {"flexure", "numpy", "scipy", "skfem"}
+    assert all(isinstance(f, float) for f in data["modes_Hz"])
+    # every numeric top-level key names its unit (or is dimensionless by name)
+    for key, value in data.items():
+        if isinstance(value, float):
+            assert key.endswith(("_Pa", "_m", "_Nm", "_Nm_per_rad", "_deg", "_Hz", "_kg",
+                                 "_kg_m2", "_factor")), key
+    # The design block loads back into the same design (unit strings).
+    assert flexure.design_from_dict(data["design"]) == paper_report.design
+
+
+def test_values_consistent_with_material_and_verification(
+        paper_report: flexure.DesignReport) -> None:
+    a, m = paper_report.analysis, paper_report.design.material
+    # Range established by the beam verification (tests/flexure/test_beam_analysis.py):
+    # within 5 % of the paper's 20 uN*m/rad.
+    assert 19e-6 < a.stiffness_linear < 21e-6
+    assert a.yield_safety_factor == pytest.approx(m.design_yield_strength / a.peak_von_mises)
+    assert a.fatigue_safety_factor == pytest.approx(m.fatigue_strength / a.peak_von_mises)
+    assert a.peak_von_mises == pytest.approx(max(a.curve.peak_von_mises))
+    r = paper_report.resonance
+    assert r is not None
+    # The stroke resonance sits at sqrt(k_t / I) with I = m_r L^2 + pivot inertia (eq. 1).
+    i = r.resonant_mass * 2.5e-3**2 + (a.rotary_inertia or 0)
+    assert r.natural_frequency == pytest.approx(math.sqrt(a.stiffness_linear / i) / (2 * math.pi))
+    # Paper: +-60 deg at ~200 Hz with 2 mg at 2.5 mm; the pivot's own curve gives the same
+    # within 1 deg (its k_t is 0.7 % above 20 uN*m/rad).
+    assert math.degrees(r.stroke_amplitude) == pytest.approx(60.0, abs=1.0)
+
+
+def test_markdown_states_claims_and_links_pictures(tmp_path: Path,
+                                                   paper_report: flexure.DesignReport) -> None:
+    files = flexure.write_report(paper_report, tmp_path)
+    md = (tmp_path / "report.md").read_text()
+    for claim in flexure._report.PAPER_CLAIMS:
+        assert claim.text in md
+    for p in files:
+        if p.suffix == ".png":
+            assert f"]({p.name})" in md
+
+
+def test_temper_changes_margins_not_stiffness() -> None:
+    import dataclasses
+
+    d = flexure.bhushan_tomlin()
+    soft = dataclasses.replace(d, material=flexure.steel_301("1/2-hard"))
+    opt = flexure.AnalysisOptions(n_modes=0, drift=False)
+    a, b = flexure.analyze(d, options=opt), flexure.analyze(soft, options=opt)
+    assert a.stiffness_linear == b.stiffness_linear
+    assert b.yield_safety_factor == pytest.approx(758e6 / b.peak_von_mises)
+    assert b.fatigue_safety_factor is None  # unknown for 1/2 hard: never invented

@@ -1,0 +1,117 @@
+"""The command line: exit codes, one-line errors, files written (or not)."""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import ezdxf
+import pytest
+
+import flexure
+from cli import main
+
+
+def run(args: list[str], capsys: pytest.CaptureFixture[str]) -> tuple[int, str, str]:
+    code = main(args)
+    out, err = capsys.readouterr()
+    return code, out, err
+
+
+def test_init_show_round_trip(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    f = tmp_path / "my.toml"
+    code, out, _ = run(["init", str(f)], capsys)
+    assert code == 0 and f.exists()
+    assert flexure.load_design(f) == flexure.bhushan_tomlin()
+    code, _, err = run(["init", str(f)], capsys)  # refuses to overwrite
+    assert code == 2 and "exists" in err and len(err.strip().splitlines()) == 1
+    code, out, _ = run(["show", str(f), "--json"], capsys)
+    data = json.loads(out)
+    assert code == 0 and data["n_beams"] == 16
+    # footprint of 2 x 8 beams + pads (layout in flexure/_layout.py): 5.2 mm x 1.2 mm
+    assert data["footprint_m"] == pytest.approx([5.2e-3, 1.2e-3], rel=1e-9)
+
+
+def test_show_text(capsys: pytest.CaptureFixture[str]) -> None:
+    code, out, _ = run(["show", "--preset", "torsion-bar"], capsys)
+    assert code == 0 and "leaf pivot" in out and "fatigue" in out
+
+
+@pytest.mark.parametrize("args, needle", [
+    (["show", "--preset", "nope"], "not a known preset"),
+    (["show", "--bogus"], "unrecognized arguments"),
+    (["export", "--preset", "bhushan-tomlin", "--out", "{tmp}/o", "--kerf", "5 s"], "--kerf"),
+    (["report", "--angle", "60 kg", "--out", "{tmp}/r"], "--angle"),
+    (["report", "--temper", "extra-hard", "--out", "{tmp}/r"], "temper"),
+    (["show", "{tmp}/missing.toml"], "No such file"),
+])
+def test_user_errors_exit_2_with_one_line(tmp_path: Path, capsys: pytest.CaptureFixture[str],
+                                          args: list[str], needle: str) -> None:
+    args = [a.replace("{tmp}", str(tmp_path)) for a in args]
+    code, _, err = run(args, capsys)
+    assert code == 2
+    assert len(err.strip().splitlines()) == 1 and needle in err
+    assert "Traceback" not in err
+    assert not (tmp_path / "o").exists() and not (tmp_path / "r").exists()
+
+
+def test_bad_design_file_writes_nothing(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    f = tmp_path / "bad.toml"
+    f.write_text('[pivot]\ntype = "serpentine"\ngap = "0.01 mm"\n')
+    out = tmp_path / "out"
+    code, _, err = run(["export", str(f), "--out", str(out)], capsys)
+    assert code == 2 and "gap" in err
+    assert not out.exists()
+
+
+def test_unwritable_output_folder(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    blocker = tmp_path / "file"
+    blocker.write_text("not a folder")
+    code, _, err = run(["export", "--out", str(blocker / "sub"), "--dxf"], capsys)
+    assert code == 2 and len(err.strip().splitlines()) == 1
+
+
+def test_export_dxf_only(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    code, _, _ = run(["export", "--preset", "bhushan-tomlin", "--out", str(tmp_path), "--dxf"],
+                       capsys)
+    assert code == 0
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["pivot.dxf"]
+    doc = ezdxf.readfile(tmp_path / "pivot.dxf")
+    assert doc.header["$INSUNITS"] == 4
+    assert all(e.dxf.layer == "CUT" and e.closed for e in doc.modelspace())
+
+
+def test_solver_failure_exits_1(monkeypatch: pytest.MonkeyPatch, tmp_path: Path,
+                                capsys: pytest.CaptureFixture[str]) -> None:
+    def fail(*args: object, **kwargs: object) -> None:
+        raise flexure.ConvergenceError("Newton stalled at 41 deg", last_converged=0.68)
+
+    monkeypatch.setattr(flexure, "report", fail)
+    code, _, err = run(["report", "--out", str(tmp_path / "r")], capsys)
+    assert code == 1 and "did not converge" in err and len(err.strip().splitlines()) == 1
+    assert not (tmp_path / "r").exists()
+
+
+def test_report_json_and_files(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    code, out, _ = run(["report", "--out", str(tmp_path), "--json"], capsys)
+    assert code == 0
+    data = json.loads(out)
+    assert data["model"] == "beam" and data["max_rotation_deg"] == pytest.approx(60)
+    names = {p.name for p in tmp_path.iterdir()}
+    assert {"report.json", "report.md", "pivot.dxf", "pivot.svg", "torque_angle.png",
+            "stress_angle.png", "von_mises.png", "stroke.png"} <= names
+    assert json.loads((tmp_path / "report.json").read_text()) == data
+
+
+def test_subprocess_entry_points(tmp_path: Path) -> None:
+    # The installed console script and `python -m cli` behave alike.
+    for cmd in (["flexure"], [sys.executable, "-m", "cli"]):
+        ok = subprocess.run([*cmd, "show", "--preset", "bending-leaf", "--json"],
+                            capture_output=True, text=True, timeout=120)
+        assert ok.returncode == 0, ok.stderr
+        assert json.loads(ok.stdout)["n_beams"] == 1
+        bad = subprocess.run([*cmd, "show", "--preset", "nope"], capture_output=True, text=True,
+                             timeout=120)
+        assert bad.returncode == 2 and len(bad.stderr.strip().splitlines()) == 1
