@@ -49,7 +49,7 @@ from flexure._materials import Material, steel_301
 from flexure._results import PivotAnalysis
 from flexure._sweep_point import _layout_geometry
 from flexure._synthesis_families import FAMILIES, Family, family
-from flexure._synthesis_search import ComboProblem, SearchOutcome, search_combo
+from flexure._synthesis_search import ComboProblem, SearchOutcome, probe, search_combo
 
 __all__ = ["DEFAULT_FAMILIES", "FAMILIES", "SynthesisCandidate", "SynthesisResult", "SynthesisTarget",
            "Verification", "synthesize"]
@@ -297,30 +297,36 @@ def _allowable(material: Material, max_stress: float | None, safety: float | Non
 
 
 def _screen(fam: Family, template: PivotDesign, n: int, m: int, target: SynthesisTarget,
-            slenderness: float) -> tuple[ComboProblem | None, float, str]:
-    """Closed-form start of one combination: (problem or None, estimated area, reason)."""
+            slenderness: float, k_factor: float = 1.0, s_factor: float = 1.0
+            ) -> tuple[ComboProblem | None, float, str]:
+    """Closed-form start of one combination: (problem or None, estimated area, reason).
+
+    ``k_factor`` and ``s_factor`` are FE / closed-form ratios of stiffness and
+    stress measured at an earlier start (1 for the ideal closed form): the
+    closed form is solved for stiffness / k_factor and stress / s_factor.
+    """
     mat, t = target.material, target.thickness
-    length, width = fam.starting_point(mat, t, n, m, target.stiffness,
-                                       target.allowable_stress, target.angle)
+    length, width = fam.starting_point(mat, t, n, m, target.stiffness / k_factor,
+                                       target.allowable_stress / s_factor, target.angle)
     w_min = fam.width_minimum(template)
     if not math.isfinite(width):
         return None, math.inf, "no width gives the stiffness"
     if width < w_min:  # narrowest beam: shorter beams for the stiffness, stress drops
         k_at, _ = fam.closed_form(mat, t, n, m, length, w_min, target.angle)
-        length *= k_at / target.stiffness
+        length *= k_at * k_factor / target.stiffness
         width = w_min
     if length / width < 0.7 * slenderness:
-        return None, math.inf, f"too stubby (L/w = {length / width:.3g} ideal)"
+        return None, math.inf, f"too stubby (L/w = {length / width:.3g} estimated)"
     if not _LENGTH_BOUNDS[0] <= length <= _LENGTH_BOUNDS[1] or width > _WIDTH_MAX:
         return None, math.inf, (f"out of bounds (L = {length * 1e3:.4g} mm, "
-                                f"w = {width * 1e3:.4g} mm ideal)")
+                                f"w = {width * 1e3:.4g} mm estimated)")
     try:
         _, fw, fh = _layout_geometry(fam.design(template, length, width, n, m))
     except FlexureError as exc:
-        return None, math.inf, f"invalid ideal design: {exc}"
+        return None, math.inf, f"invalid estimated design: {exc}"
     if target.footprint is not None and (fw > 1.3 * target.footprint[0]
                                          or fh > 1.3 * target.footprint[1]):
-        return None, math.inf, (f"too big (ideal {fw * 1e3:.3g} mm x {fh * 1e3:.3g} mm)")
+        return None, math.inf, (f"too big ({fw * 1e3:.3g} mm x {fh * 1e3:.3g} mm estimated)")
     bounds = ((max(_LENGTH_BOUNDS[0], slenderness * w_min), _LENGTH_BOUNDS[1]),
               (w_min, _WIDTH_MAX))
     return ComboProblem(
@@ -331,6 +337,39 @@ def _screen(fam: Family, template: PivotDesign, n: int, m: int, target: Synthesi
         slenderness=slenderness,
         options=AnalysisOptions(max_rotation=target.angle, drift=False, n_modes=0, n_steps=8),
         model=SEARCH_MODEL), fw * fh, ""
+
+
+def _corrected(p: ComboProblem, target: SynthesisTarget, slenderness: float
+               ) -> tuple[ComboProblem | None, float, str]:
+    """Probe a combination's start with FE and move the start by the FE / ideal ratios."""
+    found = probe(p)
+    if isinstance(found, str):
+        return None, math.inf, f"FE probe failed: {found}"
+    k_fe, s_fe = found
+    k_cf, s_cf = p.family.closed_form(target.material, target.thickness, p.n_beams,
+                                      p.n_branches, p.start[0], p.start[1], target.angle)
+    k_ratio = (k_fe / k_cf) if target.measure == "secant" or k_cf else 1.0
+    return _screen(p.family, p.template, p.n_beams, p.n_branches, target, slenderness,
+                   k_factor=k_ratio, s_factor=s_fe / s_cf)
+
+
+def _map(function: Callable[..., Any], items: Sequence[Any], jobs: int,
+         progress: Callable[[int, int], None] | None, *args: Any) -> list[Any]:
+    """``[function(item, *args) for item in items]``, in worker processes if jobs > 1."""
+    out: list[Any] = []
+    if jobs > 1 and len(items) > 1:
+        with cf.ProcessPoolExecutor(max_workers=min(jobs, len(items))) as pool:
+            futures = [pool.submit(function, item, *args) for item in items]
+            for fut in futures:
+                out.append(fut.result())
+                if progress is not None:
+                    progress(len(out), len(items))
+        return out
+    for item in items:
+        out.append(function(item, *args))
+        if progress is not None:
+            progress(len(out), len(items))
+    return out
 
 
 def _candidate(o: SearchOutcome, target: SynthesisTarget) -> SynthesisCandidate:
@@ -494,15 +533,24 @@ def synthesize(target_stiffness: float, *, angle: float = math.radians(60.0),
         raise DesignError("give at least one family", field="families")
 
     screened: list[tuple[str, int, int, str]] = []
-    viable: list[tuple[float, ComboProblem]] = []
+    ideal: list[ComboProblem] = []
     for fam in fams:
         template = fam.template((templates or {}).get(fam.name), mat, thickness)
         for n, m in fam.integer_combinations(max_beams, tuple(branches)):
-            problem, area, reason = _screen(fam, template, n, m, target, slenderness)
+            problem, _, reason = _screen(fam, template, n, m, target, slenderness)
             if problem is None:
                 screened.append((fam.name, n, m, reason))
             else:
-                viable.append((area, problem))
+                ideal.append(problem)
+    # One FE analysis per surviving combination corrects its closed form
+    # (connector compliance, stress concentrations) before ranking.
+    viable: list[tuple[float, ComboProblem]] = []
+    for p0, (problem, area, reason) in zip(
+            ideal, _map(_corrected, ideal, jobs, None, target, slenderness), strict=True):
+        if problem is None:
+            screened.append((p0.family.name, p0.n_beams, p0.n_branches, reason))
+        else:
+            viable.append((area, problem))
     viable.sort(key=lambda t: t[0])
     budget = n_candidates if n_candidates is not None else max(n_best + 3, 6)
     chosen = [p for _, p in viable[:budget]]
@@ -513,21 +561,9 @@ def synthesize(target_stiffness: float, *, angle: float = math.radians(60.0),
     for _, p in viable:
         if p not in chosen:
             screened.append((p.family.name, p.n_beams, p.n_branches,
-                             "not searched (larger ideal footprint)"))
-
-    outcomes: list[SearchOutcome] = []
-    if jobs > 1 and len(chosen) > 1:
-        with cf.ProcessPoolExecutor(max_workers=min(jobs, len(chosen))) as pool:
-            futures = [pool.submit(search_combo, p, tolerance) for p in chosen]
-            for i, fut in enumerate(futures):
-                outcomes.append(fut.result())
-                if progress is not None:
-                    progress(i + 1, len(chosen))
-    else:
-        for i, p in enumerate(chosen):
-            outcomes.append(search_combo(p, tolerance))
-            if progress is not None:
-                progress(i + 1, len(chosen))
+                             "not searched (larger estimated footprint)"))
+    outcomes: list[SearchOutcome] = _map(search_combo, chosen, jobs, progress, tolerance)
+    n_evaluations = len(ideal) + sum(o.evaluations for o in outcomes)
 
     cands = [_candidate(o, target) for o in outcomes if o.design is not None]
     for o in outcomes:
@@ -547,8 +583,7 @@ def synthesize(target_stiffness: float, *, angle: float = math.radians(60.0),
             if c.feasible:
                 ranked[i] = replace(c, verification=_verify(c, target,
                                                             plate=verify == "auto" and i == 0))
-    return SynthesisResult(target, tuple(ranked), tuple(screened),
-                           sum(o.evaluations for o in outcomes), rank_by)
+    return SynthesisResult(target, tuple(ranked), tuple(screened), n_evaluations, rank_by)
 
 
 

@@ -37,7 +37,7 @@ from flexure._errors import FlexureError
 from flexure._sweep_point import _layout_geometry
 from flexure._synthesis_families import Family
 
-__all__ = ["ComboProblem", "SearchOutcome", "search_combo"]
+__all__ = ["ComboProblem", "SearchOutcome", "probe", "search_combo"]
 
 _FE_STEP = 1e-3
 _GEOM_STEP = 1e-6
@@ -70,6 +70,9 @@ class ComboProblem:
     options : AnalysisOptions
     model : BeamModelOptions
     max_iterations : int
+        SLSQP iterations.
+    max_evaluations : int
+        FE analyses allowed (the search stops with the best point so far).
     """
 
     family: Family
@@ -86,6 +89,7 @@ class ComboProblem:
     options: AnalysisOptions
     model: BeamModelOptions
     max_iterations: int = 20
+    max_evaluations: int = 40
 
 
 @dataclass(frozen=True, eq=False)
@@ -123,6 +127,11 @@ class _Abort(Exception):
     """An FE evaluation failed inside the optimiser (the combination is given up)."""
 
 
+def _key(x: NDArray[np.float64]) -> tuple[float, float]:
+    # SLSQP hands back copies that differ in the last bits: round (1e-12 in ln L is 1e-12 m/m).
+    return round(float(x[0]), 12), round(float(x[1]), 12)
+
+
 class _Evaluator:
     def __init__(self, p: ComboProblem) -> None:
         self.p = p
@@ -140,8 +149,10 @@ class _Evaluator:
 
     def fe(self, x: NDArray[np.float64]) -> tuple[float, float, float, float]:
         """(k targeted, sigma, k linear, k secant) at x."""
-        key = (float(x[0]), float(x[1]))
+        key = _key(x)
         if key not in self.fe_memo:
+            if len(self.fe_memo) >= self.p.max_evaluations:
+                raise _Abort(f"evaluation budget ({self.p.max_evaluations}) used up")
             try:
                 a = analyze(self.design(x), self.p.model, self.p.options)
             except (FlexureError, fem.ModelError, fem.ConvergenceError) as exc:
@@ -152,7 +163,7 @@ class _Evaluator:
         return self.fe_memo[key]
 
     def geometry(self, x: NDArray[np.float64]) -> tuple[float, float]:
-        key = (float(x[0]), float(x[1]))
+        key = _key(x)
         if key not in self.geo_memo:
             try:
                 _, w, h = _layout_geometry(self.design(x))
@@ -201,6 +212,15 @@ def _feasible(p: ComboProblem, k: float, s: float, fp: tuple[float, float], tol:
     if p.footprint is not None:
         ok = ok and fp[0] <= p.footprint[0] * (1 + 1e-9) and fp[1] <= p.footprint[1] * (1 + 1e-9)
     return ok
+
+
+def probe(p: ComboProblem) -> tuple[float, float] | str:
+    """One FE analysis at the starting point: (k targeted, peak stress), or why it failed."""
+    try:
+        k, s, _, _ = _Evaluator(p).fe(np.zeros(2))
+    except _Abort as exc:
+        return str(exc)
+    return k, s
 
 
 def search_combo(p: ComboProblem, tolerance: float) -> SearchOutcome:
@@ -255,7 +275,7 @@ def search_combo(p: ComboProblem, tolerance: float) -> SearchOutcome:
     feasible = [t for t in tried if _feasible(p, t[1], t[2], t[5], tolerance)]
     pick = None
     if end is not None:
-        pick = next((t for t in feasible if t[0] == end), None)
+        pick = next((t for t in feasible if t[0] == _key(np.array(end))), None)
     if pick is None and feasible:
         pick = min(feasible, key=lambda t: t[5][0] * t[5][1])
         message += "; took the smallest feasible point evaluated"
