@@ -3,7 +3,8 @@
 Usage::
 
     . /work/venv/bin/activate
-    python bench/bench_solid.py [--sizes 4 6 8] [--solvers superlu amg]
+    python bench/bench_solid.py [--sizes 4 6 8] [--solvers superlu cholmod amg]
+        [--nonlinear 4]
 
 Cases: a 1 mm x 0.1 mm x 38 um strip in torsion (clamped pad, rigidly turned pad; the
 analytic Saint-Venant GJ/L is printed for reference) and a three-beam serpentine built
@@ -27,6 +28,7 @@ from fem import (
     SolverOptions,
     available_solvers,
     solve_solid,
+    solve_solid_nonlinear,
 )
 
 MAT = IsotropicMaterial(193e9, 0.3)
@@ -102,7 +104,8 @@ def run(case: str, n: int, solvers: list[str]) -> dict:
         i = r.solver_info
         print(f"{case:10s} n={n:2d} tets={m.nelements:7d} dof={r.ndof:8d} solver={s:8s} "
               f"setup={t_setup:6.2f}s assembly={i['assembly_time']:6.2f}s "
-              f"solve={i['time']:7.2f}s total={t_setup + i['total_time']:7.2f}s "
+              f"bc={i['bc_time']:6.3f}s solve={i['solve_time']:7.2f}s "
+              f"lin={t_setup + i['linear_time']:7.2f}s total={t_setup + i['total_time']:7.2f}s "
               f"iters={i.get('iterations')} k_t={r.stiffness * 1e3:.6f} N·mm/rad", flush=True)
     if case == "strip":
         gj = MAT.G * beta_sv(W, T) * W * T**3
@@ -111,17 +114,38 @@ def run(case: str, n: int, solvers: list[str]) -> dict:
     return out
 
 
+def run_nonlinear(n: int, solvers: list[str]) -> None:
+    """Strip turned to 60 deg (total Lagrangian SVK), per back-end: time per Newton
+    iteration and torque."""
+    m, tags, _ = strip_case(n)
+    drive = RigidRotation(2, (0.0, 0.0, 0.0), (1.0, 0.0, 0.0), np.pi / 3)
+    for s in solvers:
+        t0 = time.perf_counter()
+        model = SolidModel(m, MAT, cell_tags=tags, clamped_regions=[1], driven=drive,
+                           options=SolidOptions(solver=SolverOptions(method=s)))
+        r = solve_solid_nonlinear(model)
+        t = time.perf_counter() - t0
+        nit = int(r.iterations.sum())
+        print(f"nonlinear  n={n:2d} dof={r.ndof:8d} solver={s:8s} time={t:7.2f}s "
+              f"increments={len(r.angles) - 1} newton={nit} ({t / nit:.3f} s/iteration) "
+              f"T(60deg)={r.torques[-1] * 1e3:.8f} N·mm", flush=True)
+
+
 def main() -> None:
     ap = argparse.ArgumentParser()
     ap.add_argument("--sizes", type=int, nargs="+", default=[4, 6, 8])
-    ap.add_argument("--solvers", nargs="+", default=[s for s in ("superlu", "amg")
+    ap.add_argument("--solvers", nargs="+", default=[s for s in ("superlu", "cholmod")
                                                       if s in available_solvers()])
     ap.add_argument("--cases", nargs="+", default=["strip", "serpentine"])
+    ap.add_argument("--nonlinear", type=int, nargs="*", default=[],
+                    help="strip sizes for the 60 deg geometrically nonlinear rotation")
     a = ap.parse_args()
     print("available solvers:", available_solvers())
     for case in a.cases:
         for n in a.sizes:
             run(case, n, a.solvers)
+    for n in a.nonlinear:
+        run_nonlinear(n, a.solvers)
 
 
 if __name__ == "__main__":

@@ -24,10 +24,20 @@ Layout = Literal["centred", "offset"]
 
 #: Largest dimension accepted for any feature, m (a sanity bound, not physics).
 MAX_SIZE = 0.1
+#: Smallest non-zero fillet radius, m (finer than any laser can cut).
+MIN_FILLET = 1e-6
 
 
 def _full_hard() -> Material:
     return steel_301("full-hard")
+
+
+def _check_fillet(d: SerpentinePivot | LeafPivot) -> None:
+    r = d.fillet_radius
+    if 0 < r < MIN_FILLET:
+        raise DesignError(
+            f"fillet_radius = {r * 1e6:.6g} um is neither 0 (sharp corners) nor >= "
+            f"{MIN_FILLET * 1e6:.3g} um (allowed: 0 or [1 um, gap / 2])", field="fillet_radius")
 
 
 def _check_common(d: SerpentinePivot | LeafPivot) -> None:
@@ -38,6 +48,7 @@ def _check_common(d: SerpentinePivot | LeafPivot) -> None:
     check_nonnegative_length("kerf", d.kerf, maximum=MAX_SIZE)
     check_nonnegative_length("fillet_radius", d.fillet_radius, maximum=MAX_SIZE)
     check_nonnegative_length("hole_diameter", d.hole_diameter, maximum=MAX_SIZE)
+    _check_fillet(d)
 
 
 def _check_feature(name: str, value: float, min_feature: float) -> None:

@@ -51,8 +51,8 @@ from flexure._sweep_point import _layout_geometry
 from flexure._synthesis_families import FAMILIES, Family, family
 from flexure._synthesis_search import ComboProblem, SearchOutcome, probe, search_combo
 
-__all__ = ["DEFAULT_FAMILIES", "FAMILIES", "SynthesisCandidate", "SynthesisResult", "SynthesisTarget",
-           "Verification", "synthesize"]
+__all__ = ["DEFAULT_FAMILIES", "FAMILIES", "SynthesisCandidate", "SynthesisResult",
+           "SynthesisTarget", "Verification", "synthesize"]
 
 DEFAULT_FAMILIES: tuple[str, ...] = ("serpentine", "leaf-across", "leaf-along")
 #: The beam model of the search (the linear and nonlinear answers change by
@@ -348,9 +348,8 @@ def _corrected(p: ComboProblem, target: SynthesisTarget, slenderness: float
     k_fe, s_fe = found
     k_cf, s_cf = p.family.closed_form(target.material, target.thickness, p.n_beams,
                                       p.n_branches, p.start[0], p.start[1], target.angle)
-    k_ratio = (k_fe / k_cf) if target.measure == "secant" or k_cf else 1.0
     return _screen(p.family, p.template, p.n_beams, p.n_branches, target, slenderness,
-                   k_factor=k_ratio, s_factor=s_fe / s_cf)
+                   k_factor=k_fe / k_cf, s_factor=s_fe / s_cf)
 
 
 def _map(function: Callable[..., Any], items: Sequence[Any], jobs: int,
@@ -380,7 +379,8 @@ def _candidate(o: SearchOutcome, target: SynthesisTarget) -> SynthesisCandidate:
     ys, fs = mat.design_yield_strength, mat.fatigue_strength
     fp = o.footprint
     err = o.stiffness / target.stiffness - 1
-    ok = abs(err) <= target.tolerance and peak <= target.allowable_stress
+    ok = abs(err) <= target.tolerance and peak <= target.allowable_stress \
+        and not o.outline_error
     if target.footprint is not None:
         ok = ok and fp[0] <= target.footprint[0] * (1 + 1e-9) \
             and fp[1] <= target.footprint[1] * (1 + 1e-9)
@@ -392,7 +392,8 @@ def _candidate(o: SearchOutcome, target: SynthesisTarget) -> SynthesisCandidate:
         yield_safety_factor=None if ys is None else ys / peak,
         fatigue_safety_factor=None if fs is None else fs / peak,
         footprint=(float(fp[0]), float(fp[1])), area=float(fp[0] * fp[1]), feasible=ok,
-        evaluations=o.evaluations, message=o.message)
+        evaluations=o.evaluations,
+        message=o.message + (f"; invalid outline: {o.outline_error}" if o.outline_error else ""))
 
 
 def _verify(c: SynthesisCandidate, target: SynthesisTarget, plate: bool) -> Verification:
@@ -433,7 +434,8 @@ def synthesize(target_stiffness: float, *, angle: float = math.radians(60.0),
                material: Material | None = None,
                footprint: tuple[float, float] | None = None,
                families: Sequence[str] = DEFAULT_FAMILIES, max_beams: int = 16,
-               branches: Sequence[int] = (1, 2), n_best: int = 5,
+               beams: Sequence[int] | None = None,
+               branches: Sequence[int] = (2,), n_best: int = 5,
                n_candidates: int | None = None, tolerance: float = 0.01,
                rank_by: str = "footprint", slenderness: float = 4.0,
                templates: Mapping[str, PivotDesign] | None = None, verify: str = "auto",
@@ -468,7 +470,9 @@ def synthesize(target_stiffness: float, *, angle: float = math.radians(60.0),
     families : sequence of str
         Families to search (see :data:`flexure._synthesis_families.FAMILIES`).
     max_beams : int
-        Largest ``n_beams`` tried for serpentines.
+        Largest ``n_beams`` tried for serpentines (1 to max_beams).
+    beams : sequence of int, optional
+        The ``n_beams`` values to try instead (e.g. ``(8,)``).
     branches : sequence of int
         ``n_branches`` values tried for serpentines.
     n_best : int
@@ -536,7 +540,7 @@ def synthesize(target_stiffness: float, *, angle: float = math.radians(60.0),
     ideal: list[ComboProblem] = []
     for fam in fams:
         template = fam.template((templates or {}).get(fam.name), mat, thickness)
-        for n, m in fam.integer_combinations(max_beams, tuple(branches)):
+        for n, m in fam.integer_combinations(max_beams, tuple(branches), beams):
             problem, _, reason = _screen(fam, template, n, m, target, slenderness)
             if problem is None:
                 screened.append((fam.name, n, m, reason))

@@ -24,11 +24,14 @@ from __future__ import annotations
 
 import dataclasses
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass
+from typing import Any, Literal
 
 from scipy.optimize import brentq
 
 from flexure._designs import LeafPivot, PivotDesign, SerpentinePivot
+from flexure._errors import DesignError
 from flexure._materials import Material
 from flexure._outline import rectangle_torsion_constant
 
@@ -51,7 +54,7 @@ class Family:
 
     name: str
     kind: str
-    orientation: str
+    orientation: Literal["across", "along"]
 
     @property
     def length_field(self) -> str:
@@ -75,17 +78,25 @@ class Family:
         return dataclasses.replace(t, orientation=self.orientation, material=material,
                                    thickness=thickness)
 
-    def integer_combinations(self, max_beams: int, branches: tuple[int, ...]
-                             ) -> list[tuple[int, int]]:
-        """(n_beams, n_branches) pairs to search; (1, 1) for the leaves."""
+    def integer_combinations(self, max_beams: int, branches: Sequence[int],
+                             beams: Sequence[int] | None = None) -> list[tuple[int, int]]:
+        """(n_beams, n_branches) pairs to search; (1, 1) for the leaves.
+
+        ``beams`` (explicit n_beams values) replaces ``1 .. max_beams``.
+        """
         if self.kind == "leaf":
             return [(1, 1)]
-        return [(n, m) for m in branches for n in range(1, max_beams + 1)]
+        counts = range(1, max_beams + 1) if beams is None else beams
+        for v in (*counts, *branches):
+            if isinstance(v, bool) or not isinstance(v, int) or v < 1:
+                raise DesignError(f"n_beams / n_branches = {v!r} must be integers >= 1",
+                                  field="beams")
+        return [(int(n), int(m)) for m in branches for n in counts]
 
     def design(self, template: PivotDesign, length: float, width: float, n: int,
                m: int) -> PivotDesign:
         """The template with these dimensions (raises DesignError if invalid)."""
-        changes: dict[str, object] = {self.length_field: length, self.width_field: width}
+        changes: dict[str, Any] = {self.length_field: length, self.width_field: width}
         if self.kind == "serpentine":
             changes.update(n_beams=n, n_branches=m)
         return dataclasses.replace(template, **changes)
@@ -146,8 +157,6 @@ def family(name: str) -> Family:
     DesignError
         Unknown family (the message lists the known ones).
     """
-    from flexure._errors import DesignError
-
     try:
         return FAMILIES[name]
     except KeyError:

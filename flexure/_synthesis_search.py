@@ -34,6 +34,7 @@ from flexure._analyze import analyze
 from flexure._beam_model import BeamModelOptions
 from flexure._designs import PivotDesign
 from flexure._errors import FlexureError
+from flexure._outline import outline
 from flexure._sweep_point import _layout_geometry
 from flexure._synthesis_families import Family
 
@@ -73,6 +74,10 @@ class ComboProblem:
         SLSQP iterations.
     max_evaluations : int
         FE analyses allowed (the search stops with the best point so far).
+    resolution : float, m
+        The answer's L is rounded up and w down to this grid (far below the
+        laser's resolution), which can only lower the stress; the rounded
+        design is analysed again and its outline built and checked.
     """
 
     family: Family
@@ -90,6 +95,7 @@ class ComboProblem:
     model: BeamModelOptions
     max_iterations: int = 20
     max_evaluations: int = 40
+    resolution: float = 0.1e-6
 
 
 @dataclass(frozen=True, eq=False)
@@ -109,6 +115,8 @@ class SearchOutcome:
         FE analyses run.
     message : str
         The optimiser's message (and any failure).
+    outline_error : str
+        Why the rounded design's outline is invalid (empty if it is valid).
     """
 
     problem: ComboProblem
@@ -120,6 +128,7 @@ class SearchOutcome:
     footprint: tuple[float, float] = (math.nan, math.nan)
     evaluations: int = 0
     message: str = ""
+    outline_error: str = ""
     history: tuple[tuple[float, float, float, float], ...] = field(default=(), repr=False)
 
 
@@ -138,6 +147,7 @@ class _Evaluator:
         self.fe_memo: dict[tuple[float, float], tuple[float, float, float, float]] = {}
         self.geo_memo: dict[tuple[float, float], tuple[float, float]] = {}
         self.failure = ""
+        self.budget = p.max_evaluations
 
     def dims(self, x: NDArray[np.float64]) -> tuple[float, float]:
         return self.p.start[0] * math.exp(x[0]), self.p.start[1] * math.exp(x[1])
@@ -151,7 +161,7 @@ class _Evaluator:
         """(k targeted, sigma, k linear, k secant) at x."""
         key = _key(x)
         if key not in self.fe_memo:
-            if len(self.fe_memo) >= self.p.max_evaluations:
+            if len(self.fe_memo) >= self.budget:
                 raise _Abort(f"evaluation budget ({self.p.max_evaluations}) used up")
             try:
                 a = analyze(self.design(x), self.p.model, self.p.options)
@@ -281,8 +291,26 @@ def search_combo(p: ComboProblem, tolerance: float) -> SearchOutcome:
         message += "; took the smallest feasible point evaluated"
     if pick is None:
         pick = min(tried, key=lambda t: abs(math.log(t[1] / p.stiffness)))
-    key, k, s, kl, ks, fp = pick
+    key = pick[0]
     history = tuple((*ev.dims(np.array(t[0])), t[1], t[2]) for t in tried)
-    return SearchOutcome(p, ev.design(np.array(key)), stiffness=k, stiffness_linear=kl,
-                         stiffness_secant=ks, peak_von_mises=s, footprint=fp,
-                         evaluations=len(ev.fe_memo), message=message, history=history)
+    length, width = ev.dims(np.array(key))
+    q = p.resolution
+    # Round L up and w down (k_t moves by < 1e-3 relative, the stress only down).
+    x = np.array([math.log(math.ceil(length / q - 1e-6) * q / p.start[0]),
+                  math.log(math.floor(width / q + 1e-6) * q / p.start[1])])
+    design = ev.design(x)
+    outline_error = ""
+    try:
+        ev.budget += 1  # the rounded answer may take one analysis beyond the budget
+        k, s, kl, ks = ev.fe(x)
+        fp = ev.geometry(x)
+        outline(design)
+    except _Abort as exc:
+        return SearchOutcome(p, None, evaluations=len(ev.fe_memo),
+                             message=f"{message}; rounded design failed: {exc}")
+    except FlexureError as exc:
+        outline_error = str(exc)
+    return SearchOutcome(p, design, stiffness=k, stiffness_linear=kl, stiffness_secant=ks,
+                         peak_von_mises=s, footprint=fp, evaluations=len(ev.fe_memo),
+                         message=message, outline_error=outline_error, history=history)
+

@@ -180,7 +180,7 @@ def build_outline(
     # nm-sized bumps at convex corners, which are dropped as slivers).
     filleted = union
     if r > 0.0:
-        res = analyse_residue(union, closing(union, r, nseg), r, "closing")
+        res = analyse_residue(union, closing(union, r, nseg), r, "closing", cut_strips=False)
         if not all(x.allowed for x in res):
             raise GeometryError(
                 f"fillet_radius {fmt_um(r)} closes a gap or notch narrower than "

@@ -14,7 +14,7 @@ base region it touches (concave ones for a closing, convex for an opening):
   limit.
 
 Slivers below ``1e-5·ρ²`` (polygonal round-join noise, about 5e-4 µm² for
-ρ = 10 µm) are ignored.  All work in µm (see :mod:`geometry._polyops`).
+ρ = 10 µm), and strips thinner than ``1e-4·ρ`` along an edge, are ignored.  All work in µm (see :mod:`geometry._polyops`).
 """
 
 from __future__ import annotations
@@ -97,16 +97,17 @@ def _centroid(rs: list[NDArray[np.float64]]) -> NDArray[np.float64]:
     return acc / tot
 
 
-def _touching(points: NDArray[np.float64], rs: list[NDArray[np.float64]]) -> NDArray[np.bool_]:
-    """Which points lie within ``_ON_TOL`` of the boundary of the rings."""
+def _touching(points: NDArray[np.float64], rs: list[NDArray[np.float64]],
+              tol: float = _ON_TOL) -> NDArray[np.bool_]:
+    """Which points lie within ``tol`` (µm) of the boundary of the rings."""
     hit = np.zeros(len(points), dtype=bool)
     if len(points) == 0:
         return hit
     for r in rs:
         a = r
         b = np.roll(r, -1, axis=0)
-        lo = np.minimum(a, b).min(axis=0) - _ON_TOL
-        hi = np.maximum(a, b).max(axis=0) + _ON_TOL
+        lo = np.minimum(a, b).min(axis=0) - tol
+        hi = np.maximum(a, b).max(axis=0) + tol
         sel = np.flatnonzero(np.all((points >= lo) & (points <= hi), axis=1) & ~hit)
         if len(sel) == 0:
             continue
@@ -118,7 +119,7 @@ def _touching(points: NDArray[np.float64], rs: list[NDArray[np.float64]]) -> NDA
         t = np.clip(t, 0.0, 1.0)
         d = p - (a[None] + t[..., None] * ab)
         dist = np.sqrt(np.einsum("ijk,ijk->ij", d, d)).min(axis=1)
-        hit[sel[dist <= _ON_TOL]] = True
+        hit[sel[dist <= tol]] = True
     return hit
 
 
@@ -127,6 +128,8 @@ def analyse_residue(
     changed: m3d.CrossSection,
     radius: float,
     kind: Literal["closing", "opening"],
+    *,
+    cut_strips: bool = True,
 ) -> list[Residue]:
     """Classify the pieces a closing adds to, or an opening removes from, ``base``.
 
@@ -139,13 +142,26 @@ def analyse_residue(
     radius : float, µm
         Radius of the operation.
     kind : {"closing", "opening"}
+    cut_strips : bool
+        Cut noise strips along edges before splitting into pieces (for the
+        checks); False keeps the exact pieces (to add them as fillets).
 
     Returns
     -------
     list of Residue
         The pieces larger than the sliver threshold ``1e-5·radius²``.
     """
-    residue = changed - base if kind == "closing" else base - changed
+    # Offset noise can leave a strip ~1e-5 µm thin along a whole edge that joins
+    # the residues of the edge's two corners into one piece touching a turning
+    # of pi (seen on a plain 550 x 119 µm rectangle): subtracting a copy grown
+    # by eps = 1e-4 radius cuts such strips and trims real pieces negligibly.
+    eps = 1e-4 * radius if cut_strips else 0.0
+    if not cut_strips:
+        residue = changed - base if kind == "closing" else base - changed
+    elif kind == "closing":
+        residue = changed - base.offset(eps, m3d.JoinType.Miter)
+    else:
+        residue = base - changed.offset(eps, m3d.JoinType.Miter)
     if residue.is_empty():
         return []
     sliver = 1e-5 * radius**2
@@ -167,7 +183,7 @@ def analyse_residue(
         if not rs:
             continue
         area = p.area()
-        phi = float(turns[_touching(pts, rs)].sum())
+        phi = float(turns[_touching(pts, rs, _ON_TOL + 2 * eps)].sum())
         if phi >= math.pi * (1.0 - 1e-9):
             allowed = False
         else:

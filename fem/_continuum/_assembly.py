@@ -239,12 +239,19 @@ def svk_element_arrays(
     return fe, Ke
 
 
-CHUNK = 1024  # elements per kernel call: keeps the element arrays (~10 MB) in cache
+# entries of the per-chunk quadrature arrays (nq nloc^2 per element): ~1 MB work arrays,
+# measured best on this machine class (TetP2: ~330 elements, HexS2: 32 per chunk)
+CHUNK_ENTRIES = 2**17
+
+
+def default_chunk(nq: int, nloc: int) -> int:
+    """Elements per kernel call for ``nq`` quadrature points and ``nloc`` nodes."""
+    return int(np.clip(CHUNK_ENTRIES // (nq * nloc * nloc), 32, 4096))
 
 
 def assemble_svk(
     pattern: BlockPattern, G: np.ndarray, dx: np.ndarray, gdofs: np.ndarray, lam: float,
-    mu: float, U: np.ndarray | None, tangent: bool = True, chunk: int = CHUNK,
+    mu: float, U: np.ndarray | None, tangent: bool = True, chunk: int | None = None,
 ) -> tuple[np.ndarray | None, np.ndarray | None]:
     """Chunked :func:`svk_element_arrays` + assembly.
 
@@ -255,6 +262,8 @@ def assemble_svk(
     gdofs : ndarray, shape (ne, 3 nloc), int
         Global DOF of each element DOF (for the internal force).
     U : ndarray, shape (ne, nloc, 3), or None (linear stiffness)
+    chunk : int, optional
+        Elements per kernel call (default :func:`default_chunk`).
 
     Returns
     -------
@@ -262,7 +271,8 @@ def assemble_svk(
     data : ndarray, shape (pattern.nnz,), N/m, or None
         CSR data of the global tangent (``pattern.matrix(data)``).
     """
-    ne = G.shape[1]
+    nq, ne, nl, _ = G.shape
+    chunk = chunk or default_chunk(nq, nl)
     f = None if U is None else np.zeros(pattern.n)
     data = np.zeros(pattern.nnz) if tangent else None
     for e0 in range(0, ne, chunk):

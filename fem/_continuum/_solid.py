@@ -5,11 +5,15 @@ meshes are linear tets used with P2 fields — and ``HexS2`` (20-node serendipit
 ``MeshHex``.  Linear tets (P1) lock in bending of thin flexures (−10 % in torsion of the
 38 µm strip, see ``fe-performance-notes.md``) and are not offered.
 
-Assembly (performance notes, measured 6–18x faster than the generic form loop): the
-scalar shape-function gradients from a scikit-fem ``CellBasis`` are contracted with
-``numpy.einsum`` into all element matrices at once, with an explicit, lower quadrature
-order (2 for affine TetP2, exact for the constant-coefficient stiffness; 4 for HexS2 —
-the default would be twice the maximal degree).  DOF layout: node ``k`` has unknowns
+Assembly (see :mod:`fem._continuum._assembly`): the scalar shape-function gradients at
+the quadrature points are taken once per model from a scikit-fem ``CellBasis`` (order 2
+for affine TetP2, exact for the constant-coefficient stiffness; 4 for HexS2 — the
+default would be twice the maximal degree); element matrices are batched small matrix
+products over chunks of elements, scattered into a CSR pattern built once per model
+(node-pair level, one ``argsort``) and reused for every Newton tangent; the Dirichlet
+DOFs are condensed by a precomputed gather of the free–free CSR entries.  Checked
+against scikit-fem's ``asm(linear_elasticity, ...)`` to 1e-12 in
+``tests/fem/test_solid_assembly.py``.  DOF layout: node ``k`` has unknowns
 ``3k, 3k+1, 3k+2`` (x, y, z).
 
 Linear elasticity: Hooke's law with Lamé parameters.  Geometrically nonlinear: total
@@ -23,6 +27,11 @@ with ``g_a`` the reference gradient of shape function ``a`` (Bonet & Wood, *Nonl
 Continuum Mechanics for Finite Element Analysis*, 2nd ed., ch. 8).  Newton–Raphson with
 load (angle) stepping, step growth after fast convergence and step halving on failure; the
 driven region's nodes get the exact large rigid rotation ``u = (R(theta) - I)(X - X0)``.
+Every iteration uses the consistent tangent (full Newton); the fill-reducing ordering and
+symbolic factorisation (CHOLMOD) or multigrid hierarchy (AMG) are kept for the whole
+path.  Only the final convergence check of an increment, once the residual is already
+below ``force_tol``, solves with the previous factorisation instead of assembling and
+factorising a new tangent.
 
 Reaction torque: ``T = sum_i R_i . (a x (x_i - X0))`` over the driven nodes, with
 ``R = f_int - f_ext`` the nodal reactions and ``x_i`` the current positions; this is the
@@ -154,6 +163,11 @@ class SolidResult:
         Nodal reactions (zero at free nodes).
     ndof : int
     solver_info : dict
+        ``method``, ``time``, ``iterations``, ``residual`` of the linear solve (see
+        :func:`~fem.solve_spd`) and wall times in s: ``assembly_time`` (sparsity pattern
+        and stiffness), ``bc_time`` (Dirichlet condensation and right-hand side),
+        ``solve_time`` (factorisation and solve), ``linear_time`` (all of it up to the
+        reaction torque), ``total_time`` (with stress recovery).
     """
 
     points: np.ndarray

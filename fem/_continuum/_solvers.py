@@ -203,6 +203,8 @@ class SPDSolver:
         self._upper: np.ndarray | None = None  # CSR slots of the upper triangle
         self._rows: np.ndarray | None = None
         self._A: object = None  # cvxopt lower-triangular matrix on the pattern
+        self._urows: np.ndarray = np.zeros(0, dtype=np.int64)  # its (column, row) indices
+        self._ucols: np.ndarray = np.zeros(0, dtype=np.int64)
         self._ml: object = None  # AMG hierarchy
         self._amg_iters = 0  # CG iterations with the fresh hierarchy
         self._last: Callable[[np.ndarray], np.ndarray] | None = None  # last direct factor
@@ -284,19 +286,19 @@ class SPDSolver:
         if self._rows is None:
             self._rows = np.repeat(np.arange(K.shape[0], dtype=K.indices.dtype),
                                    np.diff(K.indptr))
-        Ks = sp.csr_matrix((K.data * sc[self._rows] * sc[K.indices], K.indices, K.indptr),
-                           shape=K.shape)
         scb = sc if b.ndim == 1 else sc[:, None]
         if method == "superlu":
+            Ks = sp.csr_matrix((K.data * sc[self._rows] * sc[K.indices], K.indices, K.indptr),
+                               shape=K.shape)
             lu0 = spla.splu(
                 Ks.tocsc(),
-                permc_spec="COLAMD",
+                permc_spec="MMD_AT_PLUS_A",
                 diag_pivot_thresh=0.0,
                 options={"SymmetricMode": True},
             )
             inner = lu0.solve
         else:
-            inner = self._cholmod(Ks)
+            inner = self._cholmod(K, sc)
 
         def solve(r: np.ndarray) -> np.ndarray:
             return scb * inner(scb * r)
@@ -311,12 +313,14 @@ class SPDSolver:
             x = x + solve(r)
         return x
 
-    def _cholmod(self, Ks: sp.csr_matrix) -> Callable[[np.ndarray], np.ndarray]:
-        """Factor ``Ks`` with CHOLMOD; returns a solve function."""
+    def _cholmod(self, K: sp.csr_matrix, sc: np.ndarray) -> Callable[[np.ndarray], np.ndarray]:
+        """Factor ``diag(sc) K diag(sc)`` with CHOLMOD; returns a solve function."""
+        assert self._rows is not None
         if _cholmod_provider() == "sksparse":
             from sksparse.cholmod import CholmodNotPositiveDefiniteError, analyze
 
-            A = Ks.tocsc()
+            A = sp.csr_matrix((K.data * sc[self._rows] * sc[K.indices], K.indices, K.indptr),
+                              shape=K.shape).tocsc()
             if self._sym is None:
                 self._sym = analyze(A)
             try:
@@ -328,17 +332,16 @@ class SPDSolver:
         import cvxopt.cholmod as cc
 
         if self._upper is None:
-            assert self._rows is not None
-            self._upper = np.flatnonzero(Ks.indices >= self._rows)
-        vals = cvxopt.matrix(Ks.data[self._upper])
+            self._upper = np.flatnonzero(K.indices >= self._rows)
+            self._urows = self._rows[self._upper]
+            self._ucols = K.indices[self._upper]
+        vals = cvxopt.matrix(K.data[self._upper] * sc[self._urows] * sc[self._ucols])
         if self._A is None:
-            assert self._rows is not None
-            n = Ks.shape[0]
+            n = K.shape[0]
             # lower triangle in CSC = upper triangle of the symmetric CSR matrix; the
             # triplets are already in CCS order, so later values are set in place
-            A0 = cvxopt.spmatrix(vals, cvxopt.matrix(Ks.indices[self._upper].astype(np.int64)),
-                                 cvxopt.matrix(self._rows[self._upper].astype(np.int64)),
-                                 size=(n, n))
+            A0 = cvxopt.spmatrix(vals, cvxopt.matrix(self._ucols.astype(np.int64)),
+                                 cvxopt.matrix(self._urows.astype(np.int64)), size=(n, n))
             if len(A0.V) == self._upper.size:  # no entry merged or dropped: reusable
                 self._A = A0
         else:

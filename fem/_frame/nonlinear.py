@@ -23,7 +23,7 @@ carrying the last converged load factor. No unconverged state is ever returned.
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from typing import Any, Literal
 
@@ -31,7 +31,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from fem._errors import ConvergenceError, ModelError
-from fem._frame.assembly import System
+from fem._frame.assembly import System, factorize
 from fem._frame.corotational import LocalState, corotational
 from fem._frame.model import FrameLoadCase, FrameModel
 from fem._frame.rotations import rotation_matrix, rotation_vector
@@ -156,6 +156,40 @@ class _NotConverged(Exception):
     pass
 
 
+class _ChordSolver:
+    """Factorised ``EA/L``-weighted graph Laplacians of the element chords (one per axis).
+
+    Unknowns are the positions of the independent nodes along one global axis, except
+    where that translation is fixed (its value is then given); elements inside one rigid
+    body are left out. A tiny diagonal term ``mu`` (1e-10 of the largest weight) towards
+    the given positions keeps parts without fixed translation regular.
+    """
+
+    def __init__(self, model: FrameModel, sys: System, ea: _F, fix_t: NDArray[np.bool_]) -> None:
+        import scipy.sparse as sp
+
+        ends = sys.node_ind[model.elements]
+        keep = ends[:, 0] != ends[:, 1]
+        self.i, self.j = model.elements[keep, 0], model.elements[keep, 1]
+        k, n = int(keep.sum()), sys.indep.size
+        rows = np.r_[np.arange(k), np.arange(k)]
+        inc = sp.csr_matrix(
+            (np.r_[np.ones(k), -np.ones(k)], (rows, np.r_[ends[keep, 1], ends[keep, 0]])),
+            shape=(k, n),
+        )
+        self.bt_w = (inc.T @ sp.diags((ea / model.lengths)[keep])).tocsr()
+        lap = (self.bt_w @ inc).tocsc()
+        self.mu = 1e-10 * float(np.max(lap.diagonal(), initial=0.0))
+        self.axes: list[tuple[NDArray[np.bool_], Callable[[_F], _F] | None, Any]] = []
+        for c in range(3):
+            fr = ~fix_t[:, c]
+            solve = None
+            if fr.any() and k:
+                sub = (lap[fr][:, fr] + self.mu * sp.identity(int(fr.sum()))).tocsc()
+                solve = factorize(sub).solve
+            self.axes.append((fr, solve, lap[fr][:, ~fr]))
+
+
 class Evaluator:
     """Residual and consistent tangent of a model/load case at a configuration."""
 
@@ -175,6 +209,7 @@ class Evaluator:
         self.vals = loads.prescribed[nd]
         span = np.ptp(model.nodes, axis=0) if model.n_nodes else np.zeros(3)
         self.l_ref = float(np.linalg.norm(span)) or 1.0
+        self._chords: _ChordSolver | None = None
 
     def update_slaves(self, x: _F, rot: _F) -> None:
         s = self.sys
@@ -200,6 +235,56 @@ class Evaluator:
         rot[nd] = rotation_matrix(dn[:, 3:]) @ rot[nd]
         self.impose(x, rot, lam)
         self.update_slaves(x, rot)
+
+    def place_chords(self, x: _F, rot: _F, x0: _F, delta: _F) -> bool:
+        """Finite-rotation placement of the translations of a linearised increment.
+
+        ``x, rot`` hold the state reached by applying the increment ``delta`` (reduced
+        DOFs, spatial spins) to ``x0``; they are modified in place. The linearised chord
+        increment ``dc`` of an element turning by ``w`` (mean of its end spins) stretches
+        it by ``|w|^2 |c| / 2`` -- 1.5 % axial strain for 10 deg, axial forces ~1e4 times
+        the bending ones on flexure networks, which full Newton corrections overshoot. Each
+        chord is given its finite-rotation value ``c + a dc + b w x dc`` (``a = sin|w|/|w|``,
+        ``b = (1 - cos|w|)/|w|^2``; ``(R(w) - I) c`` for ``dc = w x c``, exact for a
+        rigidly turning element) and the free translations of the independent nodes are
+        placed by ``EA/L``-weighted least squares on all chords (one sparse Laplacian solve
+        per axis), rigid bodies and prescribed translations held where ``x, rot`` put them
+        (slaves exactly at ``x_m + R_m r0``). Rotations are unchanged; nothing is done (and
+        False returned) when a spin exceeds pi, where the linearisation means nothing.
+        """
+        m, s = self.model, self.sys
+        ni = s.node_ind
+        dn = delta.reshape(-1, 6)
+        if not np.all(np.einsum("ki,ki->k", dn[:, 3:], dn[:, 3:]) <= np.pi**2):
+            return False
+        if self._chords is None:
+            self._chords = _ChordSolver(m, s, self.ea, self.fix_t)
+        cs = self._chords
+        if cs.i.size == 0:
+            return False
+        spin = dn[ni, 3:]  # (n, 3): slaves turn with their master
+        du = dn[ni, :3].copy()
+        if s.slaves.size:  # linearised slave motion, consistent with the linear increment
+            du[s.slaves] += np.cross(spin[s.slaves], x0[s.slaves] - x0[s.slave_master])
+        i, j = cs.i, cs.j
+        dc = du[j] - du[i]
+        om = 0.5 * (spin[i] + spin[j])
+        t2 = np.einsum("ki,ki->k", om, om)
+        small = t2 < 1e-8
+        t = np.sqrt(np.where(small, 1.0, t2))
+        a = np.where(small, 1.0 - t2 / 6.0, np.sin(t) / t)
+        b = np.where(small, 0.5 - t2 / 24.0, (1.0 - np.cos(t)) / (t * t))
+        off = x - x[m.master]  # exact rigid offsets, zero at independent nodes
+        chord = x0[j] - x0[i] + a[:, None] * dc + b[:, None] * np.cross(om, dc)
+        chord -= off[j] - off[i]  # wanted difference of the (master) node positions
+        xi = x[s.indep]
+        rhs = cs.bt_w @ chord  # (n_i, 3)
+        for c, (fr, solve, lfp) in enumerate(cs.axes):
+            if solve is not None:
+                xi[fr, c] = solve(rhs[fr, c] - lfp @ xi[~fr, c] + cs.mu * xi[fr, c])
+        x[s.indep] = xi
+        self.update_slaves(x, rot)
+        return True
 
     def evaluate(
         self, x: _F, rot: _F, lam: float, tangent: bool = True
@@ -376,6 +461,8 @@ def _increment(
         except ModelError as exc:
             raise _NotConverged(f"singular tangent: {exc}", 0) from None
     ev.apply(x, rot, delta, lam1)
+    if opt.predictor == "tangent" and s.free_idx.size:
+        ev.place_chords(x, rot, x0, delta)
     sc = np.tile([1.0 / ev.l_ref] * 3 + [1.0] * 3, s.ndof // 6)
     w = 1.0 / sc  # forces weighted by L_ref: residual norm in N m, work-conjugate to sc
     wf, scf = w[free], sc[free]

@@ -106,3 +106,49 @@ def test_richardson_errors() -> None:
         richardson([0.2, 0.1], [1.0, 1.1])  # two results, no order
     with pytest.raises(ConvergenceError):
         richardson([0.4, 0.2, 0.1], [1.0, 1.1, 1.05])  # oscillating
+
+
+def test_reusing_solver_across_matrices_of_one_pattern() -> None:
+    # Newton-like use: symbolic analysis / hierarchy kept, values change
+    from fem._continuum._solvers import SPDSolver
+
+    K, b, model = _system()
+    for method in [m for m in ("superlu", "cholmod", "amg") if m in available_solvers()]:
+        s = SPDSolver(SolverOptions(method=method, rtol=1e-10),
+                      near_nullspace=model.near_nullspace())
+        assert s.resolve(b) is None
+        for scale in (1.0, 1.7, 0.4):
+            K2 = K.copy()
+            K2.data = K2.data * scale
+            K2 = K2 + sp.diags(np.full(K.shape[0], 1e-3 * scale * K.diagonal().mean()))
+            x = s.solve(K2.tocsr(), b)
+            ref = solve_spd(K2, b, SolverOptions(method="superlu"))
+            assert np.linalg.norm(x - ref) <= 1e-7 * np.linalg.norm(ref), method
+            if method != "amg":
+                # the kept factor solves the last matrix
+                y = s.resolve(b)
+                assert y is not None
+                assert np.linalg.norm(y - ref) <= 1e-7 * np.linalg.norm(ref)
+            else:
+                assert s.resolve(b) is None
+
+
+def test_cholmod_not_positive_definite_raises() -> None:
+    if "cholmod" not in available_solvers():
+        pytest.skip("no CHOLMOD (scikit-sparse or cvxopt) installed")
+    n = 10
+    K = sp.diags([np.ones(n - 1), np.r_[np.ones(n - 1) * 2, 1e-3], np.ones(n - 1)], [-1, 0, 1])
+    with pytest.raises(ConvergenceError):
+        solve_spd(K.tocsr(), np.ones(n), SolverOptions(method="cholmod"))
+
+
+def test_cholmod_agrees_with_superlu() -> None:
+    if "cholmod" not in available_solvers():
+        pytest.skip("no CHOLMOD (scikit-sparse or cvxopt) installed")
+    K, b, _ = _system()
+    x0 = solve_spd(K, b, SolverOptions(method="superlu"))
+    info: dict = {}
+    x1 = solve_spd(K, np.column_stack([b, -b]), SolverOptions(method="cholmod"), info=info)
+    assert info["method"] == "cholmod"
+    assert np.linalg.norm(x1[:, 0] - x0) <= 1e-9 * np.linalg.norm(x0)
+    assert np.allclose(x1[:, 1], -x1[:, 0], rtol=1e-12, atol=0)

@@ -267,3 +267,15 @@ def test_bad_polygons(solids: list[object], match: str) -> None:
 def test_bad_hole() -> None:
     with pytest.raises(g.GeometryError, match="radius > 0"):
         g.build_outline([rect(0, 0, 1, 1)], [g.Circle((0.5 * MM, 0.5 * MM), -1.0)])
+
+
+def test_plain_rectangle_passes_min_feature_regardless_of_float_noise() -> None:
+    # Regression (found by the flexure property tests): a 549.6 x 119.2 um rectangle with
+    # these exact coordinates made the opening leave a 1e-5 um strip along its bottom edge
+    # that joined the two corner residues into one piece "touching a turning of pi".
+    # A rectangle wider than min_feature in both directions has no thin feature.
+    x0, x1 = 0.0003, 0.0008495689524204814
+    y0, y1 = -0.0011479277711112422, -0.0010287475810231174
+    rect = np.array([[x1, y0], [x1, y1], [x0, y1], [x0, y0]])
+    out = g.build_outline([rect], min_feature=25e-6)
+    assert out.area == pytest.approx((x1 - x0) * (y1 - y0), rel=1e-9)

@@ -1,0 +1,130 @@
+"""``flexure sweep`` / ``flexure synthesize``: files, exit codes (0, 1, 2), the examples."""
+
+from __future__ import annotations
+
+import csv
+import json
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+import fem
+from cli import main
+from cli._cmd_sweep import parse_vary
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+def test_sweep_writes_files_and_json(tmp_path, capsys) -> None:
+    out = tmp_path / "out"
+    rc = main(["sweep", "--preset", "bending-leaf", "--vary", "length=1mm:2mm:2",
+               "--vary", "temper=full-hard", "--steps", "6", "--geometry", "layout",
+               "--out", str(out), "--json"])
+    assert rc == 0
+    data = json.loads(capsys.readouterr().out)
+    assert [r["length_m"] for r in data["rows"]] == [1e-3, 2e-3]
+    # Bending leaf k_t = E w t^3 / (12 L) scales as 1 / L (exact for the beam model).
+    k1, k2 = (r["stiffness_linear_Nm_per_rad"] for r in data["rows"])
+    assert k1 / k2 == pytest.approx(2.0, rel=1e-3)
+    with (out / "sweep.csv").open(newline="") as fh:
+        assert len(list(csv.DictReader(fh))) == 2
+    assert (out / "sweep.png").stat().st_size > 0 and (out / "sweep.json").exists()
+
+
+def test_sweep_table(capsys) -> None:
+    rc = main(["sweep", "--preset", "torsion-bar", "--vary", "width=0.08mm,0.1mm",
+               "--steps", "6", "--geometry", "layout"])
+    out = capsys.readouterr().out
+    assert rc == 0 and "width (mm)" in out and "2 points, 2 analysed" in out
+
+
+@pytest.mark.parametrize(("argv", "message"), [
+    (["sweep", "--vary", "beam_lenght=1mm,2mm"], "allowed: beam_length"),
+    (["sweep", "--vary", "beam_length=1kg"], "not a length"),
+    (["sweep", "--vary", "beam_length=1mm:2mm"], "a:b:n"),
+    (["sweep", "--vary", "n_beams=4.5"], "not an integer"),
+    (["sweep", "--sample", "lhs", "--vary", "beam_length=1mm:2mm"], "n_samples"),
+    (["sweep", "--vary", "beam_width=0.01mm"], "minimum feature"),  # every point invalid
+    (["synthesize", "--stiffness", "20uN"], "rotational stiffness"),
+    (["synthesize", "--stiffness", "20uN*m/rad", "--families", "zigzag"], "zigzag"),
+    (["synthesize", "--stiffness", "20uN*m/rad", "--footprint", "6mm"], "WIDTH,HEIGHT"),
+])
+def test_user_errors_exit_2(argv, message, capsys) -> None:
+    assert main(argv) == 2
+    err = capsys.readouterr().err
+    assert message in err and err.count("\n") == 1 and "Traceback" not in err
+
+
+def test_unconverged_sweep_exits_1(monkeypatch, capsys) -> None:
+    def no_convergence(*args, **kwargs):
+        raise fem.ConvergenceError("test: forced")
+
+    monkeypatch.setattr("flexure._sweep_point.analyze", no_convergence)
+    rc = main(["sweep", "--preset", "torsion-bar", "--vary", "length=2mm", "--geometry",
+               "layout"])
+    assert rc == 1
+    assert "not_converged" in capsys.readouterr().out
+
+
+def test_synthesize_writes_dxf_and_design(tmp_path, capsys) -> None:
+    out = tmp_path / "syn"
+    rc = main(["synthesize", "--stiffness", "20uN*m/rad", "--max-stress", "0.8GPa",
+               "--families", "leaf-along", "--verify", "none", "--out", str(out)])
+    assert rc == 0
+    text = capsys.readouterr().out
+    assert "leaf-along" in text and "pivot.dxf" in text
+    assert (out / "pivot.dxf").stat().st_size > 0
+    import flexure
+
+    design = flexure.load_design(out / "pivot.toml")
+    assert isinstance(design, flexure.LeafPivot) and design.orientation == "along"
+    data = json.loads((out / "synthesis.json").read_text())
+    assert data["candidates"][0]["feasible"]
+
+
+def test_synthesize_without_solution_exits_1(capsys) -> None:
+    rc = main(["synthesize", "--stiffness", "20uN*m/rad", "--safety", "1.5",
+               "--families", "leaf-along", "--footprint", "0.5mm,0.5mm"])
+    assert rc == 1 and "no design" in capsys.readouterr().err
+
+
+def test_parse_vary_forms() -> None:
+    kinds = {"beam_length": "length", "n_beams": "integer", "layout": "choice"}
+    assert parse_vary("beam_length=0.6mm:1.4mm:3", kinds, "grid") == (
+        "beam_length", [pytest.approx(0.6e-3), pytest.approx(1.0e-3), pytest.approx(1.4e-3)])
+    assert parse_vary("n_beams=4:12:3", kinds, "grid") == ("n_beams", [4, 8, 12])
+    assert parse_vary("layout=centred,offset", kinds, "grid") == ("layout",
+                                                                  ["centred", "offset"])
+    assert parse_vary("beam_length=1mm:2mm", kinds, "lhs") == ("beam_length", [1e-3, 2e-3])
+
+
+def _run(args: list[str], cwd: Path) -> subprocess.CompletedProcess[str]:
+    env = {**os.environ, "MPLBACKEND": "Agg"}
+    return subprocess.run([sys.executable, *args], cwd=cwd, env=env, capture_output=True,
+                          text=True, timeout=300)
+
+
+def test_subprocess_exit_codes(tmp_path) -> None:
+    ok = _run(["-m", "cli", "sweep", "--preset", "torsion-bar", "--vary", "length=2mm,3mm",
+               "--geometry", "layout", "--steps", "6"], ROOT)
+    assert ok.returncode == 0, ok.stderr
+    bad = _run(["-m", "cli", "sweep", "--vary", "nope=1"], ROOT)
+    assert bad.returncode == 2 and "unknown field 'nope'" in bad.stderr
+
+
+def test_example_sweep_beam_length(tmp_path) -> None:
+    done = _run([str(ROOT / "examples" / "sweep_beam_length.py"), str(tmp_path), "--quick"],
+                tmp_path)
+    assert done.returncode == 0, done.stderr
+    assert (tmp_path / "sweep.csv").exists() and (tmp_path / "sweep.png").exists()
+    assert done.stdout.count(" ok") == 4
+
+
+def test_example_synthesize_pivot(tmp_path) -> None:
+    done = _run([str(ROOT / "examples" / "synthesize_pivot.py"), str(tmp_path), "--quick"],
+                tmp_path)
+    assert done.returncode == 0, done.stderr
+    assert (tmp_path / "pivot.dxf").exists() and "best footprint" in done.stdout
