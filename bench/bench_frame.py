@@ -100,6 +100,15 @@ def main() -> None:
         f"nonlinear to 60 deg:     {_fmt(t_nl)}   {int(res.iterations.sum())} Newton iterations, "
         f"M(60) = {1e6 * m60:.3f} uNm (secant {1e6 * m60 / (np.pi / 3):.3f} uNm/rad)"
     )
+    for n in (1, 2, 6):
+        t_n = _best(lambda n=n: solve_frame_nonlinear(model, loads, n_steps=n), repeat=3)
+        rn = solve_frame_nonlinear(model, loads, n_steps=n)
+        dm = rn.final.reactions[master, 3] / m60 - 1.0
+        print(
+            f"  in {n:2d} step{'s' if n > 1 else ' '}:           {_fmt(t_n)}   "
+            f"{int(rn.iterations.sum())} Newton iterations, {sum(s.substeps for s in rn.steps)} "
+            f"substeps, M(60) rel. diff. {dm:.1e}"
+        )
     t_s = _best(lambda: frame_stresses(model, res.final))
     st = frame_stresses(model, res.final)
     print(f"stress recovery:         {_fmt(t_s)}   peak von Mises {st.peak_value / 1e9:.3f} GPa")

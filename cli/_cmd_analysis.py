@@ -36,10 +36,25 @@ def register(sub: Any) -> None:
     p.add_argument("--wing-arm", default="4.4mm", metavar="LENGTH", help="L_w (default 4.4mm)")
     p.add_argument("--drive-frequency", metavar="FREQ",
                    help="drive frequency; m_r is then chosen to resonate there")
+    p.add_argument("--tolerance", metavar="SPEC",
+                   help="manufacturing tolerances (1 sigma) to propagate, e.g. "
+                        "kerf=5um,thickness=2um,youngs_modulus=10GPa")
     p.add_argument("--out", default="report", metavar="DIR",
                    help="output folder (default ./report)")
     p.add_argument("--json", action="store_true", help="print the JSON report to stdout")
     p.set_defaults(func=_report)
+
+
+def _parse_tolerances(spec: str) -> dict[str, float]:
+    out: dict[str, float] = {}
+    for item in spec.split(","):
+        name, sep, value = item.partition("=")
+        name = name.strip()
+        if not sep or not name:
+            raise flexure.DesignError(f"--tolerance: expected NAME=VALUE, got {item!r}")
+        dim = "pressure" if name == "youngs_modulus" else "length"
+        out[name] = flexure.parse_quantity(value, dim, field=f"--tolerance {name}")
+    return out
 
 
 def _with_temper(design: flexure.PivotDesign, temper: str | None) -> flexure.PivotDesign:
@@ -66,7 +81,8 @@ def _report(args: argparse.Namespace) -> int:
     aopt = flexure.AnalysisOptions(max_rotation=angle, n_steps=args.steps,
                                    resonant_mass=ropt.resonant_mass, resonant_arm=ropt.arm)
     model = flexure.BeamModelOptions(elements_per_beam=args.elements_per_beam)
-    rep = flexure.report(design, model, aopt, ropt)
+    tolerances = _parse_tolerances(args.tolerance) if args.tolerance else None
+    rep = flexure.report(design, model, aopt, ropt, tolerances=tolerances)
     written = flexure.write_report(rep, args.out)
     if args.json:
         from flexure._report_files import report_json
@@ -88,5 +104,11 @@ def _report(args: argparse.Namespace) -> int:
               f"{r.frequency:.4g} Hz (steady state, m_r = {r.resonant_mass * 1e6:.4g} mg)")
     for c in rep.comparisons:
         print(f"  paper: {c['claim']:24s} {c['verdict']}")
+    t = rep.tolerance
+    if t is not None:
+        print(f"  tolerances: k_t +-{t.stiffness_std / t.stiffness:.1%}, frequency "
+              f"+-{t.frequency_std:.3g} Hz, stroke 5-95 % "
+              f"{math.degrees(t.amplitude_p05):.3g}-{math.degrees(t.amplitude_p95):.3g} deg "
+              "at the nominal drive")
     print(f"wrote {len(written)} files to {args.out}/ (report.md, report.json, pictures, DXF, SVG)")
     return 0

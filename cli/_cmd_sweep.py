@@ -287,7 +287,8 @@ def _synthesize(args: argparse.Namespace) -> int:
                         strength=args.strength, stiffness=args.measure, thickness=thickness,
                         temper=args.temper, footprint=footprint, families=families,
                         max_beams=args.max_beams, branches=branches, n_best=args.n_best,
-                        n_candidates=args.candidates, tolerance=args.tolerance, verify=args.verify, jobs=args.jobs)
+                        n_candidates=args.candidates, tolerance=args.tolerance,
+                        verify=args.verify, jobs=args.jobs)
     written: list[Path] = []
     if args.out and result.feasible:
         out = Path(args.out)

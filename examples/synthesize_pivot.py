@@ -5,7 +5,7 @@ k_t = 20 uN*m/rad (secant stiffness at 60 deg) with the peak von Mises stress
 at or below 0.8 GPa along the stroke (the paper's limit), prints the ranked
 candidates with their verification by a finer model, and writes the best
 one's DXF cut file and design file into OUT_DIR (default ``synthesis-out``).
-``--quick``: serpentines with up to 10 beams per branch, 1 searched.
+``--quick``: only serpentines with 10 beams per branch.
 """
 
 from __future__ import annotations
@@ -22,8 +22,8 @@ from flexure._synthesis import synthesize
 def main(out: Path, quick: bool = False) -> None:
     kwargs: dict[str, Any] = {}
     if quick:
-        kwargs = {"families": ("serpentine",), "max_beams": 10, "n_best": 1,
-                  "n_candidates": 1, "verify": "beam"}
+        kwargs = {"families": ("serpentine",), "beams": (10,), "n_best": 1,
+                  "verify": "beam"}
     result = synthesize(20e-6, angle=math.radians(60), max_stress=0.8e9, **kwargs)
     for i, c in enumerate(result.candidates[:5]):
         v = c.verification

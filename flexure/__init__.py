@@ -32,12 +32,17 @@ from flexure._report import DesignReport, report, versions
 from flexure._report_files import write_report
 from flexure._resonance import ResonanceOptions, ResonanceSummary, resonance, torque_curve
 from flexure._results import PivotAnalysis, StrokeCurve
+from flexure._tolerance import ToleranceAnalysis, ToleranceEffect, perturb, tolerance_analysis
 from flexure._units import format_quantity, parse_quantity, to_unit
 
 __version__ = "0.1.0"
 
 __all__ = [
     "EXPORT_FORMATS",
+    "ToleranceAnalysis",
+    "ToleranceEffect",
+    "perturb",
+    "tolerance_analysis",
     "DesignReport",
     "report",
     "versions",

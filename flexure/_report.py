@@ -23,6 +23,7 @@ from flexure._designs import PivotDesign
 from flexure._outline import DesignSummary, summarize
 from flexure._resonance import ResonanceOptions, ResonanceSummary, resonance
 from flexure._results import PivotAnalysis
+from flexure._tolerance import ToleranceAnalysis, tolerance_analysis
 
 __all__ = ["PAPER_CLAIMS", "DesignReport", "PaperClaim", "report", "versions"]
 
@@ -76,6 +77,8 @@ class DesignReport:
     resonance : ResonanceSummary or None
     comparisons : tuple of dict
         The paper's claims beside the computed values.
+    tolerance : ToleranceAnalysis or None
+        Spread from manufacturing tolerances, when asked for.
     versions : dict
     """
 
@@ -84,6 +87,7 @@ class DesignReport:
     analysis: PivotAnalysis
     resonance: ResonanceSummary | None
     comparisons: tuple[dict[str, Any], ...]
+    tolerance: ToleranceAnalysis | None = None
     versions: dict[str, str] = field(default_factory=versions)
 
     def as_dict(self) -> dict[str, Any]:
@@ -144,6 +148,7 @@ class DesignReport:
                 "strain_energy_J": c.strain_energy.tolist(),
             },
             "resonance": res,
+            "tolerance": None if self.tolerance is None else self.tolerance.as_dict(),
             "paper_comparison": list(self.comparisons),
             "details": dict(a.details),
             "mesh": a.details.get("mesh"),
@@ -185,7 +190,8 @@ def _compare(analysis: PivotAnalysis, res: ResonanceSummary | None) -> tuple[dic
 def report(design: PivotDesign, model: ModelOptions | None = None,
            options: AnalysisOptions | None = None,
            resonance_options: ResonanceOptions | None = None, *,
-           with_resonance: bool = True) -> DesignReport:
+           with_resonance: bool = True,
+           tolerances: dict[str, float] | None = None) -> DesignReport:
     """Analyse a design and put it in the paper's transmission.
 
     Parameters
@@ -199,6 +205,9 @@ def report(design: PivotDesign, model: ModelOptions | None = None,
         used for the modes when ``options`` is not given.
     with_resonance : bool
         Run the stroke model.
+    tolerances : dict of str to float, optional
+        Manufacturing tolerances (1 sigma, SI) to propagate, e.g.
+        ``{"kerf": 5e-6, "thickness": 2e-6}`` (see :func:`tolerance_analysis`).
 
     Raises
     ------
@@ -209,5 +218,9 @@ def report(design: PivotDesign, model: ModelOptions | None = None,
     aopt = options or AnalysisOptions(resonant_mass=ropt.resonant_mass, resonant_arm=ropt.arm)
     analysis = analyze(design, model or BeamModelOptions(), aopt)
     res = resonance(analysis, ropt) if with_resonance else None
+    tol = None
+    if tolerances:
+        tol = tolerance_analysis(design, tolerances, model=model, options=aopt,
+                                 resonance_options=ropt)
     return DesignReport(design=design, summary=summarize(design), analysis=analysis,
-                        resonance=res, comparisons=_compare(analysis, res))
+                        resonance=res, comparisons=_compare(analysis, res), tolerance=tol)

@@ -17,6 +17,10 @@ def _f(value: float | None, scale: float = 1.0, digits: int = 4, unit: str = "")
     return f"{value * scale:.{digits}g}{' ' + unit if unit else ''}"
 
 
+def _tol(name: str, value: float) -> str:
+    return f"{value / 1e9:.3g} GPa" if name == "youngs_modulus" else f"{value * 1e6:.3g} um"
+
+
 def markdown(rep: DesignReport, pictures: Sequence[str] = ()) -> str:
     """Return the report as Markdown (pictures linked by file name)."""
     a, d, s, r = rep.analysis, rep.design, rep.summary, rep.resonance
@@ -109,6 +113,23 @@ def markdown(rep: DesignReport, pictures: Sequence[str] = ()) -> str:
                          "continued with its end tangent.")
         if r.note:
             lines.append(f"\nNote: {r.note}")
+    t = rep.tolerance
+    if t is not None:
+        tol_text = ", ".join(f"{e.name} +-{_tol(e.name, e.tolerance)}" for e in t.effects)
+        lines += ["", "## Manufacturing tolerances", "",
+                  f"Tolerances (one standard deviation): {tol_text}. k_t and frequency are "
+                  "propagated linearly; the stroke amplitude by Monte Carlo "
+                  f"({t.n_samples} samples) for a pivot driven at the nominal frequency with the "
+                  "nominal m_r.", "",
+                  "| quantity | nominal | spread (1 sigma) |", "|---|---|---|",
+                  f"| k_t | {_f(t.stiffness, 1e6)} uN*m/rad | +-{_f(t.stiffness_std, 1e6)} "
+                  f"uN*m/rad ({t.stiffness_std / t.stiffness:.1%}) |",
+                  f"| natural frequency | {_f(t.frequency)} Hz | +-{_f(t.frequency_std)} Hz |",
+                  f"| stroke amplitude | +-{_f(t.amplitude, 180 / math.pi)} deg | mean "
+                  f"{_f(t.amplitude_mean, 180 / math.pi)} deg, 5-95 %: "
+                  f"{_f(t.amplitude_p05, 180 / math.pi)}-{_f(t.amplitude_p95, 180 / math.pi)} "
+                  "deg |", "",
+                  "Retune the resonant mass after cutting: `flexure tune --measured-frequency`."]
     if pictures:
         lines += ["", "## Pictures", ""]
         lines += [f"![{p}]({p})" for p in pictures]

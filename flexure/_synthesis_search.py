@@ -44,7 +44,7 @@ _FE_STEP = 1e-3
 _GEOM_STEP = 1e-6
 #: Stress kept this far (relative, in log) inside the limit, so that the FE
 #: tolerance cannot put the answer a hair above it.
-STRESS_MARGIN = 1e-4
+STRESS_MARGIN = 5e-4
 
 
 @dataclass(frozen=True)
@@ -75,9 +75,9 @@ class ComboProblem:
     max_evaluations : int
         FE analyses allowed (the search stops with the best point so far).
     resolution : float, m
-        The answer's L is rounded up and w down to this grid (far below the
-        laser's resolution), which can only lower the stress; the rounded
-        design is analysed again and its outline built and checked.
+        The answer's L and w are snapped to this grid (far below the laser's
+        resolution; odd float dimensions can leave slivers in the outline);
+        the snapped design is analysed again and its outline built and checked.
     """
 
     family: Family
@@ -295,19 +295,30 @@ def search_combo(p: ComboProblem, tolerance: float) -> SearchOutcome:
     history = tuple((*ev.dims(np.array(t[0])), t[1], t[2]) for t in tried)
     length, width = ev.dims(np.array(key))
     q = p.resolution
-    # Round L up and w down (k_t moves by < 1e-3 relative, the stress only down).
-    x = np.array([math.log(math.ceil(length / q - 1e-6) * q / p.start[0]),
-                  math.log(math.floor(width / q + 1e-6) * q / p.start[1])])
+    # Snap to the resolution grid: L up and w down first (lower stress), then
+    # the other three roundings, keeping the first that still meets the targets.
+    lo_l, hi_l = math.floor(length / q + 1e-6) * q, math.ceil(length / q - 1e-6) * q
+    lo_w, hi_w = math.floor(width / q + 1e-6) * q, math.ceil(width / q - 1e-6) * q
+    snapped = None
+    for ls, ws in ((hi_l, lo_w), (hi_l, hi_w), (lo_l, lo_w), (lo_l, hi_w)):
+        x = np.array([math.log(ls / p.start[0]), math.log(ws / p.start[1])])
+        try:
+            ev.budget += 1  # the snapped answer may go beyond the budget
+            k, s, kl, ks = ev.fe(x)
+            fp = ev.geometry(x)
+        except _Abort as exc:
+            return SearchOutcome(p, None, evaluations=len(ev.fe_memo),
+                                 message=f"{message}; snapped design failed: {exc}")
+        snapped = (x, k, s, kl, ks, fp)
+        if _feasible(p, k, s, fp, tolerance) or not _feasible(p, *pick[1:3], pick[5],
+                                                              tolerance):
+            break
+    assert snapped is not None
+    x, k, s, kl, ks, fp = snapped
     design = ev.design(x)
     outline_error = ""
     try:
-        ev.budget += 1  # the rounded answer may take one analysis beyond the budget
-        k, s, kl, ks = ev.fe(x)
-        fp = ev.geometry(x)
         outline(design)
-    except _Abort as exc:
-        return SearchOutcome(p, None, evaluations=len(ev.fe_memo),
-                             message=f"{message}; rounded design failed: {exc}")
     except FlexureError as exc:
         outline_error = str(exc)
     return SearchOutcome(p, design, stiffness=k, stiffness_linear=kl, stiffness_secant=ks,

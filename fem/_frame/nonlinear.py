@@ -3,7 +3,9 @@
 Each step goes from the last converged load factor to the next requested one: the
 prescribed motions are set to their exact values at the new factor, a predictor moves the
 free DOFs (by default the converged tangent solved with the prescribed increments as
-right-hand side), and full Newton-Raphson with the consistent tangent follows.
+right-hand side, its translations then placed so that every element chord turns by the
+finite rotation of the element instead of the linearised one, see
+:meth:`Evaluator.place_chords`), and full Newton-Raphson with the consistent tangent follows.
 Convergence needs *both*
 
 * ``||W r_free||_2 <= force_tol * max(||W lambda F||_2, ||W reactions||_2)`` (relative
@@ -58,10 +60,14 @@ class FrameNewtonOptions:
         Smallest load-factor increment tried before giving up.
     predictor : {"secant", "tangent", "none"}
         Starting guess of each increment: ``"tangent"`` (default) solves with the converged
-        tangent and the prescribed increments; ``"secant"`` repeats the previous converged
-        increment of each node, turned by that node's rotation increment (exact for rigid
-        rotation about a fixed axis; tangent for the first increment; in practice it needs
-        more iterations on flexure networks); ``"none"`` moves only the prescribed DOFs.
+        tangent and the prescribed increments, then places the translations by the finite
+        rotations of the element chords (without it, each chord turned by ``w`` is stretched
+        by ``|w|^2/2``: on axially stiff flexure networks with rigid bodies, Newton from that
+        guess diverges at 10 deg steps; with it, 60 deg take one step of a few iterations);
+        ``"secant"`` repeats the previous converged increment of each node, turned by that
+        node's rotation increment (exact for rigid rotation about a fixed axis; linearised
+        tangent for the first increment; in practice it needs more iterations on flexure
+        networks); ``"none"`` moves only the prescribed DOFs.
     """
 
     force_tol: float = 1e-9

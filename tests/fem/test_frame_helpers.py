@@ -142,3 +142,65 @@ def serpentine(n_per_beam: int = 8, n_beams: int = 8) -> tuple[FrameModel, int, 
         np.array(pts), np.array(el), SEC, E, G, rho=RHO, orientation=(0, 0, 1), rigid_bodies=[pad]
     )
     return model, 0, clamped
+
+
+def rigid_serpentine(
+    n_beams: int = 8, n_per_beam: int = 8, n_per_link: int = 2
+) -> tuple[FrameModel, int, list[int]]:
+    """Serpentine pivot with rigid connector pads (the layout of the paper's pivot).
+
+    Per side (mirrored x -> -x): ``n_beams`` beams 1 mm x 0.1 mm x 38 um along y at
+    x = 0.45, 0.65, ... mm, each between two rigid connector pads (master at y = +-0.55 mm,
+    slaves at the beam end 50 um inward along y and at the link ends 50 um along x); 0.1 mm
+    links (same section) join the pads alternately at the bottom and top. The central output
+    pad (master 0 on the x axis) reaches the first links through 0.63 mm rigid arms; the
+    outer ends attach to clamped pads (masters on the x axis at x = +-2.3 mm). Returns the
+    model, the output master and the clamped masters.
+    """
+    pitch, half, inset, lk = 2e-4, 5.5e-4, 5e-5, 1e-4
+    pts: list[list[float]] = [[0.0, 0.0, 0.0]]
+    bodies: list[list[int]] = [[0]]
+    el: list[tuple[int, int]] = []
+    clamped: list[int] = []
+
+    def node(p: list[float]) -> int:
+        pts.append(p)
+        return len(pts) - 1
+
+    def chain(a: int, b: int, n: int) -> None:
+        pa, pb = np.array(pts[a]), np.array(pts[b])
+        prev = a
+        for k in range(1, n):
+            nxt = node(list(pa + (pb - pa) * k / n))
+            el.append((prev, nxt))
+            prev = nxt
+        el.append((prev, b))
+
+    for side in (1.0, -1.0):
+        x0 = side * (0.45e-3 - pitch)  # the output arm ends one link before the first beam
+        link_from = node([x0 + side * (pitch / 2 - lk / 2 - inset), -half, 0.0])
+        bodies[0].append(link_from)
+        y_start = -half
+        for k in range(n_beams):
+            x = side * 0.45e-3 + side * pitch * k
+            y_end = -y_start
+            m1 = node([x, y_start, 0.0])
+            s_link = node([x - side * inset, y_start, 0.0])
+            s_beam1 = node([x, y_start - np.sign(y_start) * inset, 0.0])
+            m2 = node([x, y_end, 0.0])
+            s_beam2 = node([x, y_end - np.sign(y_end) * inset, 0.0])
+            s_next = node([x + side * inset, y_end, 0.0])
+            bodies += [[m1, s_link, s_beam1], [m2, s_beam2, s_next]]
+            chain(link_from, s_link, n_per_link)
+            chain(s_beam1, s_beam2, n_per_beam)
+            link_from, y_start = s_next, y_end
+        ground = node([side * 2.3e-3, 0.0, 0.0])
+        s_ground = node([side * (2.3e-3 - 0.3e-3), y_start, 0.0])
+        bodies.append([ground, s_ground])
+        chain(link_from, s_ground, n_per_link)
+        clamped.append(ground)
+    model = FrameModel(
+        np.array(pts), np.array(el), SEC, E, G, rho=RHO, orientation=(0, 0, 1),
+        rigid_bodies=bodies,
+    )  # fmt: skip
+    return model, 0, clamped

@@ -14,7 +14,17 @@ from fem import (
     solve_frame_nonlinear,
 )
 from fem._frame.nonlinear import Evaluator
-from tests.fem.test_frame_helpers import SEC, E, G, L, cantilever, rotation_case, zigzag
+from tests.fem.test_frame_helpers import (
+    SEC,
+    E,
+    G,
+    L,
+    cantilever,
+    random_rotation,
+    rigid_serpentine,
+    rotation_case,
+    zigzag,
+)
 
 
 def _circle_tip(theta: float) -> np.ndarray:
@@ -40,7 +50,8 @@ def test_end_moment_rolls_into_circle(n_el: int) -> None:
         r_ex = rotvec_to_matrix(np.array([0.0, -th, 0.0]))
         assert np.allclose(step.rotations[n_el], r_ex, atol=1e-8)
     assert np.max(np.abs(res.final.positions[n_el])) < 1e-9 * L  # back at the root
-    assert np.all(res.iterations <= 10)
+    # the finite-rotation chord predictor is exact for the first step (was 6 per step)
+    assert res.iterations[0] <= 2 and np.all(res.iterations <= 5)
 
 
 def test_linear_local_strain_error_is_second_order() -> None:
@@ -227,3 +238,40 @@ def test_timoshenko_small_load_matches_linear() -> None:
     assert nl.final.positions[5, 2] == pytest.approx(lin, rel=1e-6)
     ref = p * 4e-4**3 / (3 * E * sec.Iy) + p * 4e-4 / (G * sec.shear_coefficient * sec.area)
     assert lin == pytest.approx(ref, rel=1e-10)
+
+
+def test_rigid_serpentine_in_one_to_six_steps() -> None:
+    # The paper's pivot layout: axially stiff beams (EA/L ~ 1e4 x the bending terms) between
+    # rigid connector pads, the output pad reaching the beams through 0.63 mm arms. The
+    # linearised tangent predictor stretched every member turned by w by |w|^2/2, and Newton
+    # from there diverged at 20-60 deg steps (265 iterations in 8 substeps for one 60 deg
+    # step, 240 for 2 steps, 111 for 3). With the finite-rotation chord predictor every
+    # increment converges at once and the end reaction is the same within the tolerances
+    # (force_tol = disp_tol = 1e-9: observed spread ~4e-10).
+    model, master, clamped = rigid_serpentine()
+    lc = rotation_case(model, master, clamped, np.array([np.pi / 3, 0.0, 0.0]))
+    paths = {n: solve_frame_nonlinear(model, lc, n_steps=n) for n in (1, 2, 6)}
+    ref = paths[6].final
+    for n, path in paths.items():
+        assert all(s.substeps == 1 for s in path.steps), n
+        assert path.final.reactions[master, 3] == pytest.approx(ref.reactions[master, 3], rel=1e-8)
+        assert np.allclose(path.final.positions, ref.positions, rtol=0, atol=1e-9 * L)
+        assert np.array_equal(path.final.rotations[master], rotvec_to_matrix([np.pi / 3, 0, 0]))
+    its = {n: int(p.iterations.sum()) for n, p in paths.items()}
+    assert its[1] <= 10 and its[2] <= 14 and its[6] <= 30, its  # observed 7, 10, 23
+    assert 15e-6 < ref.reactions[master, 3] / (np.pi / 3) < 25e-6  # ~20 uNm/rad
+
+
+def test_prescribed_rigid_rotation_is_predicted_exactly() -> None:
+    # A free beam turned at one end by a prescribed finite rotation (61 deg about a skew axis)
+    # moves rigidly: the chord predictor places it exactly, so one step takes 2 iterations
+    # (the predicted state and the check of its correction; 41 in 2 substeps before).
+    q = random_rotation(np.random.default_rng(1))
+    model = cantilever(8, q=q, c=np.array([1e-3, 2e-3, -1e-3]))
+    theta = q @ np.array([0.3, -0.5, 0.9])
+    lc = FrameLoadCase.create(9, prescribed={0: np.r_[0.0, 0.0, 0.0, theta]})
+    res = solve_frame_nonlinear(model, lc, [1.0])
+    exact = model.nodes[0] + (model.nodes - model.nodes[0]) @ rotvec_to_matrix(theta).T
+    assert np.allclose(res.final.positions, exact, rtol=0, atol=1e-13 * L)
+    assert np.allclose(res.final.rotations, rotvec_to_matrix(theta), rtol=0, atol=1e-13)
+    assert res.iterations[0] <= 2 and res.final.strain_energy < 1e-20
