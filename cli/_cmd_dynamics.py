@@ -16,15 +16,18 @@ from typing import Any
 
 import numpy as np
 
+import flexure
 from cli._common import dump_json
-from flexure._dynamics import (
+from flexure import (
     AmplitudeTuning,
+    DesignError,
     IntegrationOptions,
     PeriodicSolution,
     PitchParameters,
     StrokeParameters,
     TorqueCurve,
     frequency_response,
+    parse_quantity,
     pitch_magnitudes,
     plot_frequency_response,
     plot_phase_portrait,
@@ -33,11 +36,10 @@ from flexure._dynamics import (
     retune,
     steady_state,
     stroke_magnitudes,
+    to_unit,
     transient,
     tune_amplitude,
 )
-from flexure._errors import DesignError
-from flexure._units import parse_quantity, to_unit
 
 __all__ = ["register"]
 
@@ -48,6 +50,26 @@ def _common(p: argparse.ArgumentParser) -> None:
     p.add_argument("--atol", default="1e-12", help="integration absolute tolerance (1e-12)")
     p.add_argument("--json", action="store_true", help="print machine-readable JSON")
     p.add_argument("--out", metavar="DIR", help="write PNG plots into DIR")
+
+
+def _pivot_options(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--pivot", metavar="DESIGN",
+                   help="use the torque-angle curve of this analysed pivot design (TOML) as the "
+                        "spring (replaces --stiffness; its own inertia is added)")
+    p.add_argument("--pivot-preset", metavar="NAME",
+                   help=f"as --pivot, with a built-in design ({', '.join(flexure.PRESETS)})")
+
+
+def _pivot_spring(args: argparse.Namespace, max_angle: float) -> tuple[TorqueCurve, float] | None:
+    """The analysed pivot's torque curve and rotary inertia, if --pivot/--pivot-preset is given."""
+    if not (args.pivot or args.pivot_preset):
+        return None
+    if args.pivot and args.pivot_preset:
+        raise DesignError("give either --pivot or --pivot-preset, not both", field="pivot")
+    design = flexure.load_design(args.pivot) if args.pivot else flexure.preset(args.pivot_preset)
+    analysis = flexure.analyze(design, options=flexure.AnalysisOptions(
+        max_rotation=max_angle, n_modes=0, drift=False))
+    return flexure.torque_curve(analysis), analysis.rotary_inertia or 0.0
 
 
 def _stroke_options(p: argparse.ArgumentParser) -> None:
@@ -62,6 +84,7 @@ def _stroke_options(p: argparse.ArgumentParser) -> None:
                    help="wing damping b, e.g. '2e-4 N*s/m', or 'paper': eq. (2) at sqrt(k_t/I)")
     p.add_argument("--extra-inertia", default="0 kg*m^2",
                    help="rotary inertia added to m_r L^2, e.g. the spring's (0 kg*m^2)")
+    _pivot_options(p)
 
 
 def _options(args: argparse.Namespace) -> IntegrationOptions:
@@ -88,7 +111,11 @@ def _torque_curve(path: str) -> TorqueCurve:
 
 def _stroke_params(args: argparse.Namespace) -> StrokeParameters:
     stiffness: float | TorqueCurve
-    if args.torque_curve:
+    extra = parse_quantity(args.extra_inertia, "inertia", field="--extra-inertia")
+    pivot = _pivot_spring(args, math.radians(90.0))
+    if pivot is not None:
+        stiffness, extra = pivot[0], extra + pivot[1]
+    elif args.torque_curve:
         stiffness = _torque_curve(args.torque_curve)
     else:
         stiffness = parse_quantity(args.stiffness, "rotational_stiffness", field="--stiffness")
@@ -101,7 +128,7 @@ def _stroke_params(args: argparse.Namespace) -> StrokeParameters:
         stiffness=stiffness,
         wing_arm=parse_quantity(args.wing_arm, "length", field="--wing-arm"),
         damping=damping,
-        extra_inertia=parse_quantity(args.extra_inertia, "inertia", field="--extra-inertia"),
+        extra_inertia=extra,
     )
 
 
@@ -252,10 +279,13 @@ def _stiffness_text(params: StrokeParameters | PitchParameters) -> str:
 def _pitch(args: argparse.Namespace) -> int:
     opts = _options(args)
     freq = parse_quantity(args.frequency, "frequency", field="--frequency")
+    pivot = _pivot_spring(args, math.radians(90.0))
     params = PitchParameters(
         mass=parse_quantity(args.mass, "mass", field="--mass"),
         arm=parse_quantity(args.arm, "length", field="--arm"),
-        stiffness=parse_quantity(args.stiffness, "rotational_stiffness", field="--stiffness"),
+        stiffness=(pivot[0] if pivot is not None else
+                   parse_quantity(args.stiffness, "rotational_stiffness", field="--stiffness")),
+        extra_inertia=0.0 if pivot is None else pivot[1],
         wing_arm=parse_quantity(args.wing_arm, "length", field="--wing-arm"),
         wing_offset=parse_quantity(args.wing_offset, "length", field="--wing-offset"),
         stroke_amplitude=parse_quantity(args.stroke_amplitude, "angle",
@@ -419,6 +449,7 @@ def register(subparsers: Any) -> None:
     q.add_argument("--damping-ratio", default="0", help="structural damping ratio (0)")
     q.add_argument("--target-amplitude", default="45deg",
                    help="pitch amplitude to tune the mass for (45deg)")
+    _pivot_options(q)
     _common(q)
     q.set_defaults(func=_pitch)
 

@@ -167,8 +167,8 @@ class _ChordSolver:
 
     Unknowns are the positions of the independent nodes along one global axis, except
     where that translation is fixed (its value is then given); elements inside one rigid
-    body are left out. A tiny diagonal term ``mu`` (1e-10 of the largest weight) towards
-    the given positions keeps parts without fixed translation regular.
+    body are left out. A tiny diagonal term ``mu`` (1e-10 of the largest weight) pulling
+    towards the linearised positions keeps parts without fixed translation regular.
     """
 
     def __init__(self, model: FrameModel, sys: System, ea: _F, fix_t: NDArray[np.bool_]) -> None:
@@ -254,9 +254,10 @@ class Evaluator:
         ``b = (1 - cos|w|)/|w|^2``; ``(R(w) - I) c`` for ``dc = w x c``, exact for a
         rigidly turning element) and the free translations of the independent nodes are
         placed by ``EA/L``-weighted least squares on all chords (one sparse Laplacian solve
-        per axis), rigid bodies and prescribed translations held where ``x, rot`` put them
-        (slaves exactly at ``x_m + R_m r0``). Rotations are unchanged; nothing is done (and
-        False returned) when a spin exceeds pi, where the linearisation means nothing.
+        per axis), prescribed translations held and rigid bodies moved as units with their
+        masters' rotations (slaves exactly at ``x_m + R_m r0``). Rotations are unchanged;
+        nothing is done (and False returned) when a spin exceeds pi, where the
+        linearisation means nothing.
         """
         m, s = self.model, self.sys
         ni = s.node_ind
