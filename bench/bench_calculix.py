@@ -181,23 +181,28 @@ def run(case: str, n: int, solvers: list[str], repeat: int) -> None:
               f"CalculiX {t_ccx:6.2f} s | ratio {t_lin / t_ccx:.2f} | {_load()}", flush=True)
 
 
-def run_nonlinear(n: int, increments: int = 20) -> None:
+def run_nonlinear(n: int, solvers: list[str], increments: int = 20) -> None:
     m, tags, _ = strip_case(n)
     th = np.pi / 3
     drive = RigidRotation(2, (0.0, 0.0, 0.0), (1.0, 0.0, 0.0), th)
-    t0 = time.perf_counter()
-    model = SolidModel(m, MAT, cell_tags=tags, clamped_regions=[1], driven=drive)
-    r = solve_solid_nonlinear(model)
-    t_ours = time.perf_counter() - t0
+    ours = []
+    for s in solvers:
+        t0 = time.perf_counter()
+        model = SolidModel(m, MAT, cell_tags=tags, clamped_regions=[1], driven=drive,
+                           options=SolidOptions(solver=SolverOptions(method=s)))
+        r = solve_solid_nonlinear(model)
+        ours.append((s, r, time.perf_counter() - t0))
     rf, t_ccx = run_ccx(write_deck_nlgeom, model, th, increments)
     Rm = rotation_matrix(model.axis, th)
     x = (model.points - model.axis_point) @ Rm.T + model.axis_point
     T_ccx = _torque(model, rf, x)
-    print(f"NLGEOM strip n={n} nodes={model.nnodes} dof={model.ndof}: T(60 deg) ours="
-          f"{r.torques[-1] * 1e3:.8f} CalculiX={T_ccx * 1e3:.8f} N·mm "
-          f"diff={(r.torques[-1] / T_ccx - 1) * 100:+.5f} % | ours {t_ours:.2f} s "
-          f"({len(r.angles) - 1} increments, {int(r.iterations.sum())} Newton iterations) | "
-          f"CalculiX {t_ccx:.2f} s ({increments} increments) | {_load()}", flush=True)
+    for s, r, t_ours in ours:
+        print(f"NLGEOM strip n={n} nodes={model.nnodes} dof={model.ndof}: T(60 deg) ours="
+              f"{r.torques[-1] * 1e3:.8f} CalculiX={T_ccx * 1e3:.8f} N·mm "
+              f"diff={(r.torques[-1] / T_ccx - 1) * 100:+.5f} % | ours[{s}] {t_ours:.2f} s "
+              f"({len(r.angles) - 1} increments, {int(r.iterations.sum())} Newton iterations)"
+              f" | CalculiX {t_ccx:.2f} s ({increments} increments) | ratio "
+              f"{t_ours / t_ccx:.2f} | {_load()}", flush=True)
 
 
 def main() -> None:
@@ -215,7 +220,7 @@ def main() -> None:
         for n in a.sizes:
             run(case, n, a.solvers, a.repeat)
     for n in a.nonlinear:
-        run_nonlinear(n)
+        run_nonlinear(n, a.solvers)
 
 
 if __name__ == "__main__":

@@ -115,3 +115,41 @@ def test_subprocess_entry_points(tmp_path: Path) -> None:
         bad = subprocess.run([*cmd, "show", "--preset", "nope"], capture_output=True, text=True,
                              timeout=120)
         assert bad.returncode == 2 and len(bad.stderr.strip().splitlines()) == 1
+
+
+def test_stroke_with_an_analysed_pivot(capsys: pytest.CaptureFixture[str]) -> None:
+    # The paper's pivot as the nonlinear spring of eq. (1): its k_t is within 1 % of the
+    # paper's 20 uN*m/rad, so the stroke stays within 1 deg of the paper's +-60 deg.
+    code, out, _ = run(["stroke", "--pivot-preset", "bhushan-tomlin", "--json"], capsys)
+    assert code == 0
+    data = json.loads(out)
+    text = json.dumps(data)
+    assert "amplitude_deg" in text
+    amp = _find(data, "amplitude_deg")
+    assert amp == pytest.approx(60.0, abs=1.0)
+    code, _, err = run(["stroke", "--pivot-preset", "nope"], capsys)
+    assert code == 2 and "not a known preset" in err
+
+
+def _find(data: object, key: str) -> float:
+    if isinstance(data, dict):
+        if key in data:
+            return float(data[key])
+        for v in data.values():
+            try:
+                return _find(v, key)
+            except KeyError:
+                continue
+    raise KeyError(key)
+
+
+def test_report_tolerance_option(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    code, out, _ = run(["report", "--out", str(tmp_path), "--json", "--tolerance",
+                        "thickness=2um"], capsys)
+    assert code == 0
+    tol = json.loads(out)["tolerance"]
+    # k ~ t^3: sigma_k / k = 3 sigma_t / t (to first order), 3 * 2 / 38 = 15.8 %.
+    assert tol["stiffness_std_Nm_per_rad"] / tol["stiffness_Nm_per_rad"] == pytest.approx(
+        3 * 2 / 38, rel=0.05)
+    code, _, err = run(["report", "--out", str(tmp_path / "x"), "--tolerance", "kerf"], capsys)
+    assert code == 2 and "NAME=VALUE" in err
