@@ -175,7 +175,7 @@ def run(case: str, n: int, solvers: list[str], repeat: int) -> None:
     for s, (t_lin, t_tot, t_setup, i, r) in ours.items():
         print(f"{case:10s} n={n:2d} nodes={model.nnodes:7d} dof={r.ndof:8d} "
               f"k_t ours={r.stiffness * 1e3:.8f} CalculiX={k_ccx * 1e3:.8f} N·mm/rad "
-              f"diff={(r.stiffness / k_ccx - 1) * 100:+.6f} % | ours[{s}->{i['method']}]: "
+              f"rel.diff={r.stiffness / k_ccx - 1:+.1e} | ours[{s}->{i['method']}]: "
               f"setup {t_setup:5.2f} asm {i['assembly_time']:5.2f} bc {i['bc_time']:5.3f} "
               f"solve {i['solve_time']:6.2f} lin {t_lin:6.2f} total {t_tot:6.2f} s | "
               f"CalculiX {t_ccx:6.2f} s | ratio {t_lin / t_ccx:.2f} | {_load()}", flush=True)
@@ -199,7 +199,7 @@ def run_nonlinear(n: int, solvers: list[str], increments: int = 20) -> None:
     for s, r, t_ours in ours:
         print(f"NLGEOM strip n={n} nodes={model.nnodes} dof={model.ndof}: T(60 deg) ours="
               f"{r.torques[-1] * 1e3:.8f} CalculiX={T_ccx * 1e3:.8f} N·mm "
-              f"diff={(r.torques[-1] / T_ccx - 1) * 100:+.5f} % | ours[{s}] {t_ours:.2f} s "
+              f"rel.diff={r.torques[-1] / T_ccx - 1:+.1e} | ours[{s}] {t_ours:.2f} s "
               f"({len(r.angles) - 1} increments, {int(r.iterations.sum())} Newton iterations)"
               f" | CalculiX {t_ccx:.2f} s ({increments} increments) | ratio "
               f"{t_ours / t_ccx:.2f} | {_load()}", flush=True)
