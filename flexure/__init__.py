@@ -32,6 +32,15 @@ from flexure._report import DesignReport, report, versions
 from flexure._report_files import write_report
 from flexure._resonance import ResonanceOptions, ResonanceSummary, resonance, torque_curve
 from flexure._results import PivotAnalysis, StrokeCurve
+from flexure._sweep import SWEEP_OPTIONS, SweepResult, SweepRow, sweep
+from flexure._synthesis import (
+    FAMILIES,
+    SynthesisCandidate,
+    SynthesisResult,
+    SynthesisTarget,
+    Verification,
+    synthesize,
+)
 from flexure._tolerance import ToleranceAnalysis, ToleranceEffect, perturb, tolerance_analysis
 from flexure._units import format_quantity, parse_quantity, to_unit
 
@@ -39,6 +48,16 @@ __version__ = "0.1.0"
 
 __all__ = [
     "EXPORT_FORMATS",
+    "FAMILIES",
+    "SWEEP_OPTIONS",
+    "SweepResult",
+    "SweepRow",
+    "SynthesisCandidate",
+    "SynthesisResult",
+    "SynthesisTarget",
+    "Verification",
+    "sweep",
+    "synthesize",
     "ToleranceAnalysis",
     "ToleranceEffect",
     "perturb",

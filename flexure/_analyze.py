@@ -5,12 +5,14 @@ from __future__ import annotations
 from flexure._analysis import AnalysisOptions, analyze_beam
 from flexure._beam_model import BeamModelOptions
 from flexure._designs import PivotDesign
+from flexure._plate_model import PlateModelOptions, analyze_plate
 from flexure._results import PivotAnalysis
+from flexure._solid_model import SolidModelOptions, analyze_solid
 
 __all__ = ["ModelOptions", "analyze"]
 
 #: The model is chosen by the type of its options.
-ModelOptions = BeamModelOptions
+ModelOptions = BeamModelOptions | PlateModelOptions | SolidModelOptions
 
 
 def analyze(design: PivotDesign, model: ModelOptions | None = None,
@@ -20,9 +22,10 @@ def analyze(design: PivotDesign, model: ModelOptions | None = None,
     Parameters
     ----------
     design : SerpentinePivot or LeafPivot
-    model : BeamModelOptions, optional
+    model : BeamModelOptions, PlateModelOptions or SolidModelOptions, optional
         Which model and its discretisation (default: the beam network with
-        8 elements per beam).
+        8 elements per beam); the plate and solid models compute no drift or
+        modes.
     options : AnalysisOptions, optional
         Angle, steps, resonant mass and what to compute.
 
@@ -40,4 +43,8 @@ def analyze(design: PivotDesign, model: ModelOptions | None = None,
     chosen = model or BeamModelOptions()
     if isinstance(chosen, BeamModelOptions):
         return analyze_beam(design, options, chosen)
+    if isinstance(chosen, PlateModelOptions):
+        return analyze_plate(design, options, chosen)
+    if isinstance(chosen, SolidModelOptions):
+        return analyze_solid(design, options, chosen)
     raise TypeError(f"unknown model options {chosen!r}")

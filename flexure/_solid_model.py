@@ -63,7 +63,8 @@ class SolidModelOptions:
         Sparse linear solver (also in every Newton iteration).
     newton : fem.NonlinearOptions or None
         Newton controls; None: ``n_steps`` equal increments (initial and largest step
-        ``max_rotation / n_steps``, no growth) and fem's tolerances.
+        ``max_rotation / n_steps``; fem halves a failing increment and grows it back
+        by 1.5 after quick convergence) and fem's tolerances.
     """
 
     mesh_size: float | None = None
@@ -168,8 +169,7 @@ def analyze_solid(design: PivotDesign, options: AnalysisOptions | None = None,
     if mopt.nonlinear:
         step = theta / opt.n_steps
         nl_opts = mopt.newton or fem.NonlinearOptions(
-            initial_step=step, max_step=step, min_step=min(step, np.deg2rad(1e-3)),
-            growth=1.0)
+            initial_step=step, max_step=step, min_step=min(step, np.deg2rad(1e-3)))
         nl = fem.solve_solid_nonlinear(model, nonlinear_options=nl_opts)
         angles = np.asarray(nl.angles, dtype=float)
         torques = copies * np.asarray(nl.torques, dtype=float)

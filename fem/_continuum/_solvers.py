@@ -7,12 +7,16 @@ Back-ends, measured on this machine class (2 cores; see ``bench/bench_solid.py``
     CHOLMOD supernodal Cholesky, through scikit-sparse when importable (needs Debian's
     ``libsuitesparse-dev``), else through the CHOLMOD bundled in the ``cvxopt`` wheel
     (PyPI, ~20 MB, with its own OpenBLAS).  Neither is installed by default.  Measured on
-    the serpentine TetP2 bench (75k free DOF, loaded machine): 1.1 s analysis + numeric
-    factorisation vs 3.9 s for SuperLU; 130k DOF: 2.5 s vs 8.9 s.  The symbolic analysis is
-    reused across Newton iterations (:class:`SPDSolver`).
+    the serpentine TetP2 bench (``bench/bench_calculix.py``, 75k free DOF): analysis +
+    numeric factorisation + solve 1.2-1.5 s vs 2.8-4.2 s for SuperLU; 130k DOF: 3.8 s vs
+    14 s (loaded machine).  The cvxopt matrix and the symbolic analysis are kept across
+    Newton iterations (:class:`SPDSolver`), so a new tangent costs only the numeric
+    factorisation.
 ``"superlu"``
     SciPy's SuperLU with the symmetric-mode options (``diag_pivot_thresh=0``,
     ``MMD_AT_PLUS_A`` ordering), always available.  Fast enough below ~1e5 DOF.
+    (``COLAMD`` was 1.3-1.8x faster on the thin-sheet solids but 3x slower on plates
+    and catastrophic on a bulky 3D block, 273M fill entries: not used.)
 ``"umfpack"``
     SciPy's ``spsolve`` with ``use_umfpack=True`` if scikit-umfpack is importable.
 ``"amg"``
