@@ -24,7 +24,8 @@ Nonlinear (``--nonlinear N``, N = strip mesh size): the strip is turned rigidly 
 about its axis.  CalculiX: ``*STEP, NLGEOM`` with ``*STATIC, DIRECT`` in 20 equal
 increments, each driven node prescribed its exact rotated position ``(R - I)(X - X0)``
 (ramped linearly by CalculiX: the intermediate pad motion is not rigid, the final one
-is).  Ours: :func:`fem.solve_solid_nonlinear` (its own increments and tolerances).  The
+is).  Ours: :func:`fem.solve_solid_nonlinear` (its own increments and tolerances), with
+full Newton (default) and with ``NonlinearOptions(reuse_tangent=True)`` ("chord").  The
 torque at 60 deg uses the current positions of the driven nodes.
 """
 
@@ -43,6 +44,7 @@ import numpy as np
 from bench_solid import MAT, serpentine_case, strip_case
 
 from fem import (
+    NonlinearOptions,
     RigidRotation,
     SolidModel,
     SolidOptions,
@@ -187,11 +189,13 @@ def run_nonlinear(n: int, solvers: list[str], increments: int = 20) -> None:
     drive = RigidRotation(2, (0.0, 0.0, 0.0), (1.0, 0.0, 0.0), th)
     ours = []
     for s in solvers:
-        t0 = time.perf_counter()
-        model = SolidModel(m, MAT, cell_tags=tags, clamped_regions=[1], driven=drive,
-                           options=SolidOptions(solver=SolverOptions(method=s)))
-        r = solve_solid_nonlinear(model)
-        ours.append((s, r, time.perf_counter() - t0))
+        for reuse in (False, True):
+            t0 = time.perf_counter()
+            model = SolidModel(m, MAT, cell_tags=tags, clamped_regions=[1], driven=drive,
+                               options=SolidOptions(solver=SolverOptions(method=s)))
+            r = solve_solid_nonlinear(model, nonlinear_options=NonlinearOptions(
+                reuse_tangent=reuse))
+            ours.append((s + (",chord" if reuse else ""), r, time.perf_counter() - t0))
     rf, t_ccx = run_ccx(write_deck_nlgeom, model, th, increments)
     Rm = rotation_matrix(model.axis, th)
     x = (model.points - model.axis_point) @ Rm.T + model.axis_point

@@ -31,8 +31,8 @@ import numpy as np
 import flexure
 from cli._common import add_design_arguments, design_from_args, dump_json
 from flexure._errors import DesignError
+from flexure._io import atomic_write_text
 from flexure._sweep import SWEEP_OPTIONS, SweepResult, sweep
-from flexure._sweep_cache import atomic_write_text
 from flexure._sweep_space import SAMPLES, field_kinds
 from flexure._synthesis import DEFAULT_FAMILIES, FAMILIES, SynthesisResult, synthesize
 from flexure._units import parse_quantity

@@ -4,12 +4,12 @@ from __future__ import annotations
 
 import argparse
 import json
-import math
 from typing import Any
 
 import flexure
+from flexure._io import json_ready
 
-__all__ = ["add_design_arguments", "design_from_args", "dump_json", "json_ready"]
+__all__ = ["add_design_arguments", "design_from_args", "dump_json"]
 
 DEFAULT_PRESET = "bhushan-tomlin"
 
@@ -29,25 +29,6 @@ def design_from_args(args: argparse.Namespace) -> flexure.PivotDesign:
     if args.design:
         return flexure.load_design(args.design)
     return flexure.preset(args.preset or DEFAULT_PRESET)
-
-
-def json_ready(value: Any) -> Any:
-    """Convert numpy scalars/arrays, tuples and non-finite floats for JSON."""
-    try:
-        import numpy as np
-    except ImportError:  # pragma: no cover
-        np = None  # type: ignore[assignment]
-    if isinstance(value, dict):
-        return {str(k): json_ready(v) for k, v in value.items()}
-    if isinstance(value, (list, tuple)):
-        return [json_ready(v) for v in value]
-    if np is not None and isinstance(value, np.ndarray):
-        return json_ready(value.tolist())
-    if np is not None and isinstance(value, np.generic):
-        return json_ready(value.item())
-    if isinstance(value, float) and not math.isfinite(value):
-        return None
-    return value
 
 
 def dump_json(data: Any) -> str:

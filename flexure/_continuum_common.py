@@ -121,7 +121,7 @@ def _vertex_graph_components(tri: NDArray[np.int64], n_points: int) -> tuple[int
     rows = np.repeat(np.arange(e), 3)
     inc = sp.csr_matrix((np.ones(3 * e), (rows, tri.ravel())), shape=(e, n_points))
     adj = (inc @ inc.T).tocsr()
-    return connected_components(adj, directed=False)  # type: ignore[no-any-return]
+    return connected_components(adj, directed=False)
 
 
 def _submesh(full: geometry.TriMesh2D, keep: NDArray[np.bool_]) -> geometry.TriMesh2D:

@@ -15,7 +15,7 @@ from matplotlib.tri import Triangulation
 
 from flexure._dynamics import plot_time_history
 from flexure._export import export
-from flexure._io import atomic_write_text, save_figure
+from flexure._io import atomic_write_text, json_ready, save_figure
 from flexure._outline import outline
 from flexure._report import DesignReport
 from flexure._report_markdown import markdown
@@ -23,23 +23,9 @@ from flexure._report_markdown import markdown
 __all__ = ["write_report"]
 
 
-def _json_ready(value: object) -> object:
-    if isinstance(value, dict):
-        return {str(k): _json_ready(v) for k, v in value.items()}
-    if isinstance(value, (list, tuple)):
-        return [_json_ready(v) for v in value]
-    if isinstance(value, np.ndarray):
-        return _json_ready(value.tolist())
-    if isinstance(value, np.generic):
-        return _json_ready(value.item())
-    if isinstance(value, float) and not math.isfinite(value):
-        return None
-    return value
-
-
 def report_json(rep: DesignReport) -> str:
     """The report's JSON text (NaN and infinities written as null)."""
-    return json.dumps(_json_ready(rep.as_dict()), indent=2)
+    return json.dumps(json_ready(rep.as_dict()), indent=2)
 
 
 def _torque_plot(rep: DesignReport, path: Path) -> Path:

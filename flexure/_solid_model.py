@@ -156,7 +156,7 @@ def analyze_solid(design: PivotDesign, options: AnalysisOptions | None = None,
     n2d = len(pm.tri.points)
     details: dict[str, object] = {
         "mesh": {
-            "n_nodes": int(len(lin.points)), "n_elements": int(len(cells)),
+            "n_nodes": len(lin.points), "n_elements": len(cells),
             "element": "TetP2 (10-node quadratic tetrahedron)", "layers": mopt.layers,
             "mesh_size_m": pm.mesh_size, "dof": int(lin.ndof),
             "free_dof": int(model.free_dofs.size), "symmetry_copies": copies, **pm.notes,

@@ -34,8 +34,9 @@ from flexure._beam_model import BeamModelOptions
 from flexure._designfile import design_to_dict
 from flexure._designs import PivotDesign
 from flexure._errors import DesignError
+from flexure._io import atomic_write_text, json_ready
 from flexure._resonance import ResonanceOptions
-from flexure._sweep_cache import PointCache, atomic_write_text
+from flexure._sweep_cache import PointCache
 from flexure._sweep_point import (
     METRICS,
     Geometry,
@@ -205,7 +206,8 @@ class SweepResult:
         return out
 
     def to_csv(self, path: str | os.PathLike[str]) -> Path:
-        """Write the rows as CSV (atomic); units in the headers, floats at full precision."""
+        """Write the rows as CSV (atomic; folder created); units in the headers, full precision."""
+        Path(path).parent.mkdir(parents=True, exist_ok=True)
         buf = io.StringIO()
         writer = csv.writer(buf, lineterminator="\n")
         writer.writerow(self.columns)
@@ -238,23 +240,15 @@ class SweepResult:
 
     def to_json(self, path: str | os.PathLike[str]) -> Path:
         """Write :meth:`to_dict` as JSON (atomic); non-finite numbers become null."""
-        return atomic_write_text(path, json.dumps(_finite(self.to_dict()), indent=1))
+        Path(path).parent.mkdir(parents=True, exist_ok=True)
+        return atomic_write_text(path, json.dumps(json_ready(self.to_dict()), indent=1))
 
     def plot(self, path: str | os.PathLike[str]) -> Path:
         """Write a PNG of stiffness and peak stress against each varied field (atomic)."""
         from flexure._sweep_plots import plot_sweep
 
+        Path(path).parent.mkdir(parents=True, exist_ok=True)
         return plot_sweep(self, path)
-
-
-def _finite(value: Any) -> Any:
-    if isinstance(value, dict):
-        return {k: _finite(v) for k, v in value.items()}
-    if isinstance(value, (list, tuple)):
-        return [_finite(v) for v in value]
-    if isinstance(value, float) and not np.isfinite(value):
-        return None
-    return value
 
 
 def sweep(base_design: PivotDesign, variations: Mapping[str, Any], *, sample: str = "grid",

@@ -1,4 +1,4 @@
-"""The sweep's point cache (one JSON file per finished point) and atomic text writes.
+"""The sweep's point cache (one JSON file per finished point).
 
 A point's file is ``<cache_dir>/<key>.json`` where the key hashes the point's
 design (its TOML dict), the analysis settings and the code version
@@ -13,35 +13,14 @@ from __future__ import annotations
 
 import json
 import os
-import tempfile
 from pathlib import Path
 from typing import Any
 
-__all__ = ["PointCache", "atomic_write_text"]
+from flexure._io import atomic_write_text
+
+__all__ = ["PointCache"]
 
 _FORMAT = "flexure-sweep-point/1"
-
-
-def atomic_write_text(path: str | os.PathLike[str], text: str | bytes) -> Path:
-    """Write ``text`` (str as UTF-8, or bytes) to ``path`` atomically.
-
-    A temporary file in the same folder is written, synced and renamed over
-    ``path``; the folder is created if missing.
-    """
-    p = Path(path)
-    p.parent.mkdir(parents=True, exist_ok=True)
-    data = text.encode("utf-8") if isinstance(text, str) else text
-    fd, tmp = tempfile.mkstemp(prefix=f".{p.name}.", suffix=".tmp", dir=p.parent)
-    try:
-        with os.fdopen(fd, "wb") as fh:
-            fh.write(data)
-            fh.flush()
-            os.fsync(fh.fileno())
-        os.replace(tmp, p)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
-    return p
 
 
 class PointCache:

@@ -17,7 +17,7 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from flexure._sweep_cache import atomic_write_text
+from flexure._io import atomic_write_bytes
 
 if TYPE_CHECKING:
     from flexure._sweep import SweepResult
@@ -117,5 +117,5 @@ def plot_sweep(result: SweepResult, path: str | os.PathLike[str]) -> Path:
                  + (f" ({n_bad} invalid or not converged, not shown)" if n_bad else ""))
     buf = io.BytesIO()
     fig.savefig(buf, format="png", dpi=110)
-    return atomic_write_text(path, buf.getvalue())
+    return atomic_write_bytes(path, buf.getvalue())
 

@@ -38,8 +38,8 @@ import numpy as np
 from flexure._analysis import AnalysisOptions
 from flexure._analyze import ModelOptions, analyze
 from flexure._designs import LeafPivot, PivotDesign, SerpentinePivot
-from flexure._errors import DesignError
 from flexure._dynamics import StrokeParameters, steady_state
+from flexure._errors import DesignError
 from flexure._resonance import ResonanceOptions, resonance, torque_curve
 
 __all__ = ["ToleranceAnalysis", "ToleranceEffect", "perturb", "tolerance_analysis"]

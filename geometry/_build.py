@@ -180,13 +180,16 @@ def build_outline(
     # nm-sized bumps at convex corners, which are dropped as slivers).
     filleted = union
     if r > 0.0:
-        res = analyse_residue(union, closing(union, r, nseg), r, "closing", cut_strips=False)
-        if not all(x.allowed for x in res):
+        closed = closing(union, r, nseg)
+        bad = [x for x in analyse_residue(union, closed, r, "closing") if not x.allowed]
+        if bad:
             raise GeometryError(
                 f"fillet_radius {fmt_um(r)} closes a gap or notch narrower than "
-                f"2·fillet_radius = {fmt_um(2 * r)}: {_describe(res)}; "
+                f"2·fillet_radius = {fmt_um(2 * r)}: {_describe(bad)}; "
                 "reduce fillet_radius or widen the gap"
             )
+        # Checked on the residue with edge-noise strips cut; added as exact pieces.
+        res = analyse_residue(union, closed, r, "closing", cut_strips=False)
         if res:
             filleted = m3d.CrossSection.batch_boolean(
                 [union, *[x.piece for x in res]], m3d.OpType.Add

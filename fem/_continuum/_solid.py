@@ -126,7 +126,21 @@ class NonlinearOptions:
     displacement_tol : float
         ... and ``||du|| <= displacement_tol * ||u||``.
     growth : float
-        Step growth factor after an increment converging in <= 4 iterations.
+        Step growth factor after an increment converging in <= 4 Newton iterations
+        (tangent factorisations).
+    reuse_tangent : bool
+        Modified Newton (off by default: every iteration then uses the consistent
+        tangent).  On: after an iteration whose residual contracted by at least
+        ``reuse_contraction``, the next iterations are chord steps with the last
+        factorised tangent as long as each contracts the residual by that factor; a
+        chord step that does not reduce the residual is undone and replaced by a full
+        Newton step.  Chord steps cost one internal-force evaluation and one
+        back-substitution each (no assembly or factorisation), so this pays when the
+        factorisation dominates (SuperLU, large meshes).  Convergence criteria are the
+        same; ``iterations`` then counts chord steps too; at most ``max_iterations``
+        factorisations and ``3 max_iterations`` steps per increment.
+    reuse_contraction : float
+        Contraction ``||r_k|| / ||r_{k-1}||`` required to take / keep taking chord steps.
     """
 
     initial_step: float = np.deg2rad(10.0)
@@ -136,6 +150,8 @@ class NonlinearOptions:
     force_tol: float = 1e-8
     displacement_tol: float = 1e-8
     growth: float = 1.5
+    reuse_tangent: bool = False
+    reuse_contraction: float = 0.25
 
 
 @dataclass(frozen=True)
@@ -545,7 +561,7 @@ def solve_solid_nonlinear(
         if len(angles) > 1:
             ratio = (trial - theta) / (angles[-1] - angles[-2])
             u_start[free] += ratio * (u[free] - u_prev[free])
-        ok, u_new, n_it, f_int = _newton(model, u_start, trial, dn3, free, nl, solver)
+        ok, u_new, n_it, n_fact, f_int = _newton(model, u_start, trial, dn3, free, nl, solver)
         if not ok:
             step *= 0.5
             if step < nl.min_step:
@@ -561,7 +577,7 @@ def solve_solid_nonlinear(
         angles.append(theta)
         torques.append(model.torque(R, u))
         iters.append(n_it)
-        if n_it <= 4:
+        if (n_fact if nl.reuse_tangent else n_it) <= 4:
             step = min(step * nl.growth, nl.max_step)
     stress = model.stress_at_nodes(u, nonlinear=True)
     return NonlinearSolidResult(
@@ -580,19 +596,31 @@ def solve_solid_nonlinear(
 
 def _newton(model: SolidModel, u0: np.ndarray, angle: float, dn3: np.ndarray,
             free: np.ndarray, nl: NonlinearOptions, solver: SPDSolver
-            ) -> tuple[bool, np.ndarray, int, np.ndarray]:
+            ) -> tuple[bool, np.ndarray, int, int, np.ndarray]:
+    """One increment; returns (converged, u, steps, factorisations, f_int)."""
     u = u0.copy()
     u[dn3] = model.prescribed(angle, linear=False).ravel()
     prev = float("inf")
-    for it in range(1, nl.max_iterations + 1):
+    n_fact = 0
+    chord_ok = nl.reuse_tangent
+    last_chord = False
+    u_back = f_back = None
+    max_steps = 3 * nl.max_iterations if nl.reuse_tangent else nl.max_iterations
+    for it in range(1, max_steps + 1):
         # the first iteration of an increment always needs the tangent; later ones first
         # evaluate the (cheap, ~1/8 of the tangent) internal force alone
         f_int, K = model.internal_force_and_tangent(u, tangent=it == 1)
         r = -f_int[free]
         rn = float(np.linalg.norm(r))
+        if last_chord and not rn < prev:
+            # the chord step did not reduce the residual: undo it, full Newton from here
+            assert u_back is not None and f_back is not None
+            u, f_int, chord_ok = u_back, f_back, False
+            r = -f_int[free]
+            rn = float(np.linalg.norm(r))
         ref = max(float(np.linalg.norm(np.delete(f_int, free))), 1e-30)
         if not np.isfinite(rn) or (it > 3 and rn > 1e3 * prev):
-            return False, u0, it, f_int
+            return False, u0, it, n_fact, f_int
         if K is None and rn <= nl.force_tol * ref:
             # residual converged: check the correction with the last factorisation
             # (a tangent of the previous iterate) instead of factorising a new tangent
@@ -603,18 +631,29 @@ def _newton(model: SolidModel, u0: np.ndarray, angle: float, dn3: np.ndarray,
                 unorm = max(float(np.linalg.norm(unew)), 1e-300)
                 if float(np.linalg.norm(du)) <= nl.displacement_tol * unorm:
                     f_int, _ = model.internal_force_and_tangent(unew, tangent=False)
-                    return True, unew, it, f_int
+                    return True, unew, it, n_fact, f_int
+        if chord_ok and K is None and rn <= nl.reuse_contraction * prev:
+            du = solver.resolve(r)  # chord step with the last factorised tangent
+            if du is not None and np.all(np.isfinite(du)):
+                u_back, f_back = u.copy(), f_int
+                u[free] += du
+                prev, last_chord = rn, True
+                continue
+        last_chord = False
+        if n_fact >= nl.max_iterations:
+            break
         if K is None:
             _, K = model.internal_force_and_tangent(u)
         assert K is not None
         try:
             du = solver.solve(model.free_block(K), r)
         except (ConvergenceError, ModelError, RuntimeError):
-            return False, u0, it, f_int
+            return False, u0, it, n_fact, f_int
+        n_fact += 1
         u[free] += du
         prev = float(rn)
         unorm = max(float(np.linalg.norm(u)), 1e-300)
         if rn <= nl.force_tol * ref and float(np.linalg.norm(du)) <= nl.displacement_tol * unorm:
             f_int, _ = model.internal_force_and_tangent(u, tangent=False)
-            return True, u, it, f_int
-    return False, u0, nl.max_iterations, np.zeros_like(u)
+            return True, u, it, n_fact, f_int
+    return False, u0, max_steps, n_fact, np.zeros_like(u)

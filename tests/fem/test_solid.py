@@ -219,3 +219,31 @@ def test_nonlinear_trapezoid_stiffening_long_strip() -> None:
     gj = MAT.G * beta_sv(b, t) * b * t**3
     stiff_th = 0.5 * MAT.E * phi**2 * i4 / gj
     assert abs(stiff_fe / stiff_th - 1) < 0.3, (stiff_fe, stiff_th)
+
+
+def test_nonlinear_modified_newton_same_equilibrium(monkeypatch) -> None:
+    # chord steps with a reused factorisation (opt-in) converge to the same equilibrium
+    # within the (unchanged) tolerances, with fewer tangent factorisations
+    t = T38
+    b = 2.6 * t
+    m, tags = strip_mesh(3 * b, b, t, 3, 2)
+    kw = dict(cell_tags=tags, clamped_regions=[1],
+              driven=RigidRotation(2, (0, 0, 0), (1, 0, 0), np.pi / 3))
+    full = solve_solid_nonlinear(m, MAT, **kw)
+    calls = {"n": 0}
+    import fem._continuum._solvers as solvers
+
+    orig = solvers.SPDSolver.solve
+
+    def counting(self, K, b, info=None):
+        calls["n"] += 1
+        return orig(self, K, b, info)
+
+    monkeypatch.setattr(solvers.SPDSolver, "solve", counting)
+    mod = solve_solid_nonlinear(m, MAT, nonlinear_options=NonlinearOptions(reuse_tangent=True),
+                                **kw)
+    assert mod.angles[-1] == full.angles[-1]
+    assert abs(mod.torques[-1] / full.torques[-1] - 1) < 1e-8
+    assert np.allclose(mod.displacement, full.displacement, rtol=0,
+                       atol=1e-8 * np.abs(full.displacement).max())
+    assert calls["n"] < int(full.iterations.sum())

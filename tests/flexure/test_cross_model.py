@@ -1,0 +1,98 @@
+"""Agreement of the beam, plate and solid models on the presets.
+
+Measured (E = 193 GPa, nu = 0.3; plate h = 25 um, solid TetP2 h = 50 um, 2 layers,
+one of the two mirror branches solved):
+
+* bhushan-tomlin linear k_t: beam 2.013e-5, plate 1.859e-5 (h = 12.5 um: 1.857e-5),
+  solid 1.863e-5 (h = 25 um: 1.860e-5) N m/rad.  Plate and solid agree to 0.2 %;
+  the beam network is 8 % stiffer.  The difference is a length-independent extra
+  compliance of the joints: with beam_length 1 / 2 / 4 mm the plate is 7.7 / 4.2 /
+  2.2 % below the beam model and 1/k_plate - 1/k_beam = 4125 rad/(N m) at all three
+  lengths, about 0.95 g/(G J_c) per connector, i.e. the connectors twist over about
+  twice their free length g because the beam model's joint blocks (beam width x
+  connector extent) are rigid while the real ones twist too.  That is a beam-model
+  limitation (flexure/_beam_model.py, not changed here): the beam-vs-continuum check
+  is a strict xfail until the joint flexibility is modelled.
+"""
+
+from __future__ import annotations
+
+import math
+
+import pytest
+
+import flexure
+from flexure._plate_model import PlateModelOptions
+from flexure._presets import bending_leaf
+from flexure._solid_model import SolidModelOptions
+
+LIN = flexure.AnalysisOptions(n_modes=0, drift=False, n_steps=2)
+NL60 = flexure.AnalysisOptions(n_modes=0, drift=False, n_steps=12,
+                               max_rotation=math.radians(60.0))
+
+
+@pytest.fixture(scope="module")
+def preset_linear() -> dict[str, float]:
+    d = flexure.bhushan_tomlin()
+    k = {
+        "beam": flexure.analyze(d, options=LIN).stiffness_linear,
+        "plate": flexure.analyze(d, PlateModelOptions(mesh_size=25e-6), LIN).stiffness_linear,
+        "solid": flexure.analyze(d, SolidModelOptions(mesh_size=50e-6, nonlinear=False),
+                                 LIN).stiffness_linear,
+    }
+    print("bhushan-tomlin k_t [N m/rad]: "
+          + ", ".join(f"{m} {v:.5e}" for m, v in k.items()))
+    return k
+
+
+def test_preset_plate_and_solid_agree(preset_linear: dict[str, float]) -> None:
+    assert preset_linear["plate"] == pytest.approx(preset_linear["solid"], rel=0.03)
+    assert preset_linear["plate"] == pytest.approx(preset_linear["solid"], rel=0.005)
+
+
+@pytest.mark.xfail(strict=True, reason="beam network's rigid joint blocks: 8 % stiffer than "
+                   "plate and solid on the preset (see module docstring)")
+def test_preset_beam_agrees_with_continuum(preset_linear: dict[str, float]) -> None:
+    assert preset_linear["beam"] == pytest.approx(preset_linear["solid"], rel=0.03)
+    assert preset_linear["beam"] == pytest.approx(preset_linear["plate"], rel=0.03)
+
+
+@pytest.mark.slow
+def test_bending_leaf_nonlinear_60deg_solid_vs_beam() -> None:
+    # measured: solid (h = 50 um, 2 layers) 3.0424e-4, beam 3.0773e-4 N m (-1.1 %);
+    # ~3-5 min: fem's Newton needs ~0.3-0.6 deg increments on this leaf.
+    d = bending_leaf()
+    a = flexure.analyze(d, SolidModelOptions(mesh_size=50e-6), NL60)
+    b = flexure.analyze(d, options=NL60)
+    print(f"bending leaf T(60 deg): solid {a.torque_at_max:.5e}, beam {b.torque_at_max:.5e}")
+    assert a.torque_at_max == pytest.approx(b.torque_at_max, rel=0.03)
+
+
+@pytest.mark.slow
+def test_preset_nonlinear_60deg_solid_vs_beam() -> None:
+    # The linear 8 % joint-compliance difference carries over; what must agree is the
+    # nonlinear shape, T(60 deg) / (k_lin 60 deg), to 3 %.
+    d = flexure.bhushan_tomlin()
+    a = flexure.analyze(d, SolidModelOptions(mesh_size=50e-6), NL60)
+    b = flexure.analyze(d, options=NL60)
+    print(f"bhushan-tomlin T(60 deg): solid {a.torque_at_max:.5e}, beam {b.torque_at_max:.5e}")
+    sa = a.stiffness_secant / a.stiffness_linear
+    sb = b.stiffness_secant / b.stiffness_linear
+    assert sa == pytest.approx(sb, rel=0.03)
+
+
+def test_compare_models_example_runs(tmp_path: object) -> None:
+    import importlib.util
+    from pathlib import Path
+
+    path = Path(__file__).resolve().parents[2] / "examples" / "compare_models.py"
+    spec = importlib.util.spec_from_file_location("compare_models", path)
+    assert spec is not None and spec.loader is not None
+    mod = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mod)
+    out = Path(str(tmp_path))
+    res = mod.main("bending-leaf", plate_mesh=50e-6, solid_mesh=50e-6, out_dir=out)
+    assert set(res) == {"beam", "plate", "solid"}
+    assert (out / "bending-leaf-solid.vtu").exists()
+    ks = [a.stiffness_linear for a in res.values()]
+    assert max(ks) / min(ks) < 1.03
