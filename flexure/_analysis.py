@@ -170,11 +170,11 @@ def analyze_beam(design: PivotDesign, options: AnalysisOptions | None = None,
     torques = np.concatenate([[0.0], path.reactions[:, out, 3:] @ a])
     q = _axis_frame(a)
     k0 = _local_6x6(fem.frame_condensed_stiffness(m, loads, out), q)
-    tangents = [k0[3, 3]]
-    kmax = k0
+    pad = [k0]
     for state in path.steps:
-        kmax = _local_6x6(fem.frame_condensed_stiffness(m, loads, out, state), q)
-        tangents.append(kmax[3, 3])
+        pad.append(_local_6x6(fem.frame_condensed_stiffness(m, loads, out, state), q))
+    kmax = pad[-1]
+    tangents = [k[3, 3] for k in pad]
     secant = np.concatenate([[k_lin], torques[1:] / angles[1:]])
     stress0 = fem.frame_stresses(m, lin, opt.stress_stations)  # unit rotation, scales linearly
     stresses = [fem.frame_stresses(m, s, opt.stress_stations) for s in path.steps]
@@ -190,6 +190,7 @@ def analyze_beam(design: PivotDesign, options: AnalysisOptions | None = None,
         angles=angles, torques=torques, tangent_stiffness=np.array(tangents),
         secant_stiffness=secant, peak_von_mises=peaks,
         strain_energy=np.concatenate([[0.0], path.strain_energy]),
+        pad_stiffness=np.array(pad),
     )
     details: dict[str, object] = {
         "elements_per_beam": mopt.elements_per_beam,

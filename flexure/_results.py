@@ -30,6 +30,10 @@ class StrokeCurve:
     peak_von_mises : (n,) float, Pa
         Largest von Mises stress in the pivot at each angle.
     strain_energy : (n,) float, J
+    pad_stiffness : (n, 6, 6) float or None
+        Tangent stiffness of the output pad about its axis point at each angle,
+        base clamped, in axes (axis, in-plane normal, sheet normal): blocks
+        N/m, N/rad, N*m/m, N*m/rad (beam model).
     """
 
     angles: NDArray[np.float64]
@@ -38,6 +42,7 @@ class StrokeCurve:
     secant_stiffness: NDArray[np.float64]
     peak_von_mises: NDArray[np.float64]
     strain_energy: NDArray[np.float64]
+    pad_stiffness: NDArray[np.float64] | None = None
 
 
 @dataclass(frozen=True, eq=False)
