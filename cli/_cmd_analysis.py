@@ -12,7 +12,7 @@ from cli._common import add_design_arguments, design_from_args
 
 __all__ = ["register"]
 
-MODELS = ("beam",)
+MODELS = ("beam", "plate", "solid")
 
 
 def register(sub: Any) -> None:
@@ -27,7 +27,10 @@ def register(sub: Any) -> None:
     p.add_argument("--steps", type=int, default=12, help="nonlinear steps (default 12)")
     p.add_argument("--temper", metavar="TEMPER",
                    help="AISI 301 temper (annealed, 1/4-hard, 1/2-hard, 3/4-hard, full-hard)")
-    p.add_argument("--elements-per-beam", type=int, default=8, metavar="N")
+    p.add_argument("--elements-per-beam", type=int, default=8, metavar="N",
+                   help="beam model: frame elements per beam (8)")
+    p.add_argument("--mesh-size", metavar="LENGTH",
+                   help="plate/solid models: element size (default: a quarter of the beam width)")
     p.add_argument("--mass", default="2mg", metavar="MASS",
                    help="resonant mass m_r (default 2mg; ignored with --drive-frequency)")
     p.add_argument("--arm", default="2.5mm", metavar="LENGTH", help="radius L of m_r")
@@ -43,6 +46,17 @@ def register(sub: Any) -> None:
                    help="output folder (default ./report)")
     p.add_argument("--json", action="store_true", help="print the JSON report to stdout")
     p.set_defaults(func=_report)
+
+
+def _model_options(args: argparse.Namespace) -> flexure.ModelOptions:
+    """The model named by --model, with its discretisation options."""
+    if args.model == "beam":
+        return flexure.BeamModelOptions(elements_per_beam=args.elements_per_beam)
+    size = (None if args.mesh_size is None
+            else flexure.parse_quantity(args.mesh_size, "length", field="--mesh-size"))
+    if args.model == "plate":
+        return flexure.PlateModelOptions(mesh_size=size)
+    return flexure.SolidModelOptions(mesh_size=size)
 
 
 def _parse_tolerances(spec: str) -> dict[str, float]:
@@ -80,7 +94,7 @@ def _report(args: argparse.Namespace) -> int:
     )
     aopt = flexure.AnalysisOptions(max_rotation=angle, n_steps=args.steps,
                                    resonant_mass=ropt.resonant_mass, resonant_arm=ropt.arm)
-    model = flexure.BeamModelOptions(elements_per_beam=args.elements_per_beam)
+    model = _model_options(args)
     tolerances = _parse_tolerances(args.tolerance) if args.tolerance else None
     rep = flexure.report(design, model, aopt, ropt, tolerances=tolerances)
     written = flexure.write_report(rep, args.out)

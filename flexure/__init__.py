@@ -16,7 +16,7 @@ from __future__ import annotations
 from fem import ConvergenceError
 from flexure import _dynamics
 from flexure._analysis import AnalysisOptions
-from flexure._analyze import analyze
+from flexure._analyze import ModelOptions, analyze
 from flexure._beam_model import BeamModel, BeamModelOptions, build_beam_model
 from flexure._designfile import design_from_dict, design_to_dict, load_design, save_design
 from flexure._designs import LeafPivot, PivotDesign, SerpentinePivot
@@ -27,11 +27,13 @@ from flexure._layout import Layout, layout
 from flexure._materials import STEEL_301, Material, Temper, steel_301
 from flexure._network import BeamNetwork, BodyRole, RigidBody, Segment, SegmentRole
 from flexure._outline import DesignSummary, outline, summarize
+from flexure._plate_model import PlateModelOptions
 from flexure._presets import PRESETS, bhushan_tomlin, preset
 from flexure._report import DesignReport, report, versions
 from flexure._report_files import write_report
 from flexure._resonance import ResonanceOptions, ResonanceSummary, resonance, torque_curve
 from flexure._results import PivotAnalysis, StrokeCurve
+from flexure._solid_model import SolidModelOptions
 from flexure._sweep import SWEEP_OPTIONS, SweepResult, SweepRow, sweep
 from flexure._synthesis import (
     FAMILIES,
@@ -48,6 +50,9 @@ __version__ = "0.1.0"
 
 __all__ = [
     "EXPORT_FORMATS",
+    "ModelOptions",
+    "PlateModelOptions",
+    "SolidModelOptions",
     "FAMILIES",
     "SWEEP_OPTIONS",
     "SweepResult",
