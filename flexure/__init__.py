@@ -18,6 +18,7 @@ from flexure import _dynamics
 from flexure._analysis import AnalysisOptions
 from flexure._analyze import ModelOptions, analyze
 from flexure._beam_model import BeamModel, BeamModelOptions, build_beam_model
+from flexure._continuum_common import MeshConvergence, convergence, write_fields
 from flexure._designfile import design_from_dict, design_to_dict, load_design, save_design
 from flexure._designs import LeafPivot, PivotDesign, SerpentinePivot
 from flexure._dynamics import *  # noqa: F403
@@ -50,6 +51,9 @@ __version__ = "0.1.0"
 
 __all__ = [
     "EXPORT_FORMATS",
+    "MeshConvergence",
+    "convergence",
+    "write_fields",
     "ModelOptions",
     "PlateModelOptions",
     "SolidModelOptions",

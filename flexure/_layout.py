@@ -14,9 +14,16 @@ Serpentine branch (branch side s = +1 or -1 in v)::
 
 Beams of flexible length L run from u = uc - L/2 to uc + L/2; each connector
 (extent c along u) occupies u in [uc + L/2, uc + L/2 + c] (top) or
-[uc - L/2 - c, uc - L/2] (bottom) and spans the two beams and the gap; its
-flexible part in the beam network is the gap length g, between the joint
-blocks (beam width x connector extent) that are taken as rigid.
+[uc - L/2 - c, uc - L/2] (bottom) and spans the two beams and the gap.  In
+the beam network a connector is a flexible member on its centre line from
+beam centre line to beam centre line (length g + w; from a pad's edge to the
+first beam's centre line, g + w/2), and each beam end is joined to the
+connector node above it by a rigid offset of c/2 along u.  The connector
+twists over the beams' width as well as over the gap: taking the blocks
+where beam and connector overlap as rigid (flexible length g only) made the
+paper's pivot 8 % stiffer than the plate and solid models, whose extra
+compliance was one gap-length of connector torsion per connector at every
+beam length tried (1, 2 and 4 mm).
 """
 
 from __future__ import annotations
@@ -142,41 +149,31 @@ def _serpentine_branch(b: _Builder, d: SerpentinePivot, uc: float, s: float, mir
     for v in vs:
         b.solid(U(-L / 2), U(L / 2), v - w / 2, v + w / 2)
         b.segment((U(-L / 2), v), (U(L / 2), v), w, SegmentRole.BEAM)
-    # Joint blocks: one at every beam end that carries a connector (all of them).
-    joints: dict[tuple[int, int], list[tuple[float, float]]] = {}
+    # Joints: every beam end is offset rigidly to the connector node above it,
+    # on the connector's centre line; connectors run between those nodes.
     for k, v in enumerate(vs):
         for end, u_c, u_b in ((0, bottom_c, -L / 2), (1, top_c, L / 2)):
-            joints[(k, end)] = [(U(u_c), v), (U(u_b), v)]
+            b.body(f"{tag}joint-{k}-{'top' if end else 'bottom'}", BodyRole.JOINT,
+                   [(U(u_c), v), (U(u_b), v)])
     # Pad -> beam 0 at the bottom.
     v_pad_edge = s * half_pad
     connector(bottom_c, v_pad_edge, vs[0] + s * w / 2)
     pad_point = (U(bottom_c), v_pad_edge)
     output_ref.append(pad_point)
-    joints[(0, 0)].append((U(bottom_c), vs[0] - s * w / 2))
-    b.segment(pad_point, (U(bottom_c), vs[0] - s * w / 2), c, SegmentRole.CONNECTOR)
+    b.segment(pad_point, (U(bottom_c), vs[0]), c, SegmentRole.CONNECTOR)
     # Beam k -> k + 1: top for even k, bottom for odd k.
     for k in range(d.n_beams - 1):
-        end = 1 if k % 2 == 0 else 0
-        u_c = top_c if end else bottom_c
+        u_c = top_c if k % 2 == 0 else bottom_c
         connector(u_c, vs[k] - s * w / 2, vs[k + 1] + s * w / 2)
-        p0 = (U(u_c), vs[k] + s * w / 2)
-        p1 = (U(u_c), vs[k + 1] - s * w / 2)
-        joints[(k, end)].append(p0)
-        joints[(k + 1, end)].append(p1)
-        b.segment(p0, p1, c, SegmentRole.CONNECTOR)
+        b.segment((U(u_c), vs[k]), (U(u_c), vs[k + 1]), c, SegmentRole.CONNECTOR)
     # Last beam -> base pad at its free end (top if n is odd).
     last = d.n_beams - 1
-    end = 1 if last % 2 == 0 else 0
-    u_c = top_c if end else bottom_c
+    u_c = top_c if last % 2 == 0 else bottom_c
     v_base_edge = vs[last] + s * (w / 2 + g)
     connector(u_c, vs[last] - s * w / 2, v_base_edge)
-    p0 = (U(u_c), vs[last] + s * w / 2)
-    joints[(last, end)].append(p0)
     base_point = (U(u_c), v_base_edge)
     base_ref.append(base_point)
-    b.segment(p0, base_point, c, SegmentRole.CONNECTOR)
-    for (k, e), pts in joints.items():
-        b.body(f"{tag}joint-{k}-{'top' if e else 'bottom'}", BodyRole.JOINT, pts)
+    b.segment((U(u_c), vs[last]), base_point, c, SegmentRole.CONNECTOR)
     return v_base_edge
 
 

@@ -3,16 +3,13 @@
 Measured (E = 193 GPa, nu = 0.3; plate h = 25 um, solid TetP2 h = 50 um, 2 layers,
 one of the two mirror branches solved):
 
-* bhushan-tomlin linear k_t: beam 2.013e-5, plate 1.859e-5 (h = 12.5 um: 1.857e-5),
-  solid 1.863e-5 (h = 25 um: 1.860e-5) N m/rad.  Plate and solid agree to 0.2 %;
-  the beam network is 8 % stiffer.  The difference is a length-independent extra
-  compliance of the joints: with beam_length 1 / 2 / 4 mm the plate is 7.7 / 4.2 /
-  2.2 % below the beam model and 1/k_plate - 1/k_beam = 4125 rad/(N m) at all three
-  lengths, about 0.95 g/(G J_c) per connector, i.e. the connectors twist over about
-  twice their free length g because the beam model's joint blocks (beam width x
-  connector extent) are rigid while the real ones twist too.  That is a beam-model
-  limitation (flexure/_beam_model.py, not changed here): the beam-vs-continuum check
-  is a strict xfail until the joint flexibility is modelled.
+* bhushan-tomlin linear k_t: plate 1.859e-5 (h = 12.5 um: 1.857e-5), solid 1.863e-5
+  (h = 25 um: 1.860e-5) N m/rad: plate and solid agree to 0.2 %.  The beam network
+  first gave 2.013e-5 (8 % stiffer) while it took the blocks where beams and
+  connectors overlap as rigid: 1/k_plate - 1/k_beam was the same 4125 rad/(N m) at
+  beam lengths 1, 2 and 4 mm, about one gap-length of connector torsion per
+  connector.  With the connectors flexible from beam centre line to beam centre line
+  (flexure/_layout.py) the beam network gives 1.867e-5, within 0.5 % of both.
 """
 
 from __future__ import annotations
@@ -50,8 +47,6 @@ def test_preset_plate_and_solid_agree(preset_linear: dict[str, float]) -> None:
     assert preset_linear["plate"] == pytest.approx(preset_linear["solid"], rel=0.005)
 
 
-@pytest.mark.xfail(strict=True, reason="beam network's rigid joint blocks: 8 % stiffer than "
-                   "plate and solid on the preset (see module docstring)")
 def test_preset_beam_agrees_with_continuum(preset_linear: dict[str, float]) -> None:
     assert preset_linear["beam"] == pytest.approx(preset_linear["solid"], rel=0.03)
     assert preset_linear["beam"] == pytest.approx(preset_linear["plate"], rel=0.03)
@@ -70,12 +65,12 @@ def test_bending_leaf_nonlinear_60deg_solid_vs_beam() -> None:
 
 @pytest.mark.slow
 def test_preset_nonlinear_60deg_solid_vs_beam() -> None:
-    # The linear 8 % joint-compliance difference carries over; what must agree is the
-    # nonlinear shape, T(60 deg) / (k_lin 60 deg), to 3 %.
+    # Torque at 60 deg and the nonlinear shape T(60 deg) / (k_lin 60 deg), to 3 %.
     d = flexure.bhushan_tomlin()
     a = flexure.analyze(d, SolidModelOptions(mesh_size=50e-6), NL60)
     b = flexure.analyze(d, options=NL60)
     print(f"bhushan-tomlin T(60 deg): solid {a.torque_at_max:.5e}, beam {b.torque_at_max:.5e}")
+    assert a.torque_at_max == pytest.approx(b.torque_at_max, rel=0.03)
     sa = a.stiffness_secant / a.stiffness_linear
     sb = b.stiffness_secant / b.stiffness_linear
     assert sa == pytest.approx(sb, rel=0.03)
