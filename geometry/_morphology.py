@@ -14,7 +14,8 @@ base region it touches (concave ones for a closing, convex for an opening):
   limit.
 
 Slivers below ``1e-5·ρ²`` (polygonal round-join noise, about 5e-4 µm² for
-ρ = 10 µm), and strips thinner than ``1e-4·ρ`` along an edge, are ignored.  All work in µm (see :mod:`geometry._polyops`).
+ρ = 10 µm), and strips thinner than ``1e-4·ρ`` along an edge, are ignored.
+All work in µm (see :mod:`geometry._polyops`).
 """
 
 from __future__ import annotations

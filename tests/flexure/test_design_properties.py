@@ -1,4 +1,4 @@
-"""Property tests over random designs: valid ones export consistently, invalid ones write nothing."""
+"""Property tests over random designs: valid ones export consistently, bad ones write nothing."""
 
 from __future__ import annotations
 
