@@ -42,6 +42,8 @@ def register(sub: Any) -> None:
     p.add_argument("--tolerance", metavar="SPEC",
                    help="manufacturing tolerances (1 sigma) to propagate, e.g. "
                         "kerf=5um,thickness=2um,youngs_modulus=10GPa")
+    p.add_argument("--compare", action="store_true",
+                   help="also run the plate and solid models with mesh-convergence studies")
     p.add_argument("--out", default="report", metavar="DIR",
                    help="output folder (default ./report)")
     p.add_argument("--json", action="store_true", help="print the JSON report to stdout")
@@ -96,7 +98,8 @@ def _report(args: argparse.Namespace) -> int:
                                    resonant_mass=ropt.resonant_mass, resonant_arm=ropt.arm)
     model = _model_options(args)
     tolerances = _parse_tolerances(args.tolerance) if args.tolerance else None
-    rep = flexure.report(design, model, aopt, ropt, tolerances=tolerances)
+    rep = flexure.report(design, model, aopt, ropt, tolerances=tolerances,
+                         compare=args.compare)
     written = flexure.write_report(rep, args.out)
     if args.json:
         from flexure._report_files import report_json
@@ -118,6 +121,11 @@ def _report(args: argparse.Namespace) -> int:
               f"{r.frequency:.4g} Hz (steady state, m_r = {r.resonant_mass * 1e6:.4g} mg)")
     for c in rep.comparisons:
         print(f"  paper: {c['claim']:24s} {c['verdict']}")
+    if rep.models is not None:
+        for row in rep.models.rows(a):
+            k = row["stiffness_linear_Nm_per_rad"] * 1e6
+            print(f"  {row['model']:6s} k_t {k:8.4g} uN*m/rad   "
+                  f"peak {row['peak_von_mises_Pa'] / 1e9:.3g} GPa")
     t = rep.tolerance
     if t is not None:
         print(f"  tolerances: k_t +-{t.stiffness_std / t.stiffness:.1%}, frequency "

@@ -30,7 +30,7 @@ from flexure._network import BeamNetwork, BodyRole, RigidBody, Segment, SegmentR
 from flexure._outline import DesignSummary, outline, summarize
 from flexure._plate_model import PlateModelOptions
 from flexure._presets import PRESETS, bhushan_tomlin, preset
-from flexure._report import DesignReport, report, versions
+from flexure._report import DesignReport, ModelComparison, compare_models, report, versions
 from flexure._report_files import write_report
 from flexure._resonance import ResonanceOptions, ResonanceSummary, resonance, torque_curve
 from flexure._results import PivotAnalysis, StrokeCurve
@@ -51,6 +51,8 @@ __version__ = "0.1.0"
 
 __all__ = [
     "EXPORT_FORMATS",
+    "ModelComparison",
+    "compare_models",
     "MeshConvergence",
     "convergence",
     "write_fields",

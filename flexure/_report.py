@@ -11,7 +11,7 @@ from __future__ import annotations
 import math
 import platform
 from dataclasses import dataclass, field
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -25,7 +25,11 @@ from flexure._resonance import ResonanceOptions, ResonanceSummary, resonance
 from flexure._results import PivotAnalysis
 from flexure._tolerance import ToleranceAnalysis, tolerance_analysis
 
-__all__ = ["PAPER_CLAIMS", "DesignReport", "PaperClaim", "report", "versions"]
+if TYPE_CHECKING:
+    from flexure._continuum_common import MeshConvergence
+
+__all__ = ["PAPER_CLAIMS", "DesignReport", "ModelComparison", "PaperClaim", "compare_models",
+           "report", "versions"]
 
 
 @dataclass(frozen=True)
@@ -66,6 +70,65 @@ def versions() -> dict[str, str]:
 
 
 @dataclass(frozen=True, eq=False)
+class ModelComparison:
+    """The beam, plate and solid models side by side (linear plate and solid).
+
+    Attributes
+    ----------
+    plate : PivotAnalysis
+        Plate model at the default mesh size (for the stress picture).
+    plate_convergence, solid_convergence : MeshConvergence
+        Linear k_t and peak stress at three mesh sizes with Richardson
+        estimates (order 2 assumed: the observed order is not yet asymptotic
+        at the fillets).
+    """
+
+    plate: PivotAnalysis
+    plate_convergence: MeshConvergence
+    solid_convergence: MeshConvergence
+
+    def rows(self, beam: PivotAnalysis) -> list[dict[str, Any]]:
+        """One dict per model: k_t, torque and peak stress at the max angle, mesh."""
+        out = [{"model": "beam", "stiffness_linear_Nm_per_rad": beam.stiffness_linear,
+                "torque_at_max_Nm": beam.torque_at_max, "nonlinear": True,
+                "peak_von_mises_Pa": beam.peak_von_mises, "mesh_size_m": None,
+                "dof": 6 * int(beam.details.get("n_nodes", 0)),
+                "stiffness_error_estimate": None, "stress_error_estimate": None}]
+        for c in (self.plate_convergence, self.solid_convergence):
+            out.append({
+                "model": c.model, "stiffness_linear_Nm_per_rad": float(c.stiffness[-1]),
+                "torque_at_max_Nm": float(c.stiffness[-1]) * beam.max_rotation,
+                "nonlinear": False, "peak_von_mises_Pa": float(c.peak_von_mises[-1]),
+                "mesh_size_m": float(c.sizes[-1]), "dof": int(c.dof[-1]),
+                "stiffness_converged_Nm_per_rad": c.stiffness_converged,
+                "stiffness_error_estimate": c.stiffness_error,
+                "stress_converged_Pa": c.stress_converged,
+                "stress_error_estimate": c.stress_error,
+            })
+        return out
+
+
+def compare_models(design: PivotDesign, options: AnalysisOptions) -> ModelComparison:
+    """Run the plate and the linear solid with mesh-convergence studies.
+
+    Plate at h0, 1.4 h0, 2 h0 and solid (TetP2, 2 layers) at 2 h0, 2.8 h0,
+    4 h0, with h0 the default mesh size (a quarter of the narrower of beam
+    width and gap).
+    """
+    from flexure._continuum_common import convergence
+    from flexure._export import default_mesh_size
+    from flexure._plate_model import PlateModelOptions
+    from flexure._solid_model import SolidModelOptions
+
+    h0 = default_mesh_size(design)
+    plate = analyze(design, PlateModelOptions(mesh_size=h0), options)
+    pc = convergence(design, PlateModelOptions(), [2 * h0, 1.4 * h0, h0], options, order=2)
+    sc = convergence(design, SolidModelOptions(nonlinear=False), [4 * h0, 2.8 * h0, 2 * h0],
+                     options, order=2)
+    return ModelComparison(plate=plate, plate_convergence=pc, solid_convergence=sc)
+
+
+@dataclass(frozen=True, eq=False)
 class DesignReport:
     """Everything the report says about one design.
 
@@ -79,6 +142,8 @@ class DesignReport:
         The paper's claims beside the computed values.
     tolerance : ToleranceAnalysis or None
         Spread from manufacturing tolerances, when asked for.
+    models : ModelComparison or None
+        Beam, plate and solid side by side, when asked for.
     versions : dict
     """
 
@@ -88,6 +153,7 @@ class DesignReport:
     resonance: ResonanceSummary | None
     comparisons: tuple[dict[str, Any], ...]
     tolerance: ToleranceAnalysis | None = None
+    models: ModelComparison | None = None
     versions: dict[str, str] = field(default_factory=versions)
 
     def as_dict(self) -> dict[str, Any]:
@@ -149,6 +215,7 @@ class DesignReport:
             },
             "resonance": res,
             "tolerance": None if self.tolerance is None else self.tolerance.as_dict(),
+            "model_comparison": None if self.models is None else self.models.rows(a),
             "paper_comparison": list(self.comparisons),
             "details": dict(a.details),
             "mesh": a.details.get("mesh"),
@@ -156,12 +223,19 @@ class DesignReport:
         }
 
 
-def _compare(analysis: PivotAnalysis, res: ResonanceSummary | None) -> tuple[dict[str, Any], ...]:
+def _compare(analysis: PivotAnalysis, res: ResonanceSummary | None,
+             models: ModelComparison | None = None) -> tuple[dict[str, Any], ...]:
     at_60 = math.isclose(analysis.max_rotation, math.radians(60.0), rel_tol=1e-9)
+    peak = analysis.peak_von_mises
+    if models is not None:  # the solid sees the fillets: design against its extrapolated peak
+        sc = models.solid_convergence
+        solid_peak = sc.stress_converged if math.isfinite(sc.stress_converged) else float(
+            sc.peak_von_mises[-1])
+        peak = max(peak, solid_peak)
     computed = {
         "stiffness": analysis.stiffness_linear,
         "torque_at_60deg": analysis.torque_at_max if at_60 else None,
-        "peak_stress": analysis.peak_von_mises if at_60 else None,
+        "peak_stress": peak if at_60 else None,
         "stroke": None if res is None else res.stroke_amplitude,
     }
     scale = {"uN*m/rad": 1e6, "uN*m": 1e6, "GPa": 1e-9, "deg": 180 / math.pi}
@@ -191,7 +265,8 @@ def report(design: PivotDesign, model: ModelOptions | None = None,
            options: AnalysisOptions | None = None,
            resonance_options: ResonanceOptions | None = None, *,
            with_resonance: bool = True,
-           tolerances: dict[str, float] | None = None) -> DesignReport:
+           tolerances: dict[str, float] | None = None,
+           compare: bool = False) -> DesignReport:
     """Analyse a design and put it in the paper's transmission.
 
     Parameters
@@ -208,6 +283,9 @@ def report(design: PivotDesign, model: ModelOptions | None = None,
     tolerances : dict of str to float, optional
         Manufacturing tolerances (1 sigma, SI) to propagate, e.g.
         ``{"kerf": 5e-6, "thickness": 2e-6}`` (see :func:`tolerance_analysis`).
+    compare : bool
+        Also run the plate and solid models with mesh-convergence studies
+        (:func:`compare_models`; about 10 s for the paper's pivot).
 
     Raises
     ------
@@ -222,5 +300,7 @@ def report(design: PivotDesign, model: ModelOptions | None = None,
     if tolerances:
         tol = tolerance_analysis(design, tolerances, model=model, options=aopt,
                                  resonance_options=ropt)
+    models = compare_models(design, aopt) if compare else None
     return DesignReport(design=design, summary=summarize(design), analysis=analysis,
-                        resonance=res, comparisons=_compare(analysis, res), tolerance=tol)
+                        resonance=res, comparisons=_compare(analysis, res, models),
+                        tolerance=tol, models=models)

@@ -19,6 +19,7 @@ from flexure._io import atomic_write_text, json_ready, save_figure
 from flexure._outline import outline
 from flexure._report import DesignReport
 from flexure._report_markdown import markdown
+from flexure._results import PivotAnalysis
 
 __all__ = ["write_report"]
 
@@ -65,8 +66,9 @@ def _stress_plot(rep: DesignReport, path: Path) -> Path:
     return save_figure(fig, path)
 
 
-def _field_plot(rep: DesignReport, path: Path) -> Path | None:
-    a = rep.analysis
+def _field_plot(rep: DesignReport, path: Path,
+                analysis: PivotAnalysis | None = None) -> Path | None:
+    a = analysis or rep.analysis
     f = a.stress_field
     if f is None:
         return None
@@ -116,6 +118,10 @@ def write_report(rep: DesignReport, out_dir: str | os.PathLike[str]) -> list[Pat
     field_png = _field_plot(rep, folder / "von_mises.png")
     if field_png is not None:
         written.append(field_png)
+    if rep.models is not None:
+        plate_png = _field_plot(rep, folder / "von_mises_plate.png", rep.models.plate)
+        if plate_png is not None:
+            written.append(plate_png)
     if rep.resonance is not None:
         written.append(plot_time_history(rep.resonance.solution, folder / "stroke.png"))
     pictures = [p.name for p in written if p.suffix == ".png"]

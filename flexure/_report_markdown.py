@@ -113,6 +113,39 @@ def markdown(rep: DesignReport, pictures: Sequence[str] = ()) -> str:
                          "continued with its end tangent.")
         if r.note:
             lines.append(f"\nNote: {r.note}")
+    if rep.models is not None:
+        model_rows = rep.models.rows(a)
+        lines += ["", "## Beam, plate and solid models", "",
+                  "The beam network is nonlinear; the plate (Reissner-Mindlin) and solid "
+                  "(quadratic tetrahedra, 2 layers) are linear, their torque and stress scaled "
+                  f"to {deg:.4g} deg. Converged values by Richardson extrapolation "
+                  "(order 2 assumed).", "",
+                  "| model | k_t (uN*m/rad) | converged k_t | torque at max (uN*m) | "
+                  "peak von Mises (GPa) | converged peak | mesh | DOF |",
+                  "|---|---|---|---|---|---|---|---|"]
+        for row in model_rows:
+            lines.append(
+                f"| {row['model']} | {_f(row['stiffness_linear_Nm_per_rad'], 1e6)} | "
+                f"{_f(row.get('stiffness_converged_Nm_per_rad'), 1e6)} | "
+                f"{_f(row['torque_at_max_Nm'], 1e6)} | {_f(row['peak_von_mises_Pa'], 1e-9, 3)} | "
+                f"{_f(row.get('stress_converged_Pa'), 1e-9, 3)} | "
+                f"{_f(row['mesh_size_m'], 1e6, unit='um') if row['mesh_size_m'] else 'frame'} | "
+                f"{row['dof']} |")
+        solid = model_rows[-1]
+        lines += ["", f"Solid model discretisation error (finest mesh vs. extrapolated): k_t "
+                  f"{solid['stiffness_error_estimate']:+.2%}, peak stress "
+                  f"{solid['stress_error_estimate']:+.1%}. The beam network cannot see the "
+                  "stress concentration at the fillets; the plate and solid peaks sit there "
+                  "and are the ones to design against."]
+        m_yield = m.design_yield_strength
+        peak = solid.get("stress_converged_Pa") or solid["peak_von_mises_Pa"]
+        if m.fatigue_strength and peak > m.fatigue_strength:
+            lines.append(f"**At the fillets the solid model's peak ({_f(peak, 1e-9, 3)} GPa) "
+                         f"exceeds the fatigue strength ({_f(m.fatigue_strength, 1e-9, 3)} "
+                         "GPa): enlarge the fillets or reduce the stroke.**")
+        if m_yield and peak > m_yield:
+            lines.append(f"**It also exceeds the yield strength used "
+                         f"({_f(m_yield, 1e-9, 3)} GPa).**")
     t = rep.tolerance
     if t is not None:
         tol_text = ", ".join(f"{e.name} +-{_tol(e.name, e.tolerance)}" for e in t.effects)

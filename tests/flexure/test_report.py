@@ -88,3 +88,21 @@ def test_temper_changes_margins_not_stiffness() -> None:
     assert a.stiffness_linear == b.stiffness_linear
     assert b.yield_safety_factor == pytest.approx(758e6 / b.peak_von_mises)
     assert b.fatigue_safety_factor is None  # unknown for 1/2 hard: never invented
+
+
+def test_report_compares_the_three_models(tmp_path: Path) -> None:
+    rep = flexure.report(flexure.bhushan_tomlin(), with_resonance=False, compare=True)
+    data = json.loads(report_json(rep))
+    rows = {r["model"]: r for r in data["model_comparison"]}
+    assert set(rows) == {"beam", "plate", "solid"}
+    k = {m: r["stiffness_linear_Nm_per_rad"] for m, r in rows.items()}
+    # Issue 4: converged beam, plate and solid k_t within 3 % on the paper's pivot.
+    assert k["plate"] == pytest.approx(k["beam"], rel=0.03)
+    assert k["solid"] == pytest.approx(k["beam"], rel=0.03)
+    # The solid's discretisation error is stated, and small for k_t at 2 h0.
+    assert abs(rows["solid"]["stiffness_error_estimate"]) < 0.01
+    # The continuum models see the fillets: their peak exceeds the beam network's.
+    assert rows["solid"]["peak_von_mises_Pa"] > rows["beam"]["peak_von_mises_Pa"]
+    files = {p.name for p in flexure.write_report(rep, tmp_path)}
+    assert "von_mises_plate.png" in files
+    assert "## Beam, plate and solid models" in (tmp_path / "report.md").read_text()
