@@ -51,9 +51,9 @@ def test_json_schema(paper_report: flexure.DesignReport) -> None:
 def test_values_consistent_with_material_and_verification(
         paper_report: flexure.DesignReport) -> None:
     a, m = paper_report.analysis, paper_report.design.material
-    # Range established by the beam verification (tests/flexure/test_beam_analysis.py):
-    # within 5 % of the paper's 20 uN*m/rad.
-    assert 19e-6 < a.stiffness_linear < 21e-6
+    # Range established by the FE verification (tests/flexure/test_cross_model.py): the
+    # converged plate and solid give 18.58-18.59 uN*m/rad; the beam model within 3 %.
+    assert a.stiffness_linear == pytest.approx(18.59e-6, rel=0.03)
     assert a.yield_safety_factor == pytest.approx(m.design_yield_strength / a.peak_von_mises)
     assert a.fatigue_safety_factor == pytest.approx(m.fatigue_strength / a.peak_von_mises)
     assert a.peak_von_mises == pytest.approx(max(a.curve.peak_von_mises))
