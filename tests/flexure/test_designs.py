@@ -95,14 +95,18 @@ def test_bhushan_tomlin_matches_table_1() -> None:
 @pytest.mark.parametrize("name", list(flexure.PRESETS))
 def test_every_segment_end_lies_on_exactly_one_rigid_body(name: str) -> None:
     net = flexure.layout(flexure.preset(name)).network
-    body_pts = np.vstack([b.points[1:] for b in net.bodies])
+    body_pts = np.vstack([b.points for b in net.bodies])
+    owner = np.concatenate([[i] * len(b.points) for i, b in enumerate(net.bodies)])
     ends = np.vstack([np.vstack([s.start, s.end]) for s in net.segments])
     tree = cKDTree(body_pts)
-    # every end has a body point at distance 0 ...
-    dist, _ = tree.query(ends)
+    # every end has a body point at distance 0, of exactly one body ...
+    for end in ends:
+        hits = tree.query_ball_point(end, 1e-12)
+        assert hits and len({owner[h] for h in hits}) == 1
+    # ... and every attachment point (all but the reference points) carries a segment end
+    attach = np.vstack([b.points[1:] for b in net.bodies])
+    dist, _ = cKDTree(ends).query(attach)
     assert dist.max() < 1e-15
-    # ... and no body point is shared by two bodies or left unattached
-    assert len(body_pts) == len(ends)
     assert len(net.bodies_with_role(flexure.BodyRole.OUTPUT)) == 1
     assert len(net.bodies_with_role(flexure.BodyRole.BASE)) >= 1
 

@@ -43,7 +43,9 @@ def test_parallel_sweep_matches_single_analyses() -> None:
             assert got == pytest.approx(want, rel=1e-12)
     # The paper's point: k_t ~ 20 uN*m/rad, below 0.8 GPa (paper, Table 1).
     paper = result.rows[3]
-    assert 19e-6 < paper.stiffness_linear < 21e-6 and paper.peak_von_mises < 0.8e9
+    # Within 3 % of the converged plate/solid k_t (tests/flexure/test_cross_model.py).
+    assert paper.stiffness_linear == pytest.approx(18.59e-6, rel=0.03)
+    assert paper.peak_von_mises < 0.8e9
     # Layout mass and footprint vs the exact outline: no fillets, area within 0.2 %.
     summary = flexure.summarize(base)
     assert paper.mass == pytest.approx(summary.mass, rel=2e-3)

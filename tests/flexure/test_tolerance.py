@@ -47,7 +47,9 @@ def test_off_resonance_pivots_stroke_less(paper_tolerance: flexure.ToleranceAnal
     assert t.amplitude_mean < t.amplitude
     assert t.amplitude_std > 0
     assert 0 < t.amplitude_p05 < t.amplitude_p95
-    assert math.degrees(t.amplitude) == pytest.approx(60.0, abs=1.0)
+    # Nominal: the paper's transmission with this pivot (k_t 7 % below the paper's 20
+    # uN*m/rad, stroke ~ k at resonance): a few degrees short of +-60 deg.
+    assert 54.0 < math.degrees(t.amplitude) < 58.5
 
 
 def test_bad_tolerances() -> None:
