@@ -290,6 +290,8 @@ def _synthesize(args: argparse.Namespace) -> int:
                         n_candidates=args.candidates, tolerance=args.tolerance,
                         verify=args.verify, jobs=args.jobs)
     written: list[Path] = []
+    if args.out:
+        Path(args.out).mkdir(parents=True, exist_ok=True)
     if args.out and result.feasible:
         out = Path(args.out)
         written = result.export(out, formats=["dxf"])
