@@ -31,6 +31,9 @@ def register(sub: Any) -> None:
                    help="beam model: frame elements per beam (8)")
     p.add_argument("--mesh-size", metavar="LENGTH",
                    help="plate/solid models: element size (default: a quarter of the beam width)")
+    p.add_argument("--solid-nonlinear", action="store_true",
+                   help="solid model: geometrically nonlinear path to the angle (slow on thin "
+                        "flexures; default linear, torque and stress scaled to the angle)")
     p.add_argument("--mass", default="2mg", metavar="MASS",
                    help="resonant mass m_r (default 2mg; ignored with --drive-frequency)")
     p.add_argument("--arm", default="2.5mm", metavar="LENGTH", help="radius L of m_r")
@@ -58,7 +61,7 @@ def _model_options(args: argparse.Namespace) -> flexure.ModelOptions:
             else flexure.parse_quantity(args.mesh_size, "length", field="--mesh-size"))
     if args.model == "plate":
         return flexure.PlateModelOptions(mesh_size=size)
-    return flexure.SolidModelOptions(mesh_size=size)
+    return flexure.SolidModelOptions(mesh_size=size, nonlinear=args.solid_nonlinear)
 
 
 def _parse_tolerances(spec: str) -> dict[str, float]:
