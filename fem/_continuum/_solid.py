@@ -26,7 +26,10 @@ Lagrangian, Saint Venant–Kirchhoff material ``S = lambda tr(E) I + 2 mu E``,
 with ``g_a`` the reference gradient of shape function ``a`` (Bonet & Wood, *Nonlinear
 Continuum Mechanics for Finite Element Analysis*, 2nd ed., ch. 8).  Newton–Raphson with
 load (angle) stepping, step growth after fast convergence and step halving on failure; the
-driven region's nodes get the exact large rigid rotation ``u = (R(theta) - I)(X - X0)``.
+driven region's nodes get the exact large rigid rotation ``u = (R(theta) - I)(X - X0)``;
+each increment starts from a predictor that continues the free nodes' last converged
+motion in cylindrical coordinates about the drive axis (the linear solution for the
+first increment), so that nodes turning with the drive stay on their arc.
 Every iteration uses the consistent tangent (full Newton); the fill-reducing ordering and
 symbolic factorisation (CHOLMOD) or multigrid hierarchy (AMG) are kept for the whole
 path.  Only the final convergence check of an increment, once the residual is already
@@ -552,15 +555,20 @@ def solve_solid_nonlinear(
     theta = 0.0
     step = min(nl.initial_step, nl.max_step, abs(target))
     solver = SPDSolver(model.options.solver, near_nullspace=model.near_nullspace())
+    u_lin: np.ndarray | None = None
     while abs(theta) < abs(target) * (1 - 1e-14):
         step = min(step, abs(target) - abs(theta))
         trial = target if abs(abs(theta) + step - abs(target)) < 1e-12 * abs(target) \
             else theta + sign * step
-        # secant predictor from the last converged increment (free DOFs)
-        u_start = u.copy()
+        # predictor: the free nodes continue their last converged motion in cylindrical
+        # coordinates about the drive axis (first increment: the linear solution)
         if len(angles) > 1:
             ratio = (trial - theta) / (angles[-1] - angles[-2])
-            u_start[free] += ratio * (u[free] - u_prev[free])
+            u_start = _predict(model, u_prev, u, ratio, angles[-1] - angles[-2])
+        else:
+            if u_lin is None:
+                u_lin = _linear_direction(model, solver)
+            u_start = _predict(model, u, u, trial, 1.0, du=u_lin)
         ok, u_new, n_it, n_fact, f_int = _newton(model, u_start, trial, dn3, free, nl, solver)
         if not ok:
             step *= 0.5
@@ -592,6 +600,69 @@ def solve_solid_nonlinear(
         von_mises=von_mises(stress),
         ndof=model.ndof,
     )
+
+
+def _linear_direction(model: SolidModel, solver: SPDSolver) -> np.ndarray:
+    """Linear (small-rotation) displacement per radian of drive angle, shape (3n,)."""
+    K = model.linear_stiffness()
+    u = np.zeros(model.ndof)
+    u.reshape(-1, 3)[model.driven_nodes] = model.prescribed(1.0, linear=True)
+    free = model.free_dofs
+    u[free] = solver.solve(model.free_block(K), -(K @ u)[free])
+    return u
+
+
+def _predict(model: SolidModel, u0: np.ndarray, u1: np.ndarray, ratio: float,
+             dtheta: float, du: np.ndarray | None = None) -> np.ndarray:
+    """Predicted displacement (3n,) for the next increment.
+
+    The motion of every free node from ``u0`` to ``u1`` (or the infinitesimal motion
+    ``du`` at ``u1``), taken over the drive increment ``dtheta``, is continued by
+    ``ratio`` times that motion in cylindrical coordinates about the drive axis: turn
+    about the axis, change of radius, axial shift.  A rigidly turning node is thus
+    predicted exactly (a Cartesian secant would cut the arc by ``r dtheta^2 / 2``, which
+    strains the elements next to the driven region far beyond their bending strain and
+    makes Newton diverge on thin leaves).  Nodes turning by more than the drive (those
+    near the axis, which mostly translate) are blended linearly into the Cartesian
+    secant, which they keep from twice the drive's turn on.
+    """
+    a, x0 = model.axis, model.axis_point
+    fn = model.free_nodes
+    X = model.points[fn]
+    U1 = u1.reshape(-1, 3)[fn]
+    q1 = X + U1 - x0
+    z1 = q1 @ a
+    q1 -= z1[:, None] * a
+    rho1 = np.linalg.norm(q1, axis=1)
+    tiny = 1e-9 * max(float(np.max(rho1, initial=0.0)), 1e-300)
+    ok = rho1 > tiny
+    e1 = np.zeros_like(q1)
+    e1[ok] = q1[ok] / rho1[ok, None]
+    t1 = np.cross(a, e1)
+    if du is None:
+        D = U1 - u0.reshape(-1, 3)[fn]  # secant motion of the last increment
+        q0 = q1 - D + (D @ a)[:, None] * a
+        rho0 = np.linalg.norm(q0, axis=1)
+        ok &= rho0 > tiny
+        dphi = -np.arctan2(np.einsum("ij,ij->i", q0, t1), np.einsum("ij,ij->i", q0, e1))
+        drho = rho1 - rho0
+    else:
+        D = du.reshape(-1, 3)[fn]
+        dphi = np.zeros(len(fn))
+        dphi[ok] = np.einsum("ij,ij->i", D[ok], t1[ok]) / rho1[ok]
+        drho = np.einsum("ij,ij->i", D, e1)
+    dz = D @ a
+    # weight of the cylindrical map: 1 up to the drive's turn, 0 from twice it on
+    w = np.where(ok, np.clip(2.0 - np.abs(dphi) / abs(dtheta), 0.0, 1.0), 0.0)
+    alpha = ratio * dphi
+    rho = np.maximum(rho1 + ratio * drho, 0.0)
+    qn = rho[:, None] * (np.cos(alpha)[:, None] * e1 + np.sin(alpha)[:, None] * t1)
+    Uc = x0 + qn + (z1 + ratio * dz)[:, None] * a - X
+    Un = U1 + ratio * D  # Cartesian secant
+    Un += w[:, None] * (Uc - Un)
+    u = u1.copy()
+    u.reshape(-1, 3)[fn] = Un
+    return u
 
 
 def _newton(model: SolidModel, u0: np.ndarray, angle: float, dn3: np.ndarray,

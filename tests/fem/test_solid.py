@@ -247,3 +247,28 @@ def test_nonlinear_modified_newton_same_equilibrium(monkeypatch) -> None:
     assert np.allclose(mod.displacement, full.displacement, rtol=0,
                        atol=1e-8 * np.abs(full.displacement).max())
     assert calls["n"] < int(full.iterations.sum())
+
+
+def test_nonlinear_thin_leaf_60_degrees_in_few_increments() -> None:
+    # A 1 mm x 0.1 mm x 38 um leaf bent across its thickness by a drive turning about the
+    # leaf's middle: with the cylindrical predictor (free nodes continue their last motion
+    # about the drive axis) 5 deg increments converge without step cutting, to the same
+    # end torque as 1 deg increments within the solver tolerance.
+    t = T38
+    L, b = 1e-3, 1e-4
+    m, tags = strip_mesh(L, b, t, 1, 1, hx=b)
+    kw = dict(cell_tags=tags, clamped_regions=[1],
+              driven=RigidRotation(2, (b / 2 + L / 2, 0, 0), (0, 1, 0), np.pi / 3))
+
+    def run(step_deg: float):
+        s = np.deg2rad(step_deg)
+        return solve_solid_nonlinear(
+            m, MAT, nonlinear_options=NonlinearOptions(initial_step=s, max_step=s), **kw)
+
+    coarse, fine = run(5.0), run(1.0)
+    assert np.allclose(coarse.angles, np.deg2rad(np.arange(0, 61, 5)), rtol=0, atol=1e-14)
+    assert len(coarse.angles) - 1 == 12  # no step cutting
+    assert int(coarse.iterations.sum()) <= 5 * 12
+    assert abs(coarse.torques[-1] / fine.torques[-1] - 1) < 1e-8
+    assert np.allclose(coarse.displacement, fine.displacement, rtol=0,
+                       atol=1e-8 * np.abs(fine.displacement).max())
