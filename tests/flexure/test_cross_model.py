@@ -52,10 +52,9 @@ def test_preset_beam_agrees_with_continuum(preset_linear: dict[str, float]) -> N
     assert preset_linear["beam"] == pytest.approx(preset_linear["plate"], rel=0.03)
 
 
-@pytest.mark.slow
 def test_bending_leaf_nonlinear_60deg_solid_vs_beam() -> None:
     # measured: solid (h = 50 um, 2 layers) 3.0424e-4, beam 3.0773e-4 N m (-1.1 %);
-    # ~3-5 min: fem's Newton needs ~0.3-0.6 deg increments on this leaf.
+    # 12 increments of 5 deg since the cylindrical predictor (was 173 increments, ~90 s).
     d = bending_leaf()
     a = flexure.analyze(d, SolidModelOptions(mesh_size=50e-6), NL60)
     b = flexure.analyze(d, options=NL60)
@@ -63,9 +62,9 @@ def test_bending_leaf_nonlinear_60deg_solid_vs_beam() -> None:
     assert a.torque_at_max == pytest.approx(b.torque_at_max, rel=0.03)
 
 
-@pytest.mark.slow
 def test_preset_nonlinear_60deg_solid_vs_beam() -> None:
-    # Torque at 60 deg and the nonlinear shape T(60 deg) / (k_lin 60 deg), to 3 %.
+    # Torque at 60 deg and the nonlinear shape T(60 deg) / (k_lin 60 deg), to 3 %
+    # (issue 4).  Measured: solid 1.95092e-5, beam 1.95541e-5 N m (-0.23 %), ~45 s.
     d = flexure.bhushan_tomlin()
     a = flexure.analyze(d, SolidModelOptions(mesh_size=50e-6), NL60)
     b = flexure.analyze(d, options=NL60)
