@@ -335,4 +335,9 @@ def _print_synthesis(result: SynthesisResult, n_best: int) -> None:
               f"{length * 1e3:8.4f} {width * 1e6:7.2f} {c.stiffness * 1e6:11.5g} "
               f"{c.peak_von_mises / 1e6:9.4g} {c.stress_margin:+7.2%} "
               f"{c.footprint[0] * 1e3:6.3g}x{c.footprint[1] * 1e3:<6.3g}  {ver}{flag}")
+    kf, sf = result.calibration
+    if (kf, sf) != (1.0, 1.0):
+        print(f"calibrated to the plate model: search k_t x{kf:.4g}, stress x{sf:.4g} "
+              "(search-model margins against the original limit; 'misses targets' "
+              "against the calibrated ones)")
     print(f"{result.n_evaluations} FE analyses in the search")

@@ -40,7 +40,7 @@ import fem
 from flexure._analysis import AnalysisOptions
 from flexure._analyze import analyze
 from flexure._beam_model import BeamModelOptions
-from flexure._designs import PivotDesign
+from flexure._designs import PivotDesign, SerpentinePivot
 from flexure._errors import DesignError, FlexureError
 from flexure._materials import Material, steel_301
 from flexure._sweep_point import _layout_geometry
@@ -63,6 +63,10 @@ SEARCH_MODEL = BeamModelOptions(elements_per_beam=4)
 VERIFY_MODEL = BeamModelOptions(elements_per_beam=16)
 _LENGTH_BOUNDS = (0.05e-3, 30e-3)
 _WIDTH_MAX = 3e-3
+_CONNECTOR_MAX = 1e-3
+#: Calibration passes at most (plate / beam ratios), and combinations re-searched in each.
+_CALIBRATION_PASSES = 3
+_CALIBRATION_COMBOS = 3
 
 
 def _allowable(material: Material, max_stress: float | None, safety: float | None,
@@ -166,7 +170,12 @@ def _map(function: Callable[..., Any], items: Sequence[Any], jobs: int,
     return out
 
 
-def _candidate(o: SearchOutcome, target: SynthesisTarget) -> SynthesisCandidate:
+def _candidate(o: SearchOutcome, target: SynthesisTarget,
+               calibration: tuple[float, float] = (1.0, 1.0)) -> SynthesisCandidate:
+    """The candidate of an outcome: numbers against the original targets, but
+    ``feasible`` in the search model against the calibrated ones (stiffness /
+    calibration[0], stress limit / calibration[1])."""
+    kf, sf = calibration
     p = o.problem
     assert o.design is not None
     mat = target.material
@@ -174,8 +183,8 @@ def _candidate(o: SearchOutcome, target: SynthesisTarget) -> SynthesisCandidate:
     ys, fs = mat.design_yield_strength, mat.fatigue_strength
     fp = o.footprint
     err = o.stiffness / target.stiffness - 1
-    ok = abs(err) <= target.tolerance and peak <= target.allowable_stress \
-        and not o.outline_error
+    ok = abs(o.stiffness * kf / target.stiffness - 1) <= target.tolerance \
+        and peak * sf <= target.allowable_stress and not o.outline_error
     if target.footprint is not None:
         ok = ok and fp[0] <= target.footprint[0] * (1 + 1e-9) \
             and fp[1] <= target.footprint[1] * (1 + 1e-9)
@@ -364,11 +373,66 @@ def synthesize(target_stiffness: float, *, angle: float = math.radians(60.0),
     outcomes: list[SearchOutcome] = _map(search_combo, chosen, jobs, progress, tolerance)
     n_evaluations = len(ideal) + sum(o.evaluations for o in outcomes)
 
-    cands = [_candidate(o, target) for o in outcomes if o.design is not None]
     for o in outcomes:
         if o.design is None:
             screened.append((o.problem.family.name, o.problem.n_beams, o.problem.n_branches,
                              f"search failed: {o.message}"))
+    latest = {(o.problem.family.name, o.problem.n_beams, o.problem.n_branches): o
+              for o in outcomes if o.design is not None}
+    calibration = (1.0, 1.0)
+    ranked = _rank_and_verify(list(latest.values()), target, calibration, rank_by, verify,
+                              n_best)
+    # Calibration: the plate model sees what the beam model cannot (fillet stress
+    # concentrations, compliant junctions).  Scale the beam model's targets by the
+    # verified / beam ratios of the best, re-search the best few combinations
+    # (with the connector length free, to lower the connector torsion), re-verify.
+    for _ in range(_CALIBRATION_PASSES if verify == "auto" else 0):
+        v = ranked[0].verification if ranked else None
+        if v is None or v.feasible or not v.model.startswith("plate") \
+                or not (math.isfinite(v.stiffness) and math.isfinite(v.peak_von_mises)):
+            break
+        best = ranked[0]
+        calibration = (v.stiffness / best.stiffness, v.peak_von_mises / best.peak_von_mises)
+        again = [c for c in ranked if c.feasible][:_CALIBRATION_COMBOS] or ranked[:1]
+        problems = [_recalibrated(latest[(c.family, c.n_beams, c.n_branches)].problem,
+                                  c.design, target, calibration) for c in again]
+        redone: list[SearchOutcome] = _map(search_combo, problems, jobs, progress, tolerance)
+        n_evaluations += sum(o.evaluations for o in redone)
+        for o in redone:
+            if o.design is not None:
+                latest[(o.problem.family.name, o.problem.n_beams, o.problem.n_branches)] = o
+        ranked = _rank_and_verify(list(latest.values()), target, calibration, rank_by,
+                                  verify, n_best)
+    v = ranked[0].verification if ranked else None
+    if verify == "auto" and v is not None and v.model.startswith("plate") and not v.feasible:
+        ranked[0] = replace(ranked[0], verification=replace(v, note=(
+            v.note + "; " if v.note else "") + "still misses the targets in the plate model "
+            f"after calibration (factors k_t x{calibration[0]:.4g}, stress "
+            f"x{calibration[1]:.4g})"))
+    return SynthesisResult(target, tuple(ranked), tuple(screened), n_evaluations, rank_by,
+                           calibration)
+
+
+def _recalibrated(p: ComboProblem, design: PivotDesign, target: SynthesisTarget,
+                  calibration: tuple[float, float]) -> ComboProblem:
+    """``p`` for the calibrated targets, from ``design``, the connector length free."""
+    kf, sf = calibration
+    start = (getattr(design, p.family.length_field), getattr(design, p.family.width_field))
+    connector = None
+    if isinstance(p.template, SerpentinePivot) and isinstance(design, SerpentinePivot):
+        c0 = design.connector_length
+        c_lo = max(min(p.template.connector_length, c0), p.template.min_feature)
+        c_max = max(c0, min(_CONNECTOR_MAX, p.connector_ratio * _WIDTH_MAX))
+        connector = (c0, min(c_lo, c0), c_max)
+    return replace(p, start=start, stiffness=target.stiffness / kf,
+                   allowable_stress=target.allowable_stress / sf, connector=connector,
+                   max_evaluations=60)
+
+
+def _rank_and_verify(outcomes: Sequence[SearchOutcome], target: SynthesisTarget,
+                     calibration: tuple[float, float], rank_by: str, verify: str,
+                     n_best: int) -> list[SynthesisCandidate]:
+    cands = [_candidate(o, target, calibration) for o in outcomes]
     good = [c for c in cands if c.feasible]
     if rank_by == "footprint":
         good.sort(key=lambda c: (round(c.area / 1e-9, 3), -c.stress_margin))
@@ -382,7 +446,7 @@ def synthesize(target_stiffness: float, *, angle: float = math.radians(60.0),
             if c.feasible:
                 ranked[i] = replace(c, verification=_verify(c, target,
                                                             plate=verify == "auto" and i == 0))
-    return SynthesisResult(target, tuple(ranked), tuple(screened), n_evaluations, rank_by)
+    return ranked
 
 
 

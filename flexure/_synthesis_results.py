@@ -166,6 +166,12 @@ class SynthesisResult:
     n_evaluations : int
         FE analyses in the search (verification not counted).
     rank_by : str
+    calibration : (float, float)
+        (stiffness, stress) factors applied to the search model after the
+        plate verification: verified / beam-model ratios of the best design
+        of the previous pass; the search aimed at stiffness / factor and
+        stress limit / factor, and the candidates' ``feasible`` refers to
+        these calibrated targets.  (1, 1) if no calibration was needed.
     """
 
     target: SynthesisTarget
@@ -173,6 +179,7 @@ class SynthesisResult:
     screened: tuple[tuple[str, int, int, str], ...]
     n_evaluations: int
     rank_by: str
+    calibration: tuple[float, float] = (1.0, 1.0)
 
     @property
     def feasible(self) -> tuple[SynthesisCandidate, ...]:
@@ -217,6 +224,8 @@ class SynthesisResult:
                 "footprint_m": None if t.footprint is None else list(t.footprint),
                 "tolerance": t.tolerance},
             "rank_by": self.rank_by,
+            "calibration": {"stiffness_factor": self.calibration[0],
+                            "stress_factor": self.calibration[1]},
             "n_evaluations": self.n_evaluations,
             "candidates": [c.as_dict() for c in self.candidates],
             "screened": [{"family": f, "n_beams": n, "n_branches": m, "reason": r}

@@ -1,6 +1,9 @@
 """The continuous search of one (family, n_beams, n_branches) combination.
 
-Unknowns x = (ln(L / L0), ln(w / w0)) about the closed-form starting point.
+Unknowns x = (ln(L / L0), ln(w / w0)) about the closed-form starting point,
+plus ln(c / c0) of the connector length c when the problem has
+``connector`` bounds (serpentines: the connectors' torsion stress
+~ T / (c t^2) does not depend on L or w).
 Problem solved with SLSQP (:func:`scipy.optimize.minimize`, bounds on L and
 w), every FE evaluation memoised::
 
@@ -9,6 +12,7 @@ w), every FE evaluation memoised::
                ln(sigma_allow / sigma(x))    >= margin  (FE peak von Mises)
                ln(W_max / W(x)), ln(H_max / H(x)) >= 0  (footprint box, if any)
                ln(L / w) - ln(slenderness)   >= 0       (beam-model validity)
+               ln(r w / c)                   >= 0       (c <= r w, if c is searched)
 
 Gradients of the FE quantities are forward differences with a step of 1e-3
 in x (the nonlinear solve converges to ~1e-9 relative, so the difference
@@ -20,6 +24,7 @@ meets k_t and the stress limit.
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from dataclasses import dataclass, field
 from typing import Any
@@ -32,7 +37,7 @@ import fem
 from flexure._analysis import AnalysisOptions
 from flexure._analyze import analyze
 from flexure._beam_model import BeamModelOptions
-from flexure._designs import PivotDesign
+from flexure._designs import PivotDesign, SerpentinePivot
 from flexure._errors import FlexureError
 from flexure._outline import outline
 from flexure._sweep_point import _layout_geometry
@@ -74,8 +79,13 @@ class ComboProblem:
         SLSQP iterations.
     max_evaluations : int
         FE analyses allowed (the search stops with the best point so far).
+    connector : (float, float, float) or None, m
+        (c0, c_min, c_max): search the connector length too, from c0 within
+        the bounds (None: the template's connector is kept).
+    connector_ratio : float
+        Largest connector length / beam width when the connector is searched.
     resolution : float, m
-        The answer's L and w are snapped to this grid (far below the laser's
+        The answer's L and w (and c) are snapped to this grid (far below the laser's
         resolution; odd float dimensions can leave slivers in the outline);
         the snapped design is analysed again and its outline built and checked.
     """
@@ -96,6 +106,13 @@ class ComboProblem:
     max_iterations: int = 20
     max_evaluations: int = 40
     resolution: float = 0.1e-6
+    connector: tuple[float, float, float] | None = None
+    connector_ratio: float = 5.0
+
+    @property
+    def n_unknowns(self) -> int:
+        """Continuous unknowns: 2 (L, w) or 3 (L, w, c)."""
+        return 2 if self.connector is None else 3
 
 
 @dataclass(frozen=True, eq=False)
@@ -129,33 +146,40 @@ class SearchOutcome:
     evaluations: int = 0
     message: str = ""
     outline_error: str = ""
-    history: tuple[tuple[float, float, float, float], ...] = field(default=(), repr=False)
+    history: tuple[tuple[float, ...], ...] = field(default=(), repr=False)
 
 
 class _Abort(Exception):
     """An FE evaluation failed inside the optimiser (the combination is given up)."""
 
 
-def _key(x: NDArray[np.float64]) -> tuple[float, float]:
+def _key(x: NDArray[np.float64]) -> tuple[float, ...]:
     # SLSQP hands back copies that differ in the last bits: round (1e-12 in ln L is 1e-12 m/m).
-    return round(float(x[0]), 12), round(float(x[1]), 12)
+    return tuple(round(float(v), 12) for v in x)
 
 
 class _Evaluator:
     def __init__(self, p: ComboProblem) -> None:
         self.p = p
-        self.fe_memo: dict[tuple[float, float], tuple[float, float, float, float]] = {}
-        self.geo_memo: dict[tuple[float, float], tuple[float, float]] = {}
+        self.fe_memo: dict[tuple[float, ...], tuple[float, float, float, float]] = {}
+        self.geo_memo: dict[tuple[float, ...], tuple[float, float]] = {}
+        self.n = p.n_unknowns
         self.failure = ""
         self.budget = p.max_evaluations
 
-    def dims(self, x: NDArray[np.float64]) -> tuple[float, float]:
-        return self.p.start[0] * math.exp(x[0]), self.p.start[1] * math.exp(x[1])
+    def dims(self, x: NDArray[np.float64]) -> tuple[float, ...]:
+        d: tuple[float, ...] = (self.p.start[0] * math.exp(x[0]),
+                                self.p.start[1] * math.exp(x[1]))
+        if self.p.connector is not None:
+            d += (self.p.connector[0] * math.exp(x[2]),)
+        return d
 
     def design(self, x: NDArray[np.float64]) -> PivotDesign:
-        length, width = self.dims(x)
-        return self.p.family.design(self.p.template, length, width, self.p.n_beams,
-                                    self.p.n_branches)
+        d = self.dims(x)
+        template = self.p.template
+        if len(d) == 3 and isinstance(template, SerpentinePivot):
+            template = dataclasses.replace(template, connector_length=d[2])
+        return self.p.family.design(template, d[0], d[1], self.p.n_beams, self.p.n_branches)
 
     def fe(self, x: NDArray[np.float64]) -> tuple[float, float, float, float]:
         """(k targeted, sigma, k linear, k secant) at x."""
@@ -190,8 +214,8 @@ class _Evaluator:
 
     def fe_jacobian(self, x: NDArray[np.float64]) -> NDArray[np.float64]:
         r0 = self.fe_residuals(x)
-        jac = np.empty((2, 2))
-        for i in range(2):
+        jac = np.empty((2, self.n))
+        for i in range(self.n):
             xi = np.array(x, dtype=float)
             xi[i] += _FE_STEP
             jac[:, i] = (self.fe_residuals(xi) - r0) / _FE_STEP
@@ -209,8 +233,8 @@ class _Evaluator:
 
     def fd(self, f: Any, x: NDArray[np.float64]) -> NDArray[np.float64]:
         f0 = np.atleast_1d(f(x))
-        jac = np.empty((f0.size, 2))
-        for i in range(2):
+        jac = np.empty((f0.size, self.n))
+        for i in range(self.n):
             xi = np.array(x, dtype=float)
             xi[i] += _GEOM_STEP
             jac[:, i] = (np.atleast_1d(f(xi)) - f0) / _GEOM_STEP
@@ -227,7 +251,7 @@ def _feasible(p: ComboProblem, k: float, s: float, fp: tuple[float, float], tol:
 def probe(p: ComboProblem) -> tuple[float, float] | str:
     """One FE analysis at the starting point: (k targeted, peak stress), or why it failed."""
     try:
-        k, s, _, _ = _Evaluator(p).fe(np.zeros(2))
+        k, s, _, _ = _Evaluator(p).fe(np.zeros(p.n_unknowns))
     except _Abort as exc:
         return str(exc)
     return k, s
@@ -245,6 +269,9 @@ def search_combo(p: ComboProblem, tolerance: float) -> SearchOutcome:
     (l_lo, l_hi), (w_lo, w_hi) = p.bounds
     bounds = [(math.log(l_lo / p.start[0]), math.log(l_hi / p.start[0])),
               (math.log(w_lo / p.start[1]), math.log(w_hi / p.start[1]))]
+    if p.connector is not None:
+        c0, c_lo, c_hi = p.connector
+        bounds.append((math.log(c_lo / c0), math.log(c_hi / c0)))
     x0 = np.array([min(max(0.0, b[0]), b[1]) for b in bounds])
     area0 = 1.0
     message = ""
@@ -257,8 +284,12 @@ def search_combo(p: ComboProblem, tolerance: float) -> SearchOutcome:
             {"type": "ineq", "fun": lambda x: ev.fe_residuals(x)[1],
              "jac": lambda x: ev.fe_jacobian(x)[1]},
             {"type": "ineq", "fun": lambda x: np.array([x[0] - x[1] + slender]),
-             "jac": lambda x: np.array([[1.0, -1.0]])},
+             "jac": lambda x: np.array([[1.0, -1.0] + [0.0] * (ev.n - 2)])},
         ]
+        if p.connector is not None:
+            ratio = math.log(p.connector_ratio * p.start[1] / p.connector[0])
+            cons.append({"type": "ineq", "fun": lambda x: np.array([x[1] - x[2] + ratio]),
+                         "jac": lambda x: np.array([[0.0, 1.0, -1.0]])})
         if p.footprint is not None:
             cons.append({"type": "ineq", "fun": ev.geo_residuals,
                          "jac": lambda x: ev.fd(ev.geo_residuals, x)})
@@ -267,7 +298,7 @@ def search_combo(p: ComboProblem, tolerance: float) -> SearchOutcome:
                        method="SLSQP", bounds=bounds, constraints=cons,
                        options={"maxiter": p.max_iterations, "ftol": 1e-9})
         message = str(res.message)
-        end: tuple[float, float] | None = (float(res.x[0]), float(res.x[1]))
+        end: tuple[float, ...] | None = tuple(float(v) for v in res.x)
         ev.fe(np.array(end))
         ev.geometry(np.array(end))
     except _Abort as exc:
@@ -293,15 +324,18 @@ def search_combo(p: ComboProblem, tolerance: float) -> SearchOutcome:
         pick = min(tried, key=lambda t: abs(math.log(t[1] / p.stiffness)))
     key = pick[0]
     history = tuple((*ev.dims(np.array(t[0])), t[1], t[2]) for t in tried)
-    length, width = ev.dims(np.array(key))
+    length, width, *conn = ev.dims(np.array(key))
     q = p.resolution
+    # a searched connector is snapped up (lower torsion stress)
+    extra = [math.log(math.ceil(conn[0] / q - 1e-6) * q / p.connector[0])] \
+        if conn and p.connector is not None else []
     # Snap to the resolution grid: L up and w down first (lower stress), then
     # the other three roundings, keeping the first that still meets the targets.
     lo_l, hi_l = math.floor(length / q + 1e-6) * q, math.ceil(length / q - 1e-6) * q
     lo_w, hi_w = math.floor(width / q + 1e-6) * q, math.ceil(width / q - 1e-6) * q
     snapped = None
     for ls, ws in ((hi_l, lo_w), (hi_l, hi_w), (lo_l, lo_w), (lo_l, hi_w)):
-        x = np.array([math.log(ls / p.start[0]), math.log(ws / p.start[1])])
+        x = np.array([math.log(ls / p.start[0]), math.log(ws / p.start[1]), *extra])
         try:
             ev.budget += 1  # the snapped answer may go beyond the budget
             k, s, kl, ks = ev.fe(x)

@@ -86,3 +86,31 @@ def test_bad_targets_raise() -> None:
     with pytest.raises(flexure.DesignError, match="stiffness"):
         synthesize(-1.0)
     assert set(FAMILIES) >= {"serpentine", "leaf-across", "leaf-along"}
+
+
+def test_plate_verified_design_after_calibration() -> None:
+    # The plate model sees the fillet stress concentrations the beam model
+    # cannot: without calibration the best 8-beam serpentine verifies at
+    # k_t -5 % and a stress margin of -24 %.  The calibrated search must return
+    # a design that meets both targets in the plate model.
+    if getattr(flexure, "PlateModelOptions", None) is None:
+        pytest.skip("no plate model")
+    target = 20e-6
+    result = synthesize(target, angle=math.radians(60), max_stress=0.8e9,
+                        families=("serpentine",), max_beams=8, verify="auto")
+    best = result.best
+    v = best.verification
+    assert v is not None and v.model.startswith("plate"), v
+    assert abs(v.stiffness_error) <= result.target.tolerance
+    assert v.stress_margin >= 0 and v.feasible
+    kf, sf = result.calibration
+    assert kf != 1.0 and sf > 1.0  # the plate model's stress is higher than the beam's
+    d = result.as_dict()
+    assert d["calibration"] == {"stiffness_factor": kf, "stress_factor": sf}
+
+
+def test_no_calibration_without_plate_verification() -> None:
+    result = synthesize(20e-6, max_stress=0.8e9, families=("serpentine",), beams=(8,),
+                        n_best=1, verify="beam")
+    assert result.calibration == (1.0, 1.0)
+    assert result.as_dict()["calibration"]["stress_factor"] == 1.0
