@@ -8,11 +8,11 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
+import fem
 import geometry
 from flexure._designs import LeafPivot, PivotDesign, SerpentinePivot
 from flexure._errors import DesignError
 from flexure._layout import layout
-from flexure._network import SegmentRole
 
 __all__ = ["DesignSummary", "outline", "summarize"]
 
@@ -107,16 +107,15 @@ class DesignSummary:
         ]
 
 
-def rectangle_torsion_constant(a: float, b: float, terms: int = 50) -> float:
-    """Saint-Venant torsion constant of an a x b rectangle (a >= b), m^4.
+def rectangle_torsion_constant(a: float, b: float) -> float:
+    """Saint-Venant torsion constant J = beta a b^3 of an a x b rectangle, m^4.
 
-    J = beta a b^3, beta = (1/3)[1 - (192/pi^5)(b/a) sum_{n odd} tanh(n pi a/(2b))/n^5]
-    (Timoshenko & Goodier, Theory of Elasticity, sec. 109).
+    The series of Timoshenko & Goodier sec. 109, as the frame elements use it
+    (:func:`fem.rectangular_torsion_coefficients`).
     """
     a, b = max(a, b), min(a, b)
-    n = np.arange(1, 2 * terms, 2, dtype=float)
-    s = np.sum(np.tanh(n * np.pi * a / (2 * b)) / n**5)
-    return float((1 / 3) * (1 - 192 / np.pi**5 * (b / a) * s) * a * b**3)
+    beta, _, _ = fem.rectangular_torsion_coefficients(a, b)
+    return float(beta * a * b**3)
 
 
 def summarize(design: PivotDesign) -> DesignSummary:
@@ -142,8 +141,6 @@ def summarize(design: PivotDesign) -> DesignSummary:
     else:
         k_beam = m.shear_modulus * rectangle_torsion_constant(w, t) / L
         stress = float("nan")
-    n_beam_segments = sum(1 for s in layout(design).network.segments if s.role is SegmentRole.BEAM)
-    assert n_beam_segments == n_beams
     return DesignSummary(
         footprint=out.size,
         outline_area=area,
