@@ -14,7 +14,7 @@ design file ``pivot.toml`` and ``synthesis.json``.
 
 Exit status: 0 success; 2 bad input (unknown field, bad unit, every sweep
 point invalid); 1 failure (no sweep point converged, no design meets the
-synthesis targets).
+synthesis targets in the search model or in the verification).
 """
 
 from __future__ import annotations
@@ -30,12 +30,21 @@ import numpy as np
 
 import flexure
 from cli._common import add_design_arguments, design_from_args, dump_json
-from flexure._errors import DesignError
-from flexure._io import atomic_write_text
-from flexure._sweep import SWEEP_OPTIONS, SweepResult, sweep
-from flexure._sweep_space import SAMPLES, field_kinds
-from flexure._synthesis import DEFAULT_FAMILIES, FAMILIES, SynthesisResult, synthesize
-from flexure._units import parse_quantity
+from flexure import (
+    DEFAULT_FAMILIES,
+    FAMILIES,
+    SAMPLES,
+    SWEEP_OPTIONS,
+    CalibrationOptions,
+    DesignError,
+    SweepResult,
+    SynthesisResult,
+    atomic_write_text,
+    field_kinds,
+    parse_quantity,
+    sweep,
+    synthesize,
+)
 
 __all__ = ["parse_vary", "register"]
 
@@ -95,7 +104,15 @@ def register(sub: Any) -> None:
     p.add_argument("--tolerance", type=float, default=0.01,
                    help="relative stiffness tolerance (0.01)")
     p.add_argument("--verify", default="auto", choices=("auto", "beam", "none"),
-                   help="verification model of the best (auto: plate if available)")
+                   help="auto: calibrate the best combinations to the plate model and "
+                        "verify with it; beam: verify with the fine beam model; none")
+    p.add_argument("--template", metavar="DESIGN",
+                   help="design file whose other fields (gap, pads, holes, fillet, "
+                        "material) the search keeps, for the families of its type")
+    p.add_argument("--fillets", metavar="R,R,...",
+                   help="fillet radii to try in the plate calibration, e.g. 20um,35um")
+    p.add_argument("--calibrate", type=int, default=2, metavar="N",
+                   help="combinations calibrated to the plate model (2)")
     p.add_argument("--jobs", type=int, default=1, metavar="N", help="worker processes (1)")
     p.add_argument("--out", metavar="DIR", help="write pivot.dxf, pivot.toml, synthesis.json")
     p.add_argument("--json", action="store_true", help="print the result as JSON (SI units)")
@@ -283,16 +300,29 @@ def _synthesize(args: argparse.Namespace) -> int:
         raise DesignError(f"--branches {args.branches!r}: expected integers, e.g. 1,2",
                           field="branches") from None
     families = tuple(f.strip() for f in args.families.split(",") if f.strip())
+    templates = None
+    if args.template:
+        base = flexure.load_design(args.template)
+        kind = "serpentine" if isinstance(base, flexure.SerpentinePivot) else "leaf"
+        templates = {name: base for name, fam in FAMILIES.items() if fam.kind == kind}
+    fillets = None
+    if args.fillets:
+        fillets = tuple(parse_quantity(r, "length", field="--fillets")
+                        for r in args.fillets.split(",") if r.strip())
+    if args.calibrate < 0:
+        raise DesignError(f"--calibrate {args.calibrate}: must be >= 0", field="calibrate")
     result = synthesize(k, angle=angle, max_stress=max_stress, safety=args.safety,
                         strength=args.strength, stiffness=args.measure, thickness=thickness,
                         temper=args.temper, footprint=footprint, families=families,
                         max_beams=args.max_beams, branches=branches, n_best=args.n_best,
                         n_candidates=args.candidates, tolerance=args.tolerance,
-                        verify=args.verify, jobs=args.jobs)
+                        verify=args.verify, jobs=args.jobs, templates=templates,
+                        fillet_radii=fillets,
+                        calibration=CalibrationOptions(combinations=args.calibrate))
     written: list[Path] = []
     if args.out:
         Path(args.out).mkdir(parents=True, exist_ok=True)
-    if args.out and result.feasible:
+    if args.out and result.accepted:
         out = Path(args.out)
         written = result.export(out, formats=["dxf"])
         written.append(flexure.save_design(result.best.design, out / "pivot.toml"))
@@ -305,7 +335,7 @@ def _synthesize(args: argparse.Namespace) -> int:
         _print_synthesis(result, args.n_best)
         for path in written:
             print(f"wrote {path}")
-    if not result.feasible:
+    if not result.accepted:
         try:
             result.best  # noqa: B018 - raises with the explanation
         except DesignError as exc:
@@ -320,8 +350,8 @@ def _print_synthesis(result: SynthesisResult, n_best: int) -> None:
           f"{math.degrees(t.angle):.4g} deg; peak von Mises <= {t.allowable_stress / 1e6:.5g} "
           f"MPa ({t.stress_basis}); t = {t.thickness * 1e6:.4g} um, {t.material.temper}")
     print(f"{'rank':>4s}  {'family':16s} {'n':>3s} {'m':>2s} {'L mm':>8s} {'w um':>7s} "
-          f"{'k_t uNm/rad':>11s} {'sigma MPa':>9s} {'margin':>7s} {'footprint mm':>13s}  "
-          "verified")
+          f"{'c um':>6s} {'r um':>5s} {'k_t uNm/rad':>11s} {'sigma MPa':>9s} {'margin':>7s} "
+          f"{'footprint mm':>13s}  verified")
     for i, c in enumerate(result.candidates[:n_best]):
         d = c.design
         length = getattr(d, "beam_length", getattr(d, "length", math.nan))
@@ -330,14 +360,16 @@ def _print_synthesis(result: SynthesisResult, n_best: int) -> None:
         ver = ("-" if v is None else
                f"{v.model}: k_t {v.stiffness_error:+.3%}, margin {v.stress_margin:+.2%}"
                + (f" ({v.note})" if v.note else ""))
-        flag = "" if c.feasible else " (misses targets)"
+        flag = "" if c.accepted else " (misses targets)" if not c.feasible \
+            else " (fails its verification)"
+        conn = getattr(d, "connector_length", math.nan)
         print(f"{i + 1:4d}  {c.family:16s} {c.n_beams:3d} {c.n_branches:2d} "
-              f"{length * 1e3:8.4f} {width * 1e6:7.2f} {c.stiffness * 1e6:11.5g} "
+              f"{length * 1e3:8.4f} {width * 1e6:7.2f} {conn * 1e6:6.1f} "
+              f"{d.fillet_radius * 1e6:5.1f} {c.stiffness * 1e6:11.5g} "
               f"{c.peak_von_mises / 1e6:9.4g} {c.stress_margin:+7.2%} "
               f"{c.footprint[0] * 1e3:6.3g}x{c.footprint[1] * 1e3:<6.3g}  {ver}{flag}")
     kf, sf = result.calibration
     if (kf, sf) != (1.0, 1.0):
-        print(f"calibrated to the plate model: search k_t x{kf:.4g}, stress x{sf:.4g} "
-              "(search-model margins against the original limit; 'misses targets' "
-              "against the calibrated ones)")
+        print(f"best calibrated to the plate model: plate / beam k_t x{kf:.4g}, stress "
+              f"x{sf:.4g} (k_t, sigma and margin columns: beam model; 'verified': plate)")
     print(f"{result.n_evaluations} FE analyses in the search")

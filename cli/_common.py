@@ -7,7 +7,7 @@ import json
 from typing import Any
 
 import flexure
-from flexure._io import json_ready
+from flexure import json_ready
 
 __all__ = ["add_design_arguments", "design_from_args", "dump_json"]
 

@@ -3,7 +3,8 @@
 Run: ``python examples/synthesize_pivot.py [OUT_DIR] [--quick]`` -- searches for
 k_t = 20 uN*m/rad (secant stiffness at 60 deg) with the peak von Mises stress
 at or below 0.8 GPa along the stroke (the paper's limit), prints the ranked
-candidates with their verification by a finer model, and writes the best
+candidates with their verification by a finer model (the plate model, to
+which the best combinations are calibrated), and writes the best
 one's DXF cut file and design file into OUT_DIR (default ``synthesis-out``).
 ``--quick``: only serpentines with 10 beams per branch.
 """
@@ -16,7 +17,6 @@ from pathlib import Path
 from typing import Any
 
 import flexure
-from flexure._synthesis import synthesize
 
 
 def main(out: Path, quick: bool = False) -> None:
@@ -24,18 +24,19 @@ def main(out: Path, quick: bool = False) -> None:
     if quick:
         kwargs = {"families": ("serpentine",), "beams": (10,), "n_best": 1,
                   "verify": "beam"}
-    result = synthesize(20e-6, angle=math.radians(60), max_stress=0.8e9, **kwargs)
+    result = flexure.synthesize(20e-6, angle=math.radians(60), max_stress=0.8e9, **kwargs)
     for i, c in enumerate(result.candidates[:5]):
         v = c.verification
         check = "" if v is None else f"; {v.model}: k_t {v.stiffness_error:+.2%}"
         print(f"{i + 1}. {c.family} n_beams={c.n_beams} n_branches={c.n_branches}: "
               f"k_t {c.stiffness * 1e6:.4g} uN*m/rad, peak {c.peak_von_mises / 1e6:.4g} MPa, "
               f"footprint {c.footprint[0] * 1e3:.3g} x {c.footprint[1] * 1e3:.3g} mm"
-              f"{'' if c.feasible else ' (misses the targets)'}{check}")
+              f"{'' if c.accepted else ' (misses the targets)'}{check}")
     best = result.best
     paper = flexure.summarize(flexure.bhushan_tomlin()).footprint
     print(f"best footprint {best.area * 1e6:.3g} mm^2 vs the paper's pivot "
-          f"{paper[0] * paper[1] * 1e6:.3g} mm^2 (which stays at 0.49 GPa, well inside the limit)")
+          f"{paper[0] * paper[1] * 1e6:.3g} mm^2 (0.45 GPa in the beam model, 0.78 GPa at "
+          "its fillets in the plate model)")
     for path in result.export(out, formats=["dxf"]):
         print(f"wrote {path}")
     print(f"wrote {flexure.save_design(best.design, out / 'pivot.toml')}")

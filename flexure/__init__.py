@@ -24,6 +24,7 @@ from flexure._designs import LeafPivot, PivotDesign, SerpentinePivot
 from flexure._dynamics import *  # noqa: F403
 from flexure._errors import DesignError, FlexureError, UnitError
 from flexure._export import EXPORT_FORMATS, export, pivot_meshes
+from flexure._io import atomic_write_text, json_ready
 from flexure._layout import Layout, layout
 from flexure._materials import STEEL_301, Material, Temper, steel_301
 from flexure._network import BeamNetwork, BodyRole, RigidBody, Segment, SegmentRole
@@ -36,8 +37,11 @@ from flexure._resonance import ResonanceOptions, ResonanceSummary, resonance, to
 from flexure._results import PivotAnalysis, StrokeCurve
 from flexure._solid_model import SolidModelOptions
 from flexure._sweep import SWEEP_OPTIONS, SweepResult, SweepRow, sweep
+from flexure._sweep_space import SAMPLES, field_kinds
 from flexure._synthesis import (
+    DEFAULT_FAMILIES,
     FAMILIES,
+    CalibrationOptions,
     SynthesisCandidate,
     SynthesisResult,
     SynthesisTarget,
@@ -63,6 +67,7 @@ __all__ = [
     "SWEEP_OPTIONS",
     "SweepResult",
     "SweepRow",
+    "CalibrationOptions",
     "SynthesisCandidate",
     "SynthesisResult",
     "SynthesisTarget",
@@ -122,5 +127,10 @@ __all__ = [
     "save_design",
     "steel_301",
     "to_unit",
+    "DEFAULT_FAMILIES",
+    "SAMPLES",
+    "atomic_write_text",
+    "field_kinds",
+    "json_ready",
     *_dynamics.__all__,
 ]

@@ -49,7 +49,7 @@ import fem
 import geometry
 from flexure._designs import PivotDesign, SerpentinePivot
 from flexure._errors import DesignError
-from flexure._export import default_mesh_size, mesh_regions
+from flexure._export import default_mesh_size, fillet_refinement, mesh_regions
 from flexure._layout import layout
 from flexure._outline import outline
 from flexure._results import PivotAnalysis, StressField
@@ -134,7 +134,8 @@ def _submesh(full: geometry.TriMesh2D, keep: NDArray[np.bool_]) -> geometry.TriM
 
 
 def prepare_mesh(design: PivotDesign, mesh_size: float | None = None, *,
-                 symmetry: bool = True) -> PivotMesh:
+                 symmetry: bool = True, fillet_mesh_size: float | None = None,
+                 refine_fillets: bool = True) -> PivotMesh:
     """Mesh a pivot's sheet and reduce it to what has to be solved.
 
     Parameters
@@ -143,6 +144,11 @@ def prepare_mesh(design: PivotDesign, mesh_size: float | None = None, *,
     mesh_size : float, m, optional
         Largest element edge (default: a quarter of the narrowest beam or gap,
         :func:`flexure._export.default_mesh_size`).
+    fillet_mesh_size : float, m, optional
+        Element edge on the fillets, graded to ``mesh_size`` away from them
+        (default :func:`flexure._export.default_fillet_mesh_size`).
+    refine_fillets : bool
+        False: a uniform mesh (``fillet_mesh_size`` ignored).
     symmetry : bool
         Solve one of two congruent branches only (when the design has them and the
         meshed branches pass the congruence check).
@@ -155,7 +161,9 @@ def prepare_mesh(design: PivotDesign, mesh_size: float | None = None, *,
     if not (math.isfinite(h) and h > 0):
         raise DesignError(f"mesh_size = {mesh_size!r} must be a finite length > 0",
                           field="mesh_size")
-    full = geometry.mesh_outline(outline(design), h, regions=mesh_regions(layout(design)))
+    arc_edge, arc_radius = fillet_refinement(design, h, fillet_mesh_size, refine_fillets)
+    full = geometry.mesh_outline(outline(design), h, regions=mesh_regions(layout(design)),
+                                 arc_edge=arc_edge, arc_radius_max=arc_radius)
     names = full.tag_names
     driven = names["output"]
     clamped = tuple(v for k, v in names.items() if k.startswith("base"))
@@ -165,7 +173,8 @@ def prepare_mesh(design: PivotDesign, mesh_size: float | None = None, *,
     ncomp, label = _vertex_graph_components(full.triangles[free], n_pts)
     comp_of_cell = np.full(len(tags), -1)
     comp_of_cell[free] = label
-    notes: dict[str, Any] = {"flexible_components": int(ncomp)}
+    notes: dict[str, Any] = {"flexible_components": int(ncomp),
+                             "fillet_mesh_size_m": arc_edge}
     keep_free = free.copy()
     copies, mirror = 1, np.ones(2)
     sign = _mirror_normal(design) if symmetry else None
@@ -344,6 +353,15 @@ def _linear_only(model_options: PlateModelOptions | SolidModelOptions
     return model_options
 
 
+def _scaled(base: PlateModelOptions | SolidModelOptions, design: PivotDesign,
+            h: float) -> PlateModelOptions | SolidModelOptions:
+    """``base`` at mesh size ``h``, an explicit fillet size scaled in proportion."""
+    if base.fillet_mesh_size is None:
+        return replace(base, mesh_size=h)
+    h0 = default_mesh_size(design) if base.mesh_size is None else base.mesh_size
+    return replace(base, mesh_size=h, fillet_mesh_size=base.fillet_mesh_size * h / h0)
+
+
 def convergence(design: PivotDesign, model_options: PlateModelOptions | SolidModelOptions,
                 sizes: Sequence[float], options: AnalysisOptions | None = None, *,
                 order: float | None = None) -> MeshConvergence:
@@ -357,7 +375,8 @@ def convergence(design: PivotDesign, model_options: PlateModelOptions | SolidMod
     ----------
     design : PivotDesign
     model_options : PlateModelOptions or SolidModelOptions
-        Everything but ``mesh_size``, which is replaced by each of ``sizes``.
+        Everything but ``mesh_size``, which is replaced by each of ``sizes`` (the
+        fillet element size follows in proportion).
     sizes : sequence of float, m
         At least 2 mesh sizes (3 for an observed order), distinct.
     options : AnalysisOptions, optional
@@ -384,7 +403,7 @@ def convergence(design: PivotDesign, model_options: PlateModelOptions | SolidMod
     model = ""
     for h in hs:
         t0 = time.perf_counter()
-        a = analyze(design, replace(base, mesh_size=float(h)), options)
+        a = analyze(design, _scaled(base, design, float(h)), options)
         wall.append(time.perf_counter() - t0)
         model = a.model
         k.append(a.stiffness_linear)

@@ -37,7 +37,7 @@ def _check_fillet(d: SerpentinePivot | LeafPivot) -> None:
     if 0 < r < MIN_FILLET:
         raise DesignError(
             f"fillet_radius = {r * 1e6:.6g} um is neither 0 (sharp corners) nor >= "
-            f"{MIN_FILLET * 1e6:.3g} um (allowed: 0 or [1 um, gap / 2])", field="fillet_radius")
+            f"{MIN_FILLET * 1e6:.3g} um (allowed: 0 or [1 um, gap / 2))", field="fillet_radius")
 
 
 def _check_common(d: SerpentinePivot | LeafPivot) -> None:
@@ -103,7 +103,7 @@ class SerpentinePivot:
         beam widths and the gap between them.
     fillet_radius : float, m
         Radius of the inner-corner fillets at the closed ends of the slots;
-        at most gap / 2.
+        less than gap / 2 (at gap / 2 the fillets of a slot end meet).
     orientation : {"across", "along"}
         Beams across the rotation axis (bending-dominated, default) or along
         it (torsion-dominated).
@@ -170,10 +170,11 @@ class SerpentinePivot:
             )
         for name in ("beam_width", "gap", "connector_length"):
             _check_feature(name, getattr(self, name), self.min_feature)
-        if self.fillet_radius > self.gap / 2:
+        if self.fillet_radius >= self.gap / 2:
+            # At gap / 2 the two fillets of a slot end meet and close the slot.
             raise DesignError(
-                f"fillet_radius = {self.fillet_radius * 1e3:.6g} mm is larger than the gap "
-                f"allows (allowed: <= gap / 2 = {self.gap / 2 * 1e3:.6g} mm)",
+                f"fillet_radius = {self.fillet_radius * 1e3:.6g} mm is too large for the gap "
+                f"(allowed: < gap / 2 = {self.gap / 2 * 1e3:.6g} mm)",
                 field="fillet_radius",
             )
         if self.fillet_radius > self.beam_width / 2:

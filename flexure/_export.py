@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 import os
 import tempfile
 from collections.abc import Sequence
@@ -16,7 +17,8 @@ from flexure._errors import DesignError
 from flexure._layout import Layout, layout
 from flexure._outline import outline
 
-__all__ = ["EXPORT_FORMATS", "default_mesh_size", "export", "mesh_regions", "pivot_meshes"]
+__all__ = ["EXPORT_FORMATS", "default_fillet_mesh_size", "default_mesh_size", "export",
+           "fillet_refinement", "mesh_regions", "pivot_meshes"]
 
 #: What :func:`export` can write.
 EXPORT_FORMATS = ("dxf", "svg", "stl", "mesh", "png")
@@ -31,6 +33,50 @@ def default_mesh_size(design: PivotDesign) -> float:
     raise TypeError(design)  # pragma: no cover
 
 
+#: Fillet edge of the default mesh, in fillet radii (r / 4: the plate's peak von Mises
+#: within ~1 % of a uniform mesh of that size; see tests/flexure/test_fillet_mesh.py).
+FILLET_ELEMENTS_PER_RADIUS = 4.0
+
+
+def default_fillet_mesh_size(design: PivotDesign, mesh_size: float | None = None
+                             ) -> float | None:
+    """Default element edge on the fillets, m (None: sharp corners, nothing to refine).
+
+    ``fillet_radius / 4`` at the default mesh size, scaled with ``mesh_size`` when a
+    finer or coarser mesh is asked for (so that mesh studies refine the fillets too),
+    and never coarser than the mesh itself.
+    """
+    r = design.fillet_radius
+    if r <= 0:
+        return None
+    h0 = default_mesh_size(design)
+    h = h0 if mesh_size is None else float(mesh_size)
+    return min(h, r / FILLET_ELEMENTS_PER_RADIUS * h / h0)
+
+
+def fillet_refinement(design: PivotDesign, mesh_size: float,
+                      fillet_mesh_size: float | None, refine: bool = True
+                      ) -> tuple[float | None, float]:
+    """``(arc_edge, arc_radius_max)`` for :func:`geometry.mesh_outline`, m.
+
+    ``fillet_mesh_size`` None: :func:`default_fillet_mesh_size`.  ``arc_edge`` is
+    None (uniform mesh) if ``refine`` is False, the design has sharp corners or the
+    fillet size is not finer than ``mesh_size``.
+    """
+    if not refine:
+        return None, math.inf
+    f = default_fillet_mesh_size(design, mesh_size) if fillet_mesh_size is None \
+        else float(fillet_mesh_size)
+    if f is None or design.fillet_radius <= 0 or f >= mesh_size:
+        return None, math.inf
+    if not (np.isfinite(f) and f > 0):
+        raise DesignError(f"fillet_mesh_size = {fillet_mesh_size!r} must be a length > 0",
+                          field="fillet_mesh_size")
+    # Arcs up to the fillet radius (kerf compensation makes inner fillets smaller);
+    # the pads' bolt holes are larger and keep the coarse mesh.
+    return f, design.fillet_radius * (1 + 1e-6)
+
+
 def mesh_regions(lay: Layout) -> dict[str, NDArray[np.float64]]:
     """Named pad polygons for mesh tagging: ``output``, ``base-0``, ``base-1``, ..."""
     regions: dict[str, NDArray[np.float64]] = {}
@@ -41,7 +87,9 @@ def mesh_regions(lay: Layout) -> dict[str, NDArray[np.float64]]:
 
 
 def pivot_meshes(design: PivotDesign, mesh_size: float | None = None,
-                 layers: int = 2) -> tuple[geometry.TriMesh2D, geometry.TetMesh]:
+                 layers: int = 2, fillet_mesh_size: float | None = None,
+                 refine_fillets: bool = False
+                 ) -> tuple[geometry.TriMesh2D, geometry.TetMesh]:
     """Return the 2D triangle mesh and 3D tetrahedral mesh of a design, pads tagged.
 
     Parameters
@@ -51,12 +99,19 @@ def pivot_meshes(design: PivotDesign, mesh_size: float | None = None,
         Largest element edge (default :func:`default_mesh_size`).
     layers : int
         Element layers through the thickness (>= 2).
+    fillet_mesh_size : float, m, optional
+        Element edge on the fillets with ``refine_fillets`` (default
+        :func:`default_fillet_mesh_size`).
+    refine_fillets : bool
+        Grade the mesh from ``fillet_mesh_size`` at the fillets (default: uniform).
     """
     h = default_mesh_size(design) if mesh_size is None else mesh_size
     if not (np.isfinite(h) and h > 0):
         raise DesignError(f"mesh_size = {h!r} must be a finite length > 0", field="mesh_size")
     out = outline(design)
-    tri = geometry.mesh_outline(out, h, regions=mesh_regions(layout(design)))
+    arc_edge, arc_radius = fillet_refinement(design, h, fillet_mesh_size, refine_fillets)
+    tri = geometry.mesh_outline(out, h, regions=mesh_regions(layout(design)),
+                                arc_edge=arc_edge, arc_radius_max=arc_radius)
     return tri, geometry.extrude_mesh(tri, design.thickness, layers=layers)
 
 

@@ -43,6 +43,15 @@ class PlateModelOptions:
     ----------
     mesh_size : float or None, m
         Largest triangle edge (default: a quarter of the narrowest beam or gap).
+    refine_fillets : bool
+        Grade the mesh from ``fillet_mesh_size`` on the fillets (growing by 0.25
+        per unit distance) to ``mesh_size``: the peak stress sits there (on the
+        paper's pivot a uniform 25 um mesh gives 647 MPa, the graded one 782 MPa
+        with 113k DOF, a uniform 5 um one 782 MPa with 280k).  Default True.
+    fillet_mesh_size : float or None, m
+        Triangle edge on the fillets.  Default: fillet_radius / 4 at the default
+        mesh size, in proportion for other mesh sizes
+        (:func:`flexure._export.default_fillet_mesh_size`).
     shear_correction : float
         Reissner-Mindlin shear correction factor kappa (5/6; very large -> Kirchhoff).
     symmetry : bool
@@ -52,11 +61,17 @@ class PlateModelOptions:
     """
 
     mesh_size: float | None = None
+    refine_fillets: bool = True
+    fillet_mesh_size: float | None = None
     shear_correction: float = 5.0 / 6.0
     symmetry: bool = True
     solver: fem.SolverOptions = field(default_factory=fem.SolverOptions)
 
     def __post_init__(self) -> None:
+        if self.fillet_mesh_size is not None and not (np.isfinite(self.fillet_mesh_size)
+                                                      and self.fillet_mesh_size > 0):
+            raise DesignError(f"fillet_mesh_size = {self.fillet_mesh_size!r} must be a "
+                              "length > 0", field="fillet_mesh_size")
         if self.mesh_size is not None and not (np.isfinite(self.mesh_size)
                                                and self.mesh_size > 0):
             raise DesignError(f"mesh_size = {self.mesh_size!r} must be a length > 0",
@@ -87,7 +102,9 @@ def analyze_plate(design: PivotDesign, options: AnalysisOptions | None = None,
     opt = options or AnalysisOptions()
     mopt = model_options or PlateModelOptions()
     t0 = time.perf_counter()
-    pm = prepare_mesh(design, mopt.mesh_size, symmetry=mopt.symmetry)
+    pm = prepare_mesh(design, mopt.mesh_size, symmetry=mopt.symmetry,
+                      fillet_mesh_size=mopt.fillet_mesh_size,
+                      refine_fillets=mopt.refine_fillets)
     t_mesh = time.perf_counter() - t0
     tri = pm.tri
     res = fem.solve_plate(

@@ -116,8 +116,10 @@ def markdown(rep: DesignReport, pictures: Sequence[str] = ()) -> str:
     if rep.models is not None:
         model_rows = rep.models.rows(a)
         lines += ["", "## Beam, plate and solid models", "",
-                  "The beam network is nonlinear; the plate (Reissner-Mindlin) and solid "
-                  "(quadratic tetrahedra, 2 layers) are linear, their torque and stress scaled "
+                  "The beam network is nonlinear; the plate (Reissner-Mindlin, mesh graded "
+                  "from a quarter of the fillet radius at the fillets) and solid "
+                  "(quadratic tetrahedra, 2 layers, uniform mesh) are linear, their torque "
+                  "and stress scaled "
                   f"to {deg:.4g} deg. Converged values by Richardson extrapolation "
                   "(order 2 assumed).", "",
                   "| model | k_t (uN*m/rad) | converged k_t | torque at max (uN*m) | "

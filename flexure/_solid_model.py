@@ -52,6 +52,15 @@ class SolidModelOptions:
     ----------
     mesh_size : float or None, m
         Largest in-plane element edge (default: a quarter of the narrowest beam or gap).
+    refine_fillets : bool
+        Grade the in-plane mesh from ``fillet_mesh_size`` on the fillets to
+        ``mesh_size`` as the plate model does.  Default False: the refined solid
+        costs ~4x the elements (10x the time on the nonlinear path to 60 deg of
+        the paper's pivot), and k_t and T(theta) do not need it (< 0.1 %); turn it
+        on for the peak stress at the fillets.
+    fillet_mesh_size : float or None, m
+        In-plane edge on the fillets with ``refine_fillets`` (default
+        fillet_radius / 4 at the default mesh size, in proportion for others).
     layers : int
         Layers of tetrahedra through the thickness (>= 1; quadratic elements, so 1-2
         resolve bending, 2 is the default).
@@ -68,6 +77,8 @@ class SolidModelOptions:
     """
 
     mesh_size: float | None = None
+    refine_fillets: bool = False
+    fillet_mesh_size: float | None = None
     layers: int = 2
     nonlinear: bool = True
     symmetry: bool = True
@@ -75,6 +86,10 @@ class SolidModelOptions:
     newton: fem.NonlinearOptions | None = None
 
     def __post_init__(self) -> None:
+        if self.fillet_mesh_size is not None and not (np.isfinite(self.fillet_mesh_size)
+                                                      and self.fillet_mesh_size > 0):
+            raise DesignError(f"fillet_mesh_size = {self.fillet_mesh_size!r} must be a "
+                              "length > 0", field="fillet_mesh_size")
         if self.mesh_size is not None and not (np.isfinite(self.mesh_size)
                                                and self.mesh_size > 0):
             raise DesignError(f"mesh_size = {self.mesh_size!r} must be a length > 0",
@@ -143,7 +158,9 @@ def analyze_solid(design: PivotDesign, options: AnalysisOptions | None = None,
     mopt = model_options or SolidModelOptions()
     t0 = time.perf_counter()
     theta = opt.max_rotation
-    pm = prepare_mesh(design, mopt.mesh_size, symmetry=mopt.symmetry)
+    pm = prepare_mesh(design, mopt.mesh_size, symmetry=mopt.symmetry,
+                      fillet_mesh_size=mopt.fillet_mesh_size,
+                      refine_fillets=mopt.refine_fillets)
     model, tet = build_solid(design, pm, mopt.layers, theta, mopt.solver)
     t_build = time.perf_counter() - t0
     lin = fem.solve_solid(model)

@@ -16,16 +16,20 @@ The search, for each design family (:data:`flexure._synthesis_families.FAMILIES`
    with the FE beam model (:mod:`flexure._synthesis_search`): smallest
    footprint area with k_t on target and the peak von Mises stress at or
    below the limit along the whole stroke to ``angle``;
-3. ranking of the feasible designs (footprint area, then stress margin; or
-   margin first), and verification of the best ``n_best`` with a finer
-   model: the plate model if :mod:`flexure` provides ``PlateModelOptions``
-   for the best one, otherwise (and for the others) the beam model with 16
-   elements per beam and 24 steps.
+3. with ``verify="auto"``, calibration of the best few combinations to the
+   plate model (:mod:`flexure._synthesis_calibration`: each corrected by its
+   own plate / beam ratios of k_t and peak stress until its plate
+   verification passes; optionally over several fillet radii);
+4. ranking (footprint area, then stress margin; or margin first) and
+   verification of the best ``n_best`` with the plate model (``"auto"``) or
+   the beam model with 16 elements per beam (``"beam"``); a candidate is
+   *accepted* when it also passes its verification.
 
 The stiffness targeted is the **secant** stiffness T(angle) / angle by
 default (what the stroke sees at full amplitude), or the small-angle
 linear one (``stiffness="linear"``).  The gap, connector, pads, holes and
-fillets come from the template designs.
+fillets come from the template designs (the connector length becomes free in
+the calibration).
 """
 
 from __future__ import annotations
@@ -36,14 +40,19 @@ from collections.abc import Callable, Mapping, Sequence
 from dataclasses import replace
 from typing import Any
 
-import fem
 from flexure._analysis import AnalysisOptions
-from flexure._analyze import analyze
 from flexure._beam_model import BeamModelOptions
-from flexure._designs import PivotDesign, SerpentinePivot
+from flexure._designs import PivotDesign
 from flexure._errors import DesignError, FlexureError
 from flexure._materials import Material, steel_301
 from flexure._sweep_point import _layout_geometry
+from flexure._synthesis_calibration import (
+    CalibrationOptions,
+    Key,
+    calibrate,
+    key_of,
+    verify_design,
+)
 from flexure._synthesis_families import FAMILIES, Family, family
 from flexure._synthesis_results import (
     SynthesisCandidate,
@@ -53,20 +62,16 @@ from flexure._synthesis_results import (
 )
 from flexure._synthesis_search import ComboProblem, SearchOutcome, probe, search_combo
 
-__all__ = ["DEFAULT_FAMILIES", "FAMILIES", "SynthesisCandidate", "SynthesisResult",
-           "SynthesisTarget", "Verification", "synthesize"]
+__all__ = ["DEFAULT_FAMILIES", "FAMILIES", "CalibrationOptions", "SynthesisCandidate",
+           "SynthesisResult", "SynthesisTarget", "Verification", "synthesize"]
 
 DEFAULT_FAMILIES: tuple[str, ...] = ("serpentine", "leaf-across", "leaf-along")
 #: The beam model of the search (the linear and nonlinear answers change by
 #: < 1e-7 relative from 4 to 8 elements per beam on the paper's pivot).
 SEARCH_MODEL = BeamModelOptions(elements_per_beam=4)
-VERIFY_MODEL = BeamModelOptions(elements_per_beam=16)
+DEFAULT_CALIBRATION = CalibrationOptions()
 _LENGTH_BOUNDS = (0.05e-3, 30e-3)
 _WIDTH_MAX = 3e-3
-_CONNECTOR_MAX = 1e-3
-#: Calibration passes at most (plate / beam ratios), and combinations re-searched in each.
-_CALIBRATION_PASSES = 3
-_CALIBRATION_COMBOS = 3
 
 
 def _allowable(material: Material, max_stress: float | None, safety: float | None,
@@ -171,10 +176,12 @@ def _map(function: Callable[..., Any], items: Sequence[Any], jobs: int,
 
 
 def _candidate(o: SearchOutcome, target: SynthesisTarget,
-               calibration: tuple[float, float] = (1.0, 1.0)) -> SynthesisCandidate:
+               calibration: tuple[float, float] = (1.0, 1.0),
+               verification: Verification | None = None) -> SynthesisCandidate:
     """The candidate of an outcome: numbers against the original targets, but
     ``feasible`` in the search model against the calibrated ones (stiffness /
-    calibration[0], stress limit / calibration[1])."""
+    calibration[0], stress limit / calibration[1]; the corrected searches aim
+    within a quarter of the tolerance, so this holds them to half of it)."""
     kf, sf = calibration
     p = o.problem
     assert o.design is not None
@@ -183,7 +190,8 @@ def _candidate(o: SearchOutcome, target: SynthesisTarget,
     ys, fs = mat.design_yield_strength, mat.fatigue_strength
     fp = o.footprint
     err = o.stiffness / target.stiffness - 1
-    ok = abs(o.stiffness * kf / target.stiffness - 1) <= target.tolerance \
+    tol = target.tolerance if calibration == (1.0, 1.0) else target.tolerance / 2
+    ok = abs(o.stiffness * kf / target.stiffness - 1) <= tol \
         and peak * sf <= target.allowable_stress and not o.outline_error
     if target.footprint is not None:
         ok = ok and fp[0] <= target.footprint[0] * (1 + 1e-9) \
@@ -197,38 +205,8 @@ def _candidate(o: SearchOutcome, target: SynthesisTarget,
         fatigue_safety_factor=None if fs is None else fs / peak,
         footprint=(float(fp[0]), float(fp[1])), area=float(fp[0] * fp[1]), feasible=ok,
         evaluations=o.evaluations,
-        message=o.message + (f"; invalid outline: {o.outline_error}" if o.outline_error else ""))
-
-
-def _verify(c: SynthesisCandidate, target: SynthesisTarget, plate: bool) -> Verification:
-    """Re-analyse a candidate: plate model if asked and available, else the fine beam model."""
-    import flexure
-
-    opts = AnalysisOptions(max_rotation=target.angle, n_steps=24, drift=True, n_modes=0)
-    note = ""
-    label = "beam, 16 elements per beam, 24 steps"
-    model: Any = VERIFY_MODEL
-    if plate:
-        plate_options = getattr(flexure, "PlateModelOptions", None)
-        if plate_options is None:
-            note = "flexure has no plate model (PlateModelOptions) yet: finer beam model used"
-        else:
-            model, label = plate_options(), "plate (PlateModelOptions defaults)"
-            opts = replace(opts, drift=False)
-    try:
-        a = analyze(c.design, model, opts)
-    except (FlexureError, fem.ConvergenceError, TypeError) as exc:
-        if model is VERIFY_MODEL:
-            return Verification(label, math.nan, math.nan, math.nan, math.nan, False,
-                                note=f"verification failed: {exc}")
-        note = f"plate verification failed ({exc}): finer beam model used"
-        label, model = "beam, 16 elements per beam, 24 steps", VERIFY_MODEL
-        a = analyze(c.design, model, replace(opts, drift=True))
-    k = a.stiffness_secant if target.measure == "secant" else a.stiffness_linear
-    err = k / target.stiffness - 1
-    margin = target.allowable_stress / a.peak_von_mises - 1
-    return Verification(label, k, a.peak_von_mises, err, margin,
-                        abs(err) <= target.tolerance and margin >= 0, a, note)
+        message=o.message + (f"; invalid outline: {o.outline_error}" if o.outline_error else ""),
+        verification=verification, calibration=calibration)
 
 
 def synthesize(target_stiffness: float, *, angle: float = math.radians(60.0),
@@ -243,6 +221,8 @@ def synthesize(target_stiffness: float, *, angle: float = math.radians(60.0),
                n_candidates: int | None = None, tolerance: float = 0.01,
                rank_by: str = "footprint", slenderness: float = 4.0,
                templates: Mapping[str, PivotDesign] | None = None, verify: str = "auto",
+               fillet_radii: Sequence[float] | None = None,
+               calibration: CalibrationOptions = DEFAULT_CALIBRATION,
                jobs: int = 1, progress: Callable[[int, int], None] | None = None,
                ) -> SynthesisResult:
     """Search design families for pivots with a target stiffness that meet a stress limit.
@@ -294,8 +274,17 @@ def synthesize(target_stiffness: float, *, angle: float = math.radians(60.0),
     templates : dict of str -> PivotDesign, optional
         Per family, the design whose other fields (gap, pads, holes...) are kept.
     verify : {"auto", "beam", "none"}
-        ``"auto"``: the best with the plate model if available (else the fine
-        beam model), the other reported ones with the fine beam model.
+        ``"auto"``: calibrate the best ``calibration.combinations`` combinations
+        to the plate model (:mod:`flexure._synthesis_calibration`) and verify
+        the reported candidates with it; ``"beam"``: verify them with the beam
+        model at 16 elements per beam (no calibration); ``"none"``.
+    fillet_radii : sequence of float, m, optional
+        Fillet radii to try for the calibrated serpentines (the beam model is
+        blind to fillets; the plate model sees their stress concentration).
+        Default: the template's radius only.  Radii the design cannot take
+        (>= gap / 2, > beam width / 2) are skipped.
+    calibration : CalibrationOptions
+        Passes and combinations of the calibration to the plate model.
     jobs : int
         Worker processes for the FE searches.
     progress : callable, optional
@@ -308,8 +297,8 @@ def synthesize(target_stiffness: float, *, angle: float = math.radians(60.0),
     Raises
     ------
     DesignError
-        Bad targets or options.  Finding no feasible design is not an error
-        here; :attr:`SynthesisResult.best` raises then.
+        Bad targets or options.  Finding no feasible (or no verified) design
+        is not an error here; :attr:`SynthesisResult.best` raises then.
     """
     if not (math.isfinite(target_stiffness) and target_stiffness > 0):
         raise DesignError(f"target stiffness = {target_stiffness!r} must be > 0 N*m/rad",
@@ -325,6 +314,11 @@ def synthesize(target_stiffness: float, *, angle: float = math.radians(60.0),
     if verify not in ("auto", "beam", "none"):
         raise DesignError(f"verify = {verify!r} must be 'auto', 'beam' or 'none'",
                           field="verify")
+    if fillet_radii is not None:
+        fillet_radii = tuple(float(r) for r in fillet_radii)
+        if not fillet_radii or not all(math.isfinite(r) and r >= 0 for r in fillet_radii):
+            raise DesignError(f"fillet_radii = {fillet_radii!r} must be lengths >= 0 m",
+                              field="fillet_radii")
     if not 0 < tolerance < 0.5:
         raise DesignError(f"tolerance = {tolerance!r} must be in (0, 0.5)", field="tolerance")
     if footprint is not None:
@@ -377,76 +371,76 @@ def synthesize(target_stiffness: float, *, angle: float = math.radians(60.0),
         if o.design is None:
             screened.append((o.problem.family.name, o.problem.n_beams, o.problem.n_branches,
                              f"search failed: {o.message}"))
-    latest = {(o.problem.family.name, o.problem.n_beams, o.problem.n_branches): o
-              for o in outcomes if o.design is not None}
-    calibration = (1.0, 1.0)
-    ranked = _rank_and_verify(list(latest.values()), target, calibration, rank_by, verify,
-                              n_best)
-    # Calibration: the plate model sees what the beam model cannot (fillet stress
-    # concentrations, compliant junctions).  Scale the beam model's targets by the
-    # verified / beam ratios of the best, re-search the best few combinations
-    # (with the connector length free, to lower the connector torsion), re-verify.
-    for _ in range(_CALIBRATION_PASSES if verify == "auto" else 0):
-        v = ranked[0].verification if ranked else None
-        if v is None or v.feasible or not v.model.startswith("plate") \
-                or not (math.isfinite(v.stiffness) and math.isfinite(v.peak_von_mises)):
-            break
-        best = ranked[0]
-        calibration = (v.stiffness / best.stiffness, v.peak_von_mises / best.peak_von_mises)
-        again = [c for c in ranked if c.feasible][:_CALIBRATION_COMBOS] or ranked[:1]
-        problems = [_recalibrated(latest[(c.family, c.n_beams, c.n_branches)].problem,
-                                  c.design, target, calibration) for c in again]
-        redone: list[SearchOutcome] = _map(search_combo, problems, jobs, progress, tolerance)
-        n_evaluations += sum(o.evaluations for o in redone)
-        for o in redone:
-            if o.design is not None:
-                latest[(o.problem.family.name, o.problem.n_beams, o.problem.n_branches)] = o
-        ranked = _rank_and_verify(list(latest.values()), target, calibration, rank_by,
-                                  verify, n_best)
-    v = ranked[0].verification if ranked else None
-    if verify == "auto" and v is not None and v.model.startswith("plate") and not v.feasible:
-        ranked[0] = replace(ranked[0], verification=replace(v, note=(
-            v.note + "; " if v.note else "") + "still misses the targets in the plate model "
-            f"after calibration (factors k_t x{calibration[0]:.4g}, stress "
-            f"x{calibration[1]:.4g})"))
+    latest: dict[Key, SearchOutcome] = {key_of(o): o for o in outcomes
+                                        if o.design is not None}
+    factors: dict[Key, tuple[float, float]] = {}
+    verified: dict[Key, Verification] = {}
+    if verify == "auto" and latest:
+        # Calibration to the plate model (flexure._synthesis_calibration): the
+        # best few combinations by the search model, each corrected by its own
+        # plate / beam ratios until its plate verification passes.
+        first = _ranked([_candidate(o, target) for o in latest.values()], rank_by)
+        pool = [_key(c) for c in first[:calibration.combinations]]
+        done = calibrate(latest, pool, target, fillet_radii, calibration,
+                         lambda f, items, extra: _map(f, items, jobs, progress, extra))
+        latest, factors, verified = done.outcomes, done.factors, done.verifications
+        n_evaluations += done.evaluations
+    ranked = _rank_and_verify(latest, factors, verified, target, rank_by, verify, n_best,
+                              jobs)
+    best = next((c for c in ranked if c.accepted), None)
     return SynthesisResult(target, tuple(ranked), tuple(screened), n_evaluations, rank_by,
-                           calibration)
+                           (1.0, 1.0) if best is None else best.calibration)
 
 
-def _recalibrated(p: ComboProblem, design: PivotDesign, target: SynthesisTarget,
-                  calibration: tuple[float, float]) -> ComboProblem:
-    """``p`` for the calibrated targets, from ``design``, the connector length free."""
-    kf, sf = calibration
-    start = (getattr(design, p.family.length_field), getattr(design, p.family.width_field))
-    connector = None
-    if isinstance(p.template, SerpentinePivot) and isinstance(design, SerpentinePivot):
-        c0 = design.connector_length
-        c_lo = max(min(p.template.connector_length, c0), p.template.min_feature)
-        c_max = max(c0, min(_CONNECTOR_MAX, p.connector_ratio * _WIDTH_MAX))
-        connector = (c0, min(c_lo, c0), c_max)
-    return replace(p, start=start, stiffness=target.stiffness / kf,
-                   allowable_stress=target.allowable_stress / sf, connector=connector,
-                   max_evaluations=60)
+def _key(c: SynthesisCandidate) -> Key:
+    return (c.family, c.n_beams, c.n_branches, float(c.design.fillet_radius))
 
 
-def _rank_and_verify(outcomes: Sequence[SearchOutcome], target: SynthesisTarget,
-                     calibration: tuple[float, float], rank_by: str, verify: str,
-                     n_best: int) -> list[SynthesisCandidate]:
-    cands = [_candidate(o, target, calibration) for o in outcomes]
-    good = [c for c in cands if c.feasible]
+def _ranked(cands: Sequence[SynthesisCandidate], rank_by: str) -> list[SynthesisCandidate]:
+    """Accepted candidates ranked (footprint or margin first), then the feasible ones
+    that failed their verification, then the rest (closest to the targets first)."""
+    good = [c for c in cands if c.accepted]
     if rank_by == "footprint":
         good.sort(key=lambda c: (round(c.area / 1e-9, 3), -c.stress_margin))
     else:
         good.sort(key=lambda c: (-round(c.stress_margin, 4), c.area))
-    bad = sorted((c for c in cands if not c.feasible),
-                 key=lambda c: abs(c.stiffness_error) + max(0.0, -c.stress_margin))
-    ranked = good + bad
-    if verify != "none":
-        for i, c in enumerate(ranked[:n_best]):
-            if c.feasible:
-                ranked[i] = replace(c, verification=_verify(c, target,
-                                                            plate=verify == "auto" and i == 0))
-    return ranked
+
+    def miss(c: SynthesisCandidate) -> float:
+        v = c.verification
+        if v is not None and math.isfinite(v.stiffness):
+            return abs(v.stiffness_error) + max(0.0, -v.stress_margin)
+        return abs(c.stiffness_error) + max(0.0, -c.stress_margin)
+
+    failed = sorted((c for c in cands if c.feasible and not c.accepted), key=miss)
+    bad = sorted((c for c in cands if not c.feasible), key=miss)
+    return good + failed + bad
 
 
+def _rank_and_verify(outcomes: Mapping[Key, SearchOutcome],
+                     factors: Mapping[Key, tuple[float, float]],
+                     verified: Mapping[Key, Verification], target: SynthesisTarget,
+                     rank_by: str, verify: str, n_best: int, jobs: int
+                     ) -> list[SynthesisCandidate]:
+    """Candidates of all outcomes, the best ``n_best`` verified (plate for "auto",
+    fine beam for "beam"), ranked by :func:`_ranked`."""
+    cands = [_candidate(o, target, factors.get(k, (1.0, 1.0)), verified.get(k))
+             for k, o in outcomes.items()]
+    if verify == "none":
+        return _ranked(cands, rank_by)
+    # Verify the top until n_best accepted ones are reported or n_best + 3 are checked.
+    checked = 0
+    while True:
+        ranked = _ranked(cands, rank_by)
+        todo = [c for c in ranked[:n_best] if c.feasible and c.verification is None]
+        if not todo or checked >= n_best + 3:
+            return ranked
+        found = _map(_verify_candidate, [c.design for c in todo], jobs, None,
+                     (target, verify == "auto"))
+        checked += len(todo)
+        by_id = {id(c): replace(c, verification=v) for c, v in zip(todo, found, strict=True)}
+        cands = [by_id.get(id(c), c) for c in cands]
 
+
+def _verify_candidate(design: PivotDesign, extra: tuple[SynthesisTarget, bool]
+                      ) -> Verification:
+    return verify_design(design, extra[0], plate=extra[1])

@@ -107,6 +107,11 @@ class SynthesisCandidate:
     message : str
         Optimiser message.
     verification : Verification or None
+        The finer model's check (plate or fine beam), if run.
+    calibration : (float, float)
+        (stiffness, stress) factors the search of this design aimed with:
+        plate / beam-model ratios at the combination's previous design ((1, 1):
+        not calibrated).  ``feasible`` is judged against the calibrated targets.
     """
 
     design: PivotDesign
@@ -127,13 +132,21 @@ class SynthesisCandidate:
     evaluations: int
     message: str
     verification: Verification | None = None
+    calibration: tuple[float, float] = (1.0, 1.0)
+
+    @property
+    def accepted(self) -> bool:
+        """Feasible in the search model and, if verified, in the verification too."""
+        return self.feasible and (self.verification is None or self.verification.feasible)
 
     def as_dict(self) -> dict[str, Any]:
         """JSON-ready dict, unit-carrying keys."""
         v = self.verification
         return {
             "family": self.family, "n_beams": self.n_beams, "n_branches": self.n_branches,
-            "feasible": self.feasible,
+            "feasible": self.feasible, "accepted": self.accepted,
+            "calibration": {"stiffness_factor": self.calibration[0],
+                            "stress_factor": self.calibration[1]},
             "stiffness_Nm_per_rad": self.stiffness,
             "stiffness_linear_Nm_per_rad": self.stiffness_linear,
             "stiffness_secant_Nm_per_rad": self.stiffness_secant,
@@ -159,7 +172,8 @@ class SynthesisResult:
     ----------
     target : SynthesisTarget
     candidates : tuple of SynthesisCandidate
-        Feasible ones first (ranked), then the others (closest first).
+        Accepted ones first (ranked), then the feasible ones whose verification
+        failed, then the others (closest first).
     screened : tuple of (str, int, int, str)
         (family, n_beams, n_branches, reason) of the combinations the closed
         form ruled out or that were not searched.
@@ -167,11 +181,8 @@ class SynthesisResult:
         FE analyses in the search (verification not counted).
     rank_by : str
     calibration : (float, float)
-        (stiffness, stress) factors applied to the search model after the
-        plate verification: verified / beam-model ratios of the best design
-        of the previous pass; the search aimed at stiffness / factor and
-        stress limit / factor, and the candidates' ``feasible`` refers to
-        these calibrated targets.  (1, 1) if no calibration was needed.
+        The best candidate's :attr:`SynthesisCandidate.calibration` ((1, 1) if
+        none is accepted or no calibration was needed).
     """
 
     target: SynthesisTarget
@@ -187,23 +198,39 @@ class SynthesisResult:
         return tuple(c for c in self.candidates if c.feasible)
 
     @property
+    def accepted(self) -> tuple[SynthesisCandidate, ...]:
+        """The candidates that meet the targets in the search model and in their
+        verification (if verified)."""
+        return tuple(c for c in self.candidates if c.accepted)
+
+    @property
     def best(self) -> SynthesisCandidate:
-        """The best feasible candidate.
+        """The best accepted candidate.
 
         Raises
         ------
         DesignError
-            No candidate meets the targets (the message says what came closest).
+            No candidate meets the targets, or none that does passes its
+            verification (the message says what came closest).
         """
-        if not self.feasible:
-            closest = self.candidates[0] if self.candidates else None
-            hint = "" if closest is None else (
-                f"; closest: {closest.family} n_beams={closest.n_beams} k_t error "
-                f"{closest.stiffness_error:+.2%}, stress margin {closest.stress_margin:+.2%}")
-            raise DesignError("no design of the searched families meets the targets "
-                              f"(relax the stress limit, the footprint or add families){hint}",
-                              field="target")
-        return self.feasible[0]
+        if self.accepted:
+            return self.accepted[0]
+        closest = self.candidates[0] if self.candidates else None
+        if closest is not None and closest.feasible and closest.verification is not None:
+            v = closest.verification
+            raise DesignError(
+                f"no design meets the targets in the verification ({v.model}); closest: "
+                f"{closest.family} n_beams={closest.n_beams} k_t error "
+                f"{v.stiffness_error:+.2%}, stress margin {v.stress_margin:+.2%}"
+                + (f" ({v.note})" if v.note else "")
+                + " (relax the tolerance or the stress limit, or try larger fillets)",
+                field="target")
+        hint = "" if closest is None else (
+            f"; closest: {closest.family} n_beams={closest.n_beams} k_t error "
+            f"{closest.stiffness_error:+.2%}, stress margin {closest.stress_margin:+.2%}")
+        raise DesignError("no design of the searched families meets the targets "
+                          f"(relax the stress limit, the footprint or add families){hint}",
+                          field="target")
 
     def export(self, out_dir: str | os.PathLike[str], formats: Sequence[str] = ("dxf",),
                name: str = "pivot") -> list[Path]:
@@ -224,6 +251,7 @@ class SynthesisResult:
                 "footprint_m": None if t.footprint is None else list(t.footprint),
                 "tolerance": t.tolerance},
             "rank_by": self.rank_by,
+            "best": None if not self.accepted else self.candidates.index(self.best),
             "calibration": {"stiffness_factor": self.calibration[0],
                             "stress_factor": self.calibration[1]},
             "n_evaluations": self.n_evaluations,

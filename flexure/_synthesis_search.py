@@ -14,9 +14,12 @@ w), every FE evaluation memoised::
                ln(L / w) - ln(slenderness)   >= 0       (beam-model validity)
                ln(r w / c)                   >= 0       (c <= r w, if c is searched)
 
-Gradients of the FE quantities are forward differences with a step of 1e-3
-in x (the nonlinear solve converges to ~1e-9 relative, so the difference
-quotient is good to ~1e-6); the geometry is exact, its differences use 1e-6.
+Gradients of the FE quantities are forward differences with a step of
+``fe_step`` in x (1e-3 for the beam model: its nonlinear solve converges to
+~1e-9 relative, so the difference quotient is good to ~1e-6; 2e-2 for the
+plate model, whose remeshed peak stress is noisy at ~1e-3); the geometry is
+exact, its differences use 1e-6.  ``model`` may be any model options
+:func:`flexure.analyze` takes (the calibration runs the plate model here).
 The area grows with L and w, so at the optimum the stress constraint is
 usually active: the result is the smallest pivot of this combination that
 meets k_t and the stress limit.
@@ -36,16 +39,14 @@ from scipy.optimize import minimize
 import fem
 from flexure._analysis import AnalysisOptions
 from flexure._analyze import analyze
-from flexure._beam_model import BeamModelOptions
 from flexure._designs import PivotDesign, SerpentinePivot
 from flexure._errors import FlexureError
 from flexure._outline import outline
 from flexure._sweep_point import _layout_geometry
 from flexure._synthesis_families import Family
 
-__all__ = ["ComboProblem", "SearchOutcome", "probe", "search_combo"]
+__all__ = ["ComboProblem", "SearchOutcome", "evaluate", "probe", "search_combo"]
 
-_FE_STEP = 1e-3
 _GEOM_STEP = 1e-6
 #: Stress kept this far (relative, in log) inside the limit, so that the FE
 #: tolerance cannot put the answer a hair above it.
@@ -74,7 +75,7 @@ class ComboProblem:
     slenderness : float
         Smallest L / w.
     options : AnalysisOptions
-    model : BeamModelOptions
+    model : BeamModelOptions or PlateModelOptions
     max_iterations : int
         SLSQP iterations.
     max_evaluations : int
@@ -84,6 +85,12 @@ class ComboProblem:
         the bounds (None: the template's connector is kept).
     connector_ratio : float
         Largest connector length / beam width when the connector is searched.
+    fe_step : float
+        Forward-difference step of the FE gradients, in ln of the unknowns.
+    ftol : float
+        SLSQP's tolerance on the objective (relative footprint area).
+    key_digits : int
+        Points closer than 10**-key_digits in every ln are one FE evaluation.
     resolution : float, m
         The answer's L and w (and c) are snapped to this grid (far below the laser's
         resolution; odd float dimensions can leave slivers in the outline);
@@ -102,12 +109,15 @@ class ComboProblem:
     footprint: tuple[float, float] | None
     slenderness: float
     options: AnalysisOptions
-    model: BeamModelOptions
+    model: Any
     max_iterations: int = 20
     max_evaluations: int = 40
     resolution: float = 0.1e-6
     connector: tuple[float, float, float] | None = None
     connector_ratio: float = 5.0
+    fe_step: float = 1e-3
+    ftol: float = 1e-9
+    key_digits: int = 12
 
     @property
     def n_unknowns(self) -> int:
@@ -153,9 +163,9 @@ class _Abort(Exception):
     """An FE evaluation failed inside the optimiser (the combination is given up)."""
 
 
-def _key(x: NDArray[np.float64]) -> tuple[float, ...]:
+def _key(x: NDArray[np.float64], digits: int = 12) -> tuple[float, ...]:
     # SLSQP hands back copies that differ in the last bits: round (1e-12 in ln L is 1e-12 m/m).
-    return tuple(round(float(v), 12) for v in x)
+    return tuple(round(float(v), digits) for v in x)
 
 
 class _Evaluator:
@@ -183,7 +193,7 @@ class _Evaluator:
 
     def fe(self, x: NDArray[np.float64]) -> tuple[float, float, float, float]:
         """(k targeted, sigma, k linear, k secant) at x."""
-        key = _key(x)
+        key = _key(x, self.p.key_digits)
         if key not in self.fe_memo:
             if len(self.fe_memo) >= self.budget:
                 raise _Abort(f"evaluation budget ({self.p.max_evaluations}) used up")
@@ -197,7 +207,7 @@ class _Evaluator:
         return self.fe_memo[key]
 
     def geometry(self, x: NDArray[np.float64]) -> tuple[float, float]:
-        key = _key(x)
+        key = _key(x, self.p.key_digits)
         if key not in self.geo_memo:
             try:
                 _, w, h = _layout_geometry(self.design(x))
@@ -217,8 +227,8 @@ class _Evaluator:
         jac = np.empty((2, self.n))
         for i in range(self.n):
             xi = np.array(x, dtype=float)
-            xi[i] += _FE_STEP
-            jac[:, i] = (self.fe_residuals(xi) - r0) / _FE_STEP
+            xi[i] += self.p.fe_step
+            jac[:, i] = (self.fe_residuals(xi) - r0) / self.p.fe_step
         return jac
 
     def area(self, x: NDArray[np.float64]) -> float:
@@ -296,7 +306,7 @@ def search_combo(p: ComboProblem, tolerance: float) -> SearchOutcome:
         res = minimize(lambda x: ev.area(x) / area0, x0,
                        jac=lambda x: ev.fd(lambda y: ev.area(y) / area0, x)[0],
                        method="SLSQP", bounds=bounds, constraints=cons,
-                       options={"maxiter": p.max_iterations, "ftol": 1e-9})
+                       options={"maxiter": p.max_iterations, "ftol": p.ftol})
         message = str(res.message)
         end: tuple[float, ...] | None = tuple(float(v) for v in res.x)
         ev.fe(np.array(end))
@@ -316,7 +326,7 @@ def search_combo(p: ComboProblem, tolerance: float) -> SearchOutcome:
     feasible = [t for t in tried if _feasible(p, t[1], t[2], t[5], tolerance)]
     pick = None
     if end is not None:
-        pick = next((t for t in feasible if t[0] == _key(np.array(end))), None)
+        pick = next((t for t in feasible if t[0] == _key(np.array(end), p.key_digits)), None)
     if pick is None and feasible:
         pick = min(feasible, key=lambda t: t[5][0] * t[5][1])
         message += "; took the smallest feasible point evaluated"
@@ -359,3 +369,26 @@ def search_combo(p: ComboProblem, tolerance: float) -> SearchOutcome:
                          peak_von_mises=s, footprint=fp, evaluations=len(ev.fe_memo),
                          message=message, outline_error=outline_error, history=history)
 
+
+
+def evaluate(p: ComboProblem, design: PivotDesign, *, message: str = "",
+             evaluations: int = 0) -> SearchOutcome:
+    """The search model's outcome for one given design of ``p``'s combination.
+
+    Raises
+    ------
+    FlexureError, fem.ConvergenceError
+        The design or its analysis fails.
+    """
+    a = analyze(design, p.model, p.options)
+    k = a.stiffness_secant if p.measure == "secant" else a.stiffness_linear
+    _, w, h = _layout_geometry(design)
+    outline_error = ""
+    try:
+        outline(design)
+    except FlexureError as exc:
+        outline_error = str(exc)
+    return SearchOutcome(p, design, stiffness=k, stiffness_linear=a.stiffness_linear,
+                         stiffness_secant=a.stiffness_secant, peak_von_mises=a.peak_von_mises,
+                         footprint=(w, h), evaluations=evaluations + 1, message=message,
+                         outline_error=outline_error)

@@ -12,10 +12,12 @@ import numpy as np
 import triangle as tr
 from matplotlib.path import Path as MplPath
 from numpy.typing import ArrayLike, NDArray
+from scipy.spatial import cKDTree
 
 from geometry._errors import GeometryError
 from geometry._outline import Outline
 from geometry._polyops import UM, as_polygon, interior_point, rings, section_from_rings, signed_area
+from geometry._sizing import ArcSizing, arc_sizing
 
 __all__ = ["FREE_TAG", "TriMesh2D", "mesh_outline", "tag_cells"]
 
@@ -164,13 +166,23 @@ def _split(a: NDArray[np.float64], b: NDArray[np.float64], h: float) -> NDArray[
 
 
 def _pslg(
-    rings_um: list[NDArray[np.float64]], h: float
+    rings_um: list[NDArray[np.float64]], h: float, size: ArcSizing | None = None
 ) -> tuple[NDArray[np.float64], NDArray[np.int64]]:
-    """Vertices and de-duplicated segments of closed rings, edges split to <= h."""
+    """Vertices and de-duplicated segments of closed rings, edges split to <= h
+    (or to the size field at the edge's end points, if given).
+
+    A vertex of one ring lying on an edge of another (a T-junction where a
+    region outline meets the part's boundary) splits that edge first, so that
+    the edges two pieces share are split at the same points: otherwise the
+    collinear overlapping segments, split differently, leave vertices a fraction
+    of a micrometre apart, and Triangle's quality refinement runs out of memory
+    between them.
+    """
     index: dict[tuple[int, int], int] = {}
     verts: list[NDArray[np.float64]] = []
     segs: set[tuple[int, int]] = set()
     grid = 1e-6  # µm: points closer than this are one vertex
+    on_tol = 1e-4  # µm: a vertex this close to an edge lies on it
 
     def vid(p: NDArray[np.float64]) -> int:
         key = (round(float(p[0]) / grid), round(float(p[1]) / grid))
@@ -179,17 +191,58 @@ def _pslg(
             verts.append(p)
         return index[key]
 
+    corners = np.vstack(rings_um)
+    tree = cKDTree(corners)
     for ring in rings_um:
+        nxt = np.roll(ring, -1, axis=0)
+        mids, half = 0.5 * (ring + nxt), 0.5 * np.hypot(*(nxt - ring).T)
+        near = tree.query_ball_point(mids, half + on_tol)
         for i in range(len(ring)):
-            a, b = ring[i], ring[(i + 1) % len(ring)]
-            if (a[0], a[1]) > (b[0], b[1]):  # canonical direction: shared edges split alike
-                a, b = b, a
-            pts = np.vstack([_split(a, b, h), b[None]])
-            ids = [vid(p) for p in pts]
-            for u, v in itertools.pairwise(ids):
-                if u != v:
-                    segs.add((min(u, v), max(u, v)))
+            a, b = ring[i], nxt[i]
+            ab = b - a
+            ln2 = float(ab @ ab)
+            chain = [a]
+            if near[i] and ln2 > 0:
+                c = corners[near[i]]
+                t = (c - a) @ ab / ln2
+                off = np.abs((c[:, 0] - a[0]) * ab[1] - (c[:, 1] - a[1]) * ab[0]) / math.sqrt(ln2)
+                inner = (off <= on_tol) & (t * math.sqrt(ln2) > on_tol) \
+                    & ((1 - t) * math.sqrt(ln2) > on_tol)
+                order = np.argsort(t[inner])
+                chain.extend(c[inner][order])
+            chain.append(b)
+            for u, w in itertools.pairwise(chain):
+                if (u[0], u[1]) > (w[0], w[1]):  # canonical direction: shared edges split alike
+                    u, w = w, u
+                hh = h if size is None else float(size(np.vstack([u, w])).min())
+                pts = np.vstack([_split(u, w, hh), w[None]])
+                ids = [vid(p) for p in pts]
+                for x, y in itertools.pairwise(ids):
+                    if x != y:
+                        segs.add((min(x, y), max(x, y)))
     return np.array(verts, dtype=np.float64), np.array(sorted(segs), dtype=np.int64)
+
+
+def _refine(mesh: dict[str, Any], sizing: ArcSizing, switches: str,
+            holes: list[NDArray[np.float64]]) -> dict[str, Any]:
+    """Refine a Triangle mesh until every triangle fits the size field (at most 12 passes)."""
+    for _ in range(12):
+        p = np.asarray(mesh["vertices"], dtype=np.float64)
+        t = np.asarray(mesh["triangles"], dtype=np.int64)
+        corners = p[t]
+        want = np.minimum(sizing(corners.mean(axis=1)),
+                          sizing(corners.reshape(-1, 2)).reshape(-1, 3).min(axis=1))
+        limit = math.sqrt(3.0) / 4.0 * want**2
+        d1, d2 = corners[:, 1] - corners[:, 0], corners[:, 2] - corners[:, 0]
+        area = 0.5 * np.abs(d1[:, 0] * d2[:, 1] - d1[:, 1] * d2[:, 0])
+        if np.all(area <= 1.25 * limit):
+            return mesh
+        data = {"vertices": p, "triangles": t, "segments": mesh["segments"],
+                "triangle_max_area": limit[:, None]}
+        if holes:
+            data["holes"] = np.array(holes)
+        mesh = tr.triangulate(data, f"r{switches}aQ")
+    return mesh
 
 
 def mesh_outline(
@@ -200,6 +253,9 @@ def mesh_outline(
     sagitta: float | None = None,
     regions: Mapping[str, ArrayLike] | None = None,
     region_edges: bool = True,
+    arc_edge: float | None = None,
+    arc_radius_max: float = math.inf,
+    grading: float = 0.25,
 ) -> TriMesh2D:
     """Quality constrained-Delaunay triangle mesh of an outline (``triangle``).
 
@@ -222,6 +278,15 @@ def mesh_outline(
     region_edges : bool
         Insert the region outlines (clipped to the part) as mesh segments, so
         that the tagged elements follow the region boundaries exactly.
+    arc_edge : float, m, optional
+        Element edge on the arcs of radius <= ``arc_radius_max`` (the fillets),
+        growing by ``grading`` per unit distance to ``max_edge``
+        (:mod:`geometry._sizing`).  The default sagitta becomes
+        ``min(max_edge, arc_edge) / 100``.  None: uniform size.
+    arc_radius_max : float, m
+        Largest arc radius refined (default: all arcs).
+    grading : float
+        Growth of the element edge per unit distance from the refined arcs, (0, 1].
 
     Returns
     -------
@@ -232,7 +297,11 @@ def mesh_outline(
         raise GeometryError(f"max_edge must be a finite length > 0 m, got {max_edge!r}")
     if not 0.0 < float(min_angle) <= 34.0:
         raise GeometryError(f"min_angle must be in (0, 34] degrees, got {min_angle!r}")
-    s = h / 100.0 if sagitta is None else float(sagitta)
+    sizing = None
+    if arc_edge is not None:
+        sizing = arc_sizing(outline, min(float(arc_edge), h), h, radius_max=arc_radius_max,
+                            grading=grading, scale=UM)
+    s = min(h, sizing.edge / UM if sizing else h) / 100.0 if sagitta is None else float(sagitta)
     if not (math.isfinite(s) and s > 0.0):
         raise GeometryError(f"sagitta must be a finite length > 0 m, got {sagitta!r}")
     named = _regions(regions)
@@ -248,13 +317,16 @@ def mesh_outline(
             rest = rest - reg
         pieces.append(rest)
     all_rings = [r for p in pieces if not p.is_empty() for r in rings(p)]
-    verts, segs = _pslg(all_rings, h * UM)
+    verts, segs = _pslg(all_rings, h * UM, sizing)
     holes = [interior_point(r) for r in part_rings if signed_area(r) < 0]
     data: dict[str, NDArray[np.float64] | NDArray[np.int64]] = {"vertices": verts, "segments": segs}
     if holes:
         data["holes"] = np.array(holes)
     max_area = math.sqrt(3.0) / 4.0 * (h * UM) ** 2
-    out = tr.triangulate(data, f"pq{float(min_angle):.6g}a{max_area:.17g}Q")
+    switches = f"pq{float(min_angle):.6g}"
+    out = tr.triangulate(data, f"{switches}a{max_area:.17g}Q")
+    if sizing is not None and len(sizing.points):
+        out = _refine(out, sizing, switches, holes)
     pts = np.asarray(out["vertices"], dtype=np.float64) / UM
     tri = np.asarray(out["triangles"], dtype=np.int64)
     used = np.zeros(len(pts), dtype=bool)

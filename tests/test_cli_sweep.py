@@ -91,6 +91,45 @@ def test_synthesize_without_solution_exits_1(capsys) -> None:
     assert rc == 1 and "no design" in capsys.readouterr().err
 
 
+def test_synthesize_failed_verification_exits_1_without_cut_files(tmp_path, capsys) -> None:
+    # No plate calibration: the beam-model optimum fails its plate verification
+    # (see tests/flexure/test_synthesis.py), so nothing is offered to cut, but the
+    # record of the search is written.
+    out = tmp_path / "syn"
+    rc = main(["synthesize", "--stiffness", "20uN*m/rad", "--max-stress", "0.8GPa",
+               "--families", "serpentine", "--max-beams", "8", "--candidates", "1",
+               "--n-best", "1", "--calibrate", "0", "--out", str(out)])
+    captured = capsys.readouterr()
+    assert rc == 1
+    err = captured.err.strip().splitlines()
+    assert len(err) == 1 and "in the verification" in err[0]
+    assert "fails its verification" in captured.out
+    assert not (out / "pivot.dxf").exists() and not (out / "pivot.toml").exists()
+    data = json.loads((out / "synthesis.json").read_text())
+    assert data["best"] is None and data["candidates"][0]["accepted"] is False
+
+
+def test_synthesize_template_and_fillets_are_parsed(tmp_path, monkeypatch) -> None:
+    import flexure
+
+    seen = {}
+
+    def fake(*args, **kwargs):
+        seen.update(kwargs)
+        raise flexure.DesignError("stop here", field="target")
+
+    monkeypatch.setattr("cli._cmd_sweep.synthesize", fake)
+    template = flexure.save_design(flexure.SerpentinePivot(gap=0.15e-3), tmp_path / "t.toml")
+    rc = main(["synthesize", "--stiffness", "20uN*m/rad", "--template", str(template),
+               "--fillets", "20um,35um", "--calibrate", "1"])
+    assert rc == 2
+    assert seen["fillet_radii"] == (pytest.approx(20e-6), pytest.approx(35e-6))
+    assert {k for k in seen["templates"]} == {"serpentine", "serpentine-along"}
+    assert seen["templates"]["serpentine"].gap == pytest.approx(0.15e-3)
+    assert seen["calibration"].combinations == 1
+    assert main(["synthesize", "--stiffness", "20uN*m/rad", "--fillets", "20"]) == 2
+
+
 def test_parse_vary_forms() -> None:
     kinds = {"beam_length": "length", "n_beams": "integer", "layout": "choice"}
     assert parse_vary("beam_length=0.6mm:1.4mm:3", kinds, "grid") == (

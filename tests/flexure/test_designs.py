@@ -38,6 +38,16 @@ def test_fillet_larger_than_gap_allows() -> None:
         SerpentinePivot(fillet_radius=60e-6)
 
 
+def test_fillet_of_half_the_gap_is_rejected_and_just_below_builds() -> None:
+    # At exactly gap / 2 the two fillets of a slot end meet: the closing fills the
+    # slot, so construction must refuse it rather than the outline failing later.
+    with pytest.raises(DesignError, match=r"fillet_radius .* < gap / 2"):
+        SerpentinePivot(fillet_radius=50e-6, gap=100e-6)
+    import flexure
+
+    assert flexure.outline(SerpentinePivot(fillet_radius=49.99e-6, gap=100e-6)).area > 0
+
+
 def test_bad_counts_and_choices() -> None:
     with pytest.raises(DesignError, match=r"n_beams = 0 .*\[1, 64\]"):
         SerpentinePivot(n_beams=0)

@@ -8,6 +8,7 @@ import pytest
 
 import flexure
 from flexure._synthesis import synthesize
+from flexure._synthesis_calibration import CalibrationOptions
 from flexure._synthesis_families import FAMILIES
 
 CHEAP = flexure.AnalysisOptions(drift=False, n_modes=0)
@@ -89,24 +90,73 @@ def test_bad_targets_raise() -> None:
 
 
 def test_plate_verified_design_after_calibration() -> None:
-    # The plate model sees the fillet stress concentrations the beam model
-    # cannot: without calibration the best 8-beam serpentine verifies at
-    # k_t -5 % and a stress margin of -24 %.  The calibrated search must return
-    # a design that meets both targets in the plate model.
-    if getattr(flexure, "PlateModelOptions", None) is None:
-        pytest.skip("no plate model")
+    # The plate model sees the fillet stress concentrations the beam model cannot:
+    # the beam-model optimum of the 8-beam serpentine verifies in the plate model
+    # at k_t -1 % and a stress margin of -29 % (1.4 GPa for the 0.8 GPa limit, the
+    # fillets refined to r / 4).  The calibration's plate search must return a
+    # design that meets both targets in the plate model, its own verification.
     target = 20e-6
     result = synthesize(target, angle=math.radians(60), max_stress=0.8e9,
-                        families=("serpentine",), max_beams=8, verify="auto")
+                        families=("serpentine",), beams=(8,), n_best=1,
+                        calibration=CalibrationOptions(combinations=1))
     best = result.best
     v = best.verification
     assert v is not None and v.model.startswith("plate"), v
     assert abs(v.stiffness_error) <= result.target.tolerance
-    assert v.stress_margin >= 0 and v.feasible
+    assert v.stress_margin >= 0 and v.feasible and best.accepted
+    # The answer's plate numbers are the plate model's own for that design: an
+    # independent re-analysis gives the same k_t and stress.
+    again = flexure.analyze(best.design, flexure.PlateModelOptions(),
+                            flexure.AnalysisOptions(max_rotation=math.radians(60),
+                                                    drift=False, n_modes=0))
+    assert again.stiffness_linear == pytest.approx(v.stiffness, rel=1e-9)
+    assert again.peak_von_mises <= 0.8e9
     kf, sf = result.calibration
-    assert kf != 1.0 and sf > 1.0  # the plate model's stress is higher than the beam's
+    assert 0.95 < kf < 1.05 and sf > 1.2  # plate stress well above the beam model's
     d = result.as_dict()
     assert d["calibration"] == {"stiffness_factor": kf, "stress_factor": sf}
+    assert d["best"] == 0 and d["candidates"][0]["accepted"] is True
+
+
+def test_verification_failure_is_not_a_design() -> None:
+    # Without calibration (no combination calibrated) the beam-model optimum goes to
+    # the plate verification as it is and fails there (stress margin ~ -29 %): the
+    # result must not offer it as the best design.
+    result = synthesize(20e-6, max_stress=0.8e9, families=("serpentine",), beams=(8,),
+                        n_best=1, calibration=CalibrationOptions(combinations=0))
+    c = result.candidates[0]
+    assert c.feasible and c.verification is not None and not c.verification.feasible
+    assert not c.accepted and not result.accepted
+    with pytest.raises(flexure.DesignError, match="in the verification"):
+        _ = result.best
+    assert result.as_dict()["best"] is None
+
+
+def test_fillet_variants_share_the_search_and_skip_invalid_radii() -> None:
+    from flexure._synthesis_calibration import _with_fillet
+    from flexure._synthesis_search import SearchOutcome
+
+    result = synthesize(20e-6, max_stress=0.8e9, families=("serpentine",), beams=(8,),
+                        n_best=1, verify="none")
+    c = result.best
+    # A stand-in outcome of that design (problem fields are what _with_fillet uses).
+    from flexure._synthesis import _screen
+    from flexure._synthesis_families import family
+
+    fam = family("serpentine")
+    problem, _, _ = _screen(fam, fam.template(None, c.design.material, 38e-6), 8, 2,
+                            result.target, 4.0)
+    assert problem is not None
+    o = SearchOutcome(problem, c.design, stiffness=c.stiffness, peak_von_mises=c.peak_von_mises,
+                      footprint=c.footprint)
+    w = c.design.beam_width  # 54.7 um
+    wider = _with_fillet(o, 25e-6)
+    assert wider is not None and wider.design.fillet_radius == 25e-6
+    assert wider.problem.template.fillet_radius == 25e-6
+    assert wider.problem.bounds[1][0] >= 50e-6  # w >= 2 r
+    assert wider.stiffness == o.stiffness  # the beam model is blind to fillets
+    assert _with_fillet(o, 0.51 * w) is None  # more than the beam allows
+    assert _with_fillet(o, 50e-6) is None  # = gap / 2: the slot would close
 
 
 def test_no_calibration_without_plate_verification() -> None:
