@@ -47,7 +47,7 @@ class PlateModelOptions:
         Grade the mesh from ``fillet_mesh_size`` on the fillets (growing by 0.25
         per unit distance) to ``mesh_size``: the peak stress sits there (on the
         paper's pivot a uniform 25 um mesh gives 647 MPa, the graded one 782 MPa
-        with 113k DOF, a uniform 5 um one 782 MPa with 280k).  Default True.
+        with 113k DOF, a uniform 5 um one 782 MPa with 699k).  Default True.
     fillet_mesh_size : float or None, m
         Triangle edge on the fillets.  Default: fillet_radius / 4 at the default
         mesh size, in proportion for other mesh sizes

@@ -397,8 +397,8 @@ def _key(c: SynthesisCandidate) -> Key:
 
 
 def _ranked(cands: Sequence[SynthesisCandidate], rank_by: str) -> list[SynthesisCandidate]:
-    """Accepted candidates ranked (footprint or margin first), then the feasible ones
-    that failed their verification, then the rest (closest to the targets first)."""
+    """Accepted candidates ranked (footprint or margin first), then the rest, closest
+    to the targets first."""
     good = [c for c in cands if c.accepted]
     if rank_by == "footprint":
         good.sort(key=lambda c: (round(c.area / 1e-9, 3), -c.stress_margin))
@@ -411,9 +411,11 @@ def _ranked(cands: Sequence[SynthesisCandidate], rank_by: str) -> list[Synthesis
             return abs(v.stiffness_error) + max(0.0, -v.stress_margin)
         return abs(c.stiffness_error) + max(0.0, -c.stress_margin)
 
-    failed = sorted((c for c in cands if c.feasible and not c.accepted), key=miss)
-    bad = sorted((c for c in cands if not c.feasible), key=miss)
-    return good + failed + bad
+    # The rest by how far they miss, in their verification where they have one (a
+    # calibrated design that misses by a few per cent in the plate model is closer
+    # than a search-model optimum the plate model finds 40 % over the stress limit).
+    rest = sorted((c for c in cands if not c.accepted), key=miss)
+    return good + rest
 
 
 def _rank_and_verify(outcomes: Mapping[Key, SearchOutcome],

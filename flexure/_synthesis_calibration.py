@@ -67,8 +67,8 @@ class CalibrationOptions:
     combinations: int = 2
     stiffness_aim: float = 0.25
     stress_aim: float = 1e-2
-    polish_iterations: int = 12
-    max_evaluations: int = 30
+    polish_iterations: int = 20
+    max_evaluations: int = 40
 
 
 def verify_design(design: PivotDesign, target: SynthesisTarget, plate: bool) -> Verification:

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 import os
 from collections.abc import Sequence
 from dataclasses import dataclass
@@ -172,8 +173,8 @@ class SynthesisResult:
     ----------
     target : SynthesisTarget
     candidates : tuple of SynthesisCandidate
-        Accepted ones first (ranked), then the feasible ones whose verification
-        failed, then the others (closest first).
+        Accepted ones first (ranked), then the others, closest to the targets
+        first (by their verification where they have one).
     screened : tuple of (str, int, int, str)
         (family, n_beams, n_branches, reason) of the combinations the closed
         form ruled out or that were not searched.
@@ -216,7 +217,8 @@ class SynthesisResult:
         if self.accepted:
             return self.accepted[0]
         closest = self.candidates[0] if self.candidates else None
-        if closest is not None and closest.feasible and closest.verification is not None:
+        if closest is not None and closest.verification is not None \
+                and math.isfinite(closest.verification.stiffness):
             v = closest.verification
             raise DesignError(
                 f"no design meets the targets in the verification ({v.model}); closest: "

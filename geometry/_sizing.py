@@ -3,7 +3,7 @@
 Stress concentrates at the fillets of a laser-cut flexure, so a mesh that is
 uniform at the size the beams need under-resolves the peak: on the paper's
 pivot the plate model's peak von Mises is 647 MPa with uniform 25 um
-elements, 740 MPa with 8 um and 782 MPa with 5 um (280k DOF); graded from
+elements, 740 MPa with 8 um and 782 MPa with 5 um (699k DOF); graded from
 5 um on the fillets it is 782 MPa with 113k DOF, and 802 MPa from 2.5 um.  The size field
 
     h(x) = min(h_max, h_arc + g * d(x))

@@ -22,7 +22,7 @@ def test_graded_mesh_matches_the_uniform_mesh_of_the_fillet_size(paper) -> None:
     # Reference: the same plate model on a uniform mesh of the fillet element size
     # (5 um = r / 4 everywhere).  Grading back to 25 um away from the fillets must
     # keep the peak von Mises (it sits on a connector fillet) and k_t, with far
-    # fewer unknowns.  Measured: 781.9 vs 782.1 MPa, 113k vs 280k DOF.
+    # fewer unknowns.  Measured: 781.9 vs 782.1 MPa, 113k vs 699k DOF.
     graded = flexure.analyze(paper, flexure.PlateModelOptions(), OPTS)
     uniform = flexure.analyze(paper, flexure.PlateModelOptions(mesh_size=5e-6,
                                                                refine_fillets=False), OPTS)
