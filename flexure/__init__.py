@@ -37,6 +37,7 @@ from flexure._resonance import ResonanceOptions, ResonanceSummary, resonance, to
 from flexure._results import PivotAnalysis, StrokeCurve
 from flexure._solid_model import SolidModelOptions
 from flexure._sweep import SWEEP_OPTIONS, SweepResult, SweepRow, sweep
+from flexure._sweep_load import load_sweep, sweep_from_dict
 from flexure._sweep_space import SAMPLES, field_kinds
 from flexure._synthesis import (
     DEFAULT_FAMILIES,
@@ -132,5 +133,7 @@ __all__ = [
     "atomic_write_text",
     "field_kinds",
     "json_ready",
+    "load_sweep",
+    "sweep_from_dict",
     *_dynamics.__all__,
 ]
