@@ -192,21 +192,58 @@ def polish(o: SearchOutcome, target: SynthesisTarget, opts: CalibrationOptions) 
                 (max(w_lo, start[1] / TRUST), min(w_hi, start[1] * TRUST))),
         allowable_stress=target.allowable_stress * (1 - opts.stress_aim),
         stiffness=target.stiffness, max_evaluations=opts.max_evaluations,
-        max_iterations=opts.polish_iterations, fe_step=5e-2, ftol=1e-4, key_digits=5)
+        max_iterations=opts.polish_iterations, fe_step=5e-2, ftol=1e-4, key_digits=5,
+        smooth_stress_power=16.0)
     found = search_combo(plate_problem, target.tolerance * opts.stiffness_aim)
     message = f"plate search: {found.message}"
     if found.design is None:
         v = verify_design(d0, target, plate=True)
         return Polished(o, replace(v, note=message), found.evaluations + 1, message)
+    design, v, n_repair = _repair(found.design, p, target, opts)
+    if n_repair:
+        message += f"; scaled up in {n_repair} step(s) to meet the plate's stress limit"
     try:
-        out = evaluate(p, found.design, message=f"{o.message}; {message}",
+        out = evaluate(p, design, message=f"{o.message}; {message}",
                        evaluations=o.evaluations)
     except (FlexureError, fem.ConvergenceError) as exc:
-        v = verify_design(found.design, target, plate=True)
         return Polished(o, replace(v, feasible=False, note=f"search model failed: {exc}"),
-                        found.evaluations + 1, message)
-    v = verify_design(found.design, target, plate=True)
-    return Polished(out, v, found.evaluations + 2, message)
+                        found.evaluations + n_repair + 1, message)
+    return Polished(out, v, found.evaluations + n_repair + 2, message)
+
+
+def _repair(design: PivotDesign, p: ComboProblem, target: SynthesisTarget,
+            opts: CalibrationOptions, steps: int = 4
+            ) -> tuple[PivotDesign, Verification, int]:
+    """Scale a plate-search answer that misses the stress limit until it meets it.
+
+    The SLSQP answer can end a few per cent over the limit (its stress gradients
+    are noisy).  Scaling the beam length, width and connector by ``f`` leaves the
+    bending k_t ~ w / L unchanged and divides the beams' bending and the
+    connectors' torsion stress by ``f`` (the fillet radius stays, so its
+    concentration changes a little); the width then takes the residual k_t
+    error (k_t ~ w).  ``f = sigma / sigma_aim``, at most ``steps`` plate analyses.
+    Returns (design, its verification, analyses run after the first).
+    """
+    fam = p.family
+    v = verify_design(design, target, plate=True)
+    done = 0
+    sigma_aim = target.allowable_stress * (1 - opts.stress_aim)
+    while not v.feasible and done < steps and math.isfinite(v.peak_von_mises):
+        f = max(1.0, v.peak_von_mises / sigma_aim)
+        g = target.stiffness / v.stiffness
+        q = p.resolution
+        length = math.ceil(getattr(design, fam.length_field) * f / q) * q
+        width = round(getattr(design, fam.width_field) * f * g / q) * q
+        try:
+            nxt = fam.design(design, length, width, p.n_beams, p.n_branches)
+            if isinstance(nxt, SerpentinePivot):
+                nxt = replace(nxt, connector_length=math.ceil(nxt.connector_length * f / q) * q)
+            outline(nxt)
+        except FlexureError:
+            break
+        design, v = nxt, verify_design(nxt, target, plate=True)
+        done += 1
+    return design, v, done
 
 
 @dataclass(frozen=True)

@@ -91,6 +91,11 @@ class ComboProblem:
         SLSQP's tolerance on the objective (relative footprint area).
     key_digits : int
         Points closer than 10**-key_digits in every ln are one FE evaluation.
+    smooth_stress_power : float
+        If > 0, the stress row of the constraint Jacobian is the difference
+        quotient of :func:`smooth_peak` with this power instead of the peak's (the
+        value stays the peak): a remeshed model's nodal peak jumps by ~1 %
+        between neighbouring designs, the area-weighted p-norm does not.
     resolution : float, m
         The answer's L and w (and c) are snapped to this grid (far below the laser's
         resolution; odd float dimensions can leave slivers in the outline);
@@ -118,6 +123,7 @@ class ComboProblem:
     fe_step: float = 1e-3
     ftol: float = 1e-9
     key_digits: int = 12
+    smooth_stress_power: float = 0.0
 
     @property
     def n_unknowns(self) -> int:
@@ -173,6 +179,7 @@ class _Evaluator:
         self.p = p
         self.fe_memo: dict[tuple[float, ...], tuple[float, float, float, float]] = {}
         self.geo_memo: dict[tuple[float, ...], tuple[float, float]] = {}
+        self.smooth_memo: dict[tuple[float, ...], float] = {}
         self.n = p.n_unknowns
         self.failure = ""
         self.budget = p.max_evaluations
@@ -204,6 +211,8 @@ class _Evaluator:
                 raise _Abort(self.failure) from None
             k = a.stiffness_secant if self.p.measure == "secant" else a.stiffness_linear
             self.fe_memo[key] = (k, a.peak_von_mises, a.stiffness_linear, a.stiffness_secant)
+            if self.p.smooth_stress_power:
+                self.smooth_memo[key] = smooth_peak(a, self.p.smooth_stress_power)
         return self.fe_memo[key]
 
     def geometry(self, x: NDArray[np.float64]) -> tuple[float, float]:
@@ -229,6 +238,11 @@ class _Evaluator:
             xi = np.array(x, dtype=float)
             xi[i] += self.p.fe_step
             jac[:, i] = (self.fe_residuals(xi) - r0) / self.p.fe_step
+            if self.p.smooth_stress_power:  # the stress row from the smooth aggregate
+                digits = self.p.key_digits
+                s0 = self.smooth_memo[_key(np.asarray(x), digits)]
+                s1 = self.smooth_memo[_key(xi, digits)]
+                jac[1, i] = -math.log(s1 / s0) / self.p.fe_step
         return jac
 
     def area(self, x: NDArray[np.float64]) -> float:
@@ -249,6 +263,27 @@ class _Evaluator:
             xi[i] += _GEOM_STEP
             jac[:, i] = (np.atleast_1d(f(xi)) - f0) / _GEOM_STEP
         return jac
+
+
+def smooth_peak(a: Any, power: float) -> float:
+    """Area-weighted p-norm of the nodal von Mises field, Pa: ``(sum A_i s_i^p / sum A_i)^(1/p)``.
+
+    ``A_i`` is a third of the area of the triangles at node ``i`` of the analysis'
+    :class:`~flexure._results.StressField` (plate and solid models); with p ~ 16 it
+    follows the peak region but, being an integral, it changes smoothly with the
+    design when the mesh is rebuilt.  Falls back to the peak without a field.
+    """
+    f = a.stress_field
+    if f is None or f.points is None or f.triangles is None:
+        return float(a.peak_von_mises)
+    p, t, v = f.points, f.triangles, np.asarray(f.values, dtype=float)
+    d1, d2 = p[t[:, 1]] - p[t[:, 0]], p[t[:, 2]] - p[t[:, 0]]
+    area = 0.5 * np.abs(d1[:, 0] * d2[:, 1] - d1[:, 1] * d2[:, 0])
+    node_area = np.bincount(t.ravel(), weights=np.repeat(area / 3, 3), minlength=len(p))
+    top = float(v.max())
+    if top <= 0:
+        return top
+    return top * float((node_area @ (v / top) ** power / node_area.sum()) ** (1 / power))
 
 
 def _feasible(p: ComboProblem, k: float, s: float, fp: tuple[float, float], tol: float) -> bool:

@@ -48,7 +48,7 @@ def _signed_total(path: Path) -> float:
 designs = st.builds(
     SerpentinePivot,
     beam_length=st.floats(0.3e-3, 3e-3),
-    beam_width=st.floats(40e-6, 0.3e-3),
+    beam_width=st.floats(50e-6, 0.3e-3),  # >= 2 x the largest fillet: always valid
     gap=st.floats(60e-6, 0.3e-3),
     n_beams=st.integers(1, 10),
     n_branches=st.integers(1, 2),
