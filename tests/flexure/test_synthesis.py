@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import math
 
+import numpy as np
 import pytest
 
 import flexure
@@ -164,3 +165,25 @@ def test_no_calibration_without_plate_verification() -> None:
                         n_best=1, verify="beam")
     assert result.calibration == (1.0, 1.0)
     assert result.as_dict()["calibration"]["stress_factor"] == 1.0
+
+
+def test_smooth_peak_is_an_area_weighted_p_norm() -> None:
+    # Closed form on two unit right triangles (a unit square) with nodal values:
+    # node areas are (sum of adjacent triangle areas) / 3.
+    from types import SimpleNamespace
+
+    from flexure._synthesis_search import smooth_peak
+
+    pts = np.array([[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0]])
+    tri = np.array([[0, 1, 2], [0, 2, 3]])
+    field = SimpleNamespace(points=pts, triangles=tri, values=np.full(4, 3.0))
+    a = SimpleNamespace(stress_field=field, peak_von_mises=3.0)
+    assert smooth_peak(a, 16) == pytest.approx(3.0, rel=1e-14)  # a constant field
+    vals = np.array([1.0, 2.0, 4.0, 1.0])
+    a = SimpleNamespace(stress_field=SimpleNamespace(points=pts, triangles=tri, values=vals),
+                        peak_von_mises=4.0)
+    areas = np.array([2, 1, 2, 1]) * 0.5 / 3  # nodes 0 and 2 touch both triangles
+    for p in (2.0, 16.0):
+        expect = (areas @ vals**p / areas.sum()) ** (1 / p)
+        assert smooth_peak(a, p) == pytest.approx(expect, rel=1e-12)
+    assert smooth_peak(a, 2) < smooth_peak(a, 16) < 4.0
