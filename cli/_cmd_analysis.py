@@ -31,6 +31,10 @@ def register(sub: Any) -> None:
                    help="beam model: frame elements per beam (8)")
     p.add_argument("--mesh-size", metavar="LENGTH",
                    help="plate/solid models: element size (default: a quarter of the beam width)")
+    p.add_argument("--fillet-mesh-size", metavar="LENGTH",
+                   help="plate/solid models: element size at the fillets, graded to "
+                        "--mesh-size (plate default: a quarter of the fillet radius; the "
+                        "solid is uniform unless this is given); 'none' for a uniform mesh")
     p.add_argument("--solid-nonlinear", action="store_true",
                    help="solid model: geometrically nonlinear path to the angle (slow on thin "
                         "flexures; default linear, torque and stress scaled to the angle)")
@@ -59,9 +63,16 @@ def _model_options(args: argparse.Namespace) -> flexure.ModelOptions:
         return flexure.BeamModelOptions(elements_per_beam=args.elements_per_beam)
     size = (None if args.mesh_size is None
             else flexure.parse_quantity(args.mesh_size, "length", field="--mesh-size"))
+    text = args.fillet_mesh_size
+    uniform = text is not None and text.strip().lower() == "none"
+    fillet = (None if text is None or uniform
+              else flexure.parse_quantity(text, "length", field="--fillet-mesh-size"))
     if args.model == "plate":
-        return flexure.PlateModelOptions(mesh_size=size)
-    return flexure.SolidModelOptions(mesh_size=size, nonlinear=args.solid_nonlinear)
+        return flexure.PlateModelOptions(mesh_size=size, fillet_mesh_size=fillet,
+                                         refine_fillets=not uniform)
+    return flexure.SolidModelOptions(mesh_size=size, nonlinear=args.solid_nonlinear,
+                                     fillet_mesh_size=fillet,
+                                     refine_fillets=fillet is not None)
 
 
 def _parse_tolerances(spec: str) -> dict[str, float]:

@@ -152,3 +152,25 @@ def test_report_tolerance_option(tmp_path: Path, capsys: pytest.CaptureFixture[s
         3 * 2 / 38, rel=0.05)
     code, _, err = run(["report", "--out", str(tmp_path / "x"), "--tolerance", "kerf"], capsys)
     assert code == 2 and "NAME=VALUE" in err
+
+
+def test_fillet_mesh_options(capsys: pytest.CaptureFixture[str]) -> None:
+    import argparse
+
+    from cli._cmd_analysis import _model_options
+
+    def ns(**kw: object) -> argparse.Namespace:
+        base = {"model": "plate", "mesh_size": None, "fillet_mesh_size": None,
+                "solid_nonlinear": False, "elements_per_beam": 8}
+        return argparse.Namespace(**{**base, **kw})
+
+    assert _model_options(ns()) == flexure.PlateModelOptions()
+    assert _model_options(ns(fillet_mesh_size="2.5 um")).fillet_mesh_size == pytest.approx(2.5e-6)
+    assert _model_options(ns(fillet_mesh_size="none")).refine_fillets is False
+    solid = _model_options(ns(model="solid"))
+    assert isinstance(solid, flexure.SolidModelOptions) and solid.refine_fillets is False
+    refined = _model_options(ns(model="solid", fillet_mesh_size="5um"))
+    assert refined.refine_fillets is True and refined.fillet_mesh_size == pytest.approx(5e-6)
+    rc = main(["report", "--model", "plate", "--fillet-mesh-size", "5 kg"])
+    err = capsys.readouterr().err.strip().splitlines()
+    assert rc == 2 and len(err) == 1 and "--fillet-mesh-size" in err[0]
