@@ -10,8 +10,8 @@ clamped, output pad turned rigidly about the x axis:
 * curve: geometrically nonlinear total-Lagrangian St Venant-Kirchhoff path to
   ``max_rotation`` in ``n_steps`` equal increments (Newton halves an increment that
   fails, so the curve may hold extra points), or the linear line if
-  ``nonlinear=False``.  ``fem.solve_solid_nonlinear`` recovers the stress at the final
-  angle only: the curve's ``peak_von_mises`` is NaN at the intermediate angles
+  ``nonlinear=False``.  ``fem.solve_solid_nonlinear`` recovers the stress at every
+  converged angle (``stress_path``): the curve's ``peak_von_mises`` is the path's
   (``details["curve"]``); the tangent stiffness is the finite-difference derivative of
   the torque (``numpy.gradient``), the strain energy the trapezoidal integral of
   ``T dtheta`` (T is the work conjugate of the drive angle).
@@ -187,7 +187,7 @@ def analyze_solid(design: PivotDesign, options: AnalysisOptions | None = None,
         step = theta / opt.n_steps
         nl_opts = mopt.newton or fem.NonlinearOptions(
             initial_step=step, max_step=step, min_step=min(step, np.deg2rad(1e-3)))
-        nl = fem.solve_solid_nonlinear(model, nonlinear_options=nl_opts)
+        nl = fem.solve_solid_nonlinear(model, nonlinear_options=nl_opts, stress_path=True)
         angles = np.asarray(nl.angles, dtype=float)
         torques = copies * np.asarray(nl.torques, dtype=float)
         vm = np.asarray(nl.von_mises) * fix
@@ -195,14 +195,14 @@ def analyze_solid(design: PivotDesign, options: AnalysisOptions | None = None,
         tangent = np.gradient(torques, angles) if len(angles) > 2 else \
             np.full(angles.shape, k_lin)
         tangent[0] = k_lin
-        peaks = np.full(angles.shape, np.nan)
-        peaks[0] = 0.0
+        assert nl.von_mises_path is not None
+        peaks = np.max(np.asarray(nl.von_mises_path) * fix, axis=1)
         energy = np.concatenate(
             [[0.0], np.cumsum(0.5 * (torques[1:] + torques[:-1]) * np.diff(angles))])
         details.update(
             curve="geometrically nonlinear (total Lagrangian, St Venant-Kirchhoff); stress "
-                  "recovered at the final angle only (NaN before), tangent by finite "
-                  "differences of the torque",
+                  "recovered at every converged angle, tangent by finite differences of "
+                  "the torque",
             newton_iterations=int(np.sum(nl.iterations)),
             nonlinear_time_s=time.perf_counter() - t0 - t_build - t_lin,
         )

@@ -221,6 +221,9 @@ class NonlinearSolidResult:
         Cauchy stress at the final angle ``(xx, yy, zz, yz, xz, xy)``.
     von_mises : ndarray, shape (n,), float, Pa
     ndof : int
+    von_mises_path : ndarray, shape (m, n), float, Pa, or None
+        Nodal von Mises stress at every angle of ``angles`` (row 0 zero, the last
+        row ``von_mises``), if asked for with ``stress_path``.
     """
 
     angles: np.ndarray
@@ -233,6 +236,7 @@ class NonlinearSolidResult:
     stress: np.ndarray
     von_mises: np.ndarray
     ndof: int
+    von_mises_path: np.ndarray | None = None
 
 
 def _as_mesh(mesh: MeshTet | MeshHex | tuple[np.ndarray, np.ndarray]) -> MeshTet | MeshHex:
@@ -515,6 +519,7 @@ def solve_solid_nonlinear(
     material: IsotropicMaterial | None = None,
     *,
     nonlinear_options: NonlinearOptions | None = None,
+    stress_path: bool = False,
     **kwargs: object,
 ) -> NonlinearSolidResult:
     """Geometrically nonlinear (total Lagrangian, St Venant–Kirchhoff) rigid rotation.
@@ -527,6 +532,10 @@ def solve_solid_nonlinear(
     mesh, material, **kwargs
         As :func:`solve_solid`; ``driven`` is required and tractions are not supported.
     nonlinear_options : NonlinearOptions, optional
+    stress_path : bool
+        Also recover the nodal von Mises stress at every converged angle
+        (:attr:`NonlinearSolidResult.von_mises_path`; one stress recovery per
+        increment).
 
     Returns
     -------
@@ -552,6 +561,7 @@ def solve_solid_nonlinear(
     u = np.zeros(model.ndof)
     u_prev = u
     angles, torques, iters = [0.0], [0.0], [0]
+    path: list[np.ndarray] = [np.zeros(len(model.points))] if stress_path else []
     theta = 0.0
     step = min(nl.initial_step, nl.max_step, abs(target))
     solver = SPDSolver(model.options.solver, near_nullspace=model.near_nullspace())
@@ -585,9 +595,14 @@ def solve_solid_nonlinear(
         angles.append(theta)
         torques.append(model.torque(R, u))
         iters.append(n_it)
+        if stress_path and abs(theta) < abs(target) * (1 - 1e-14):
+            path.append(von_mises(model.stress_at_nodes(u, nonlinear=True)))
         if (n_fact if nl.reuse_tangent else n_it) <= 4:
             step = min(step * nl.growth, nl.max_step)
     stress = model.stress_at_nodes(u, nonlinear=True)
+    vm = von_mises(stress)
+    if stress_path:
+        path.append(vm)
     return NonlinearSolidResult(
         angles=np.array(angles),
         torques=np.array(torques),
@@ -597,8 +612,9 @@ def solve_solid_nonlinear(
         cell_type=model.cell_type,
         displacement=u.reshape(-1, 3).copy(),
         stress=stress,
-        von_mises=von_mises(stress),
+        von_mises=vm,
         ndof=model.ndof,
+        von_mises_path=np.array(path) if stress_path else None,
     )
 
 

@@ -87,7 +87,7 @@ def test_nonlinear_path_bending_leaf_small_angle(tmp_path: Path) -> None:
     # the co-rotational beam network.  (fem's Newton needs ~0.3 deg first increments
     # on this thin leaf, it halves the 5 deg step itself.)
     d = bending_leaf()
-    opt = flexure.AnalysisOptions(n_modes=0, drift=False, n_steps=1,
+    opt = flexure.AnalysisOptions(n_modes=0, drift=False, n_steps=4,
                                   max_rotation=math.radians(5.0))
     a = solid(d, 50e-6, options=opt)
     b = flexure.analyze(d, options=opt)
@@ -95,7 +95,14 @@ def test_nonlinear_path_bending_leaf_small_angle(tmp_path: Path) -> None:
     assert c.angles[-1] == pytest.approx(opt.max_rotation)
     assert np.all(np.diff(c.angles) > 0) and c.torques[0] == 0
     assert c.peak_von_mises[-1] == a.peak_von_mises
-    assert np.isnan(c.peak_von_mises[1:-1]).all()
+    # Stress along the path, against the co-rotational beam network at the same angles
+    # (independent model).  Already nonlinear here: the linear solid's 366 MPa at 5 deg
+    # is 27 % below both (solid 503.9, beam 504.6 MPa).
+    assert c.peak_von_mises[0] == 0 and np.isfinite(c.peak_von_mises).all()
+    assert len(c.angles) >= 5 and np.all(np.diff(c.peak_von_mises) > 0)
+    beam_path = np.interp(c.angles[1:], b.curve.angles, b.curve.peak_von_mises)
+    np.testing.assert_allclose(c.peak_von_mises[1:], beam_path, rtol=0.15)
+    assert c.peak_von_mises[-1] == pytest.approx(b.peak_von_mises, rel=0.01)
     assert c.strain_energy[-1] == pytest.approx(np.trapezoid(c.torques, c.angles))
     print(f"bending leaf at 5 deg: solid {a.torque_at_max:.5e}, beam "
           f"{b.torque_at_max:.5e} N m ({a.torque_at_max / b.torque_at_max - 1:+.2%}); "
