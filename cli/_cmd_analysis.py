@@ -49,6 +49,8 @@ def register(sub: Any) -> None:
     p.add_argument("--tolerance", metavar="SPEC",
                    help="manufacturing tolerances (1 sigma) to propagate, e.g. "
                         "kerf=5um,thickness=2um,youngs_modulus=10GPa")
+    p.add_argument("--no-fillet-check", action="store_true",
+                   help="beam model: skip the plate model's check of the fillet stress (~2 s)")
     p.add_argument("--compare", action="store_true",
                    help="also run the plate and solid models with mesh-convergence studies")
     p.add_argument("--out", default="report", metavar="DIR",
@@ -113,7 +115,7 @@ def _report(args: argparse.Namespace) -> int:
     model = _model_options(args)
     tolerances = _parse_tolerances(args.tolerance) if args.tolerance else None
     rep = flexure.report(design, model, aopt, ropt, tolerances=tolerances,
-                         compare=args.compare)
+                         compare=args.compare, fillet_check=not args.no_fillet_check)
     written = flexure.write_report(rep, args.out)
     if args.json:
         from flexure._report_files import report_json
@@ -128,6 +130,12 @@ def _report(args: argparse.Namespace) -> int:
     sf = a.yield_safety_factor, a.fatigue_safety_factor
     print("  safety (yield, fatigue)  "
           + ", ".join("unknown" if v is None else f"{v:.3g}" for v in sf))
+    fc = rep.fillet_check
+    if fc is not None:
+        sf = fc.yield_safety_factor, fc.fatigue_safety_factor
+        print(f"  at the fillets      {fc.peak_von_mises / 1e9:.4g} GPa (plate model), "
+              "safety (yield, fatigue) "
+              + ", ".join("unknown" if v is None else f"{v:.3g}" for v in sf))
     if a.axis_drift is not None:
         print(f"  axis drift          {a.axis_drift * 1e6:.4g} um")
     if r is not None:

@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import math
 import platform
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
@@ -142,6 +142,9 @@ class DesignReport:
         The paper's claims beside the computed values.
     tolerance : ToleranceAnalysis or None
         Spread from manufacturing tolerances, when asked for.
+    fillet_check : PivotAnalysis or None
+        The plate model (fillets meshed at a quarter of their radius) beside a beam
+        analysis: the beam network cannot see the fillets, where the peak stress is.
     models : ModelComparison or None
         Beam, plate and solid side by side, when asked for.
     versions : dict
@@ -155,6 +158,7 @@ class DesignReport:
     tolerance: ToleranceAnalysis | None = None
     models: ModelComparison | None = None
     versions: dict[str, str] = field(default_factory=versions)
+    fillet_check: PivotAnalysis | None = None
 
     def as_dict(self) -> dict[str, Any]:
         """The JSON document of the report (SI units; keys carry the unit)."""
@@ -216,6 +220,14 @@ class DesignReport:
             "resonance": res,
             "tolerance": None if self.tolerance is None else self.tolerance.as_dict(),
             "model_comparison": None if self.models is None else self.models.rows(a),
+            "fillet_check": None if self.fillet_check is None else {
+                "model": self.fillet_check.model,
+                "mesh": self.fillet_check.details.get("mesh"),
+                "stiffness_linear_Nm_per_rad": self.fillet_check.stiffness_linear,
+                "peak_von_mises_Pa": self.fillet_check.peak_von_mises,
+                "peak_location_m": [float(x) for x in self.fillet_check.peak_location],
+                "yield_safety_factor": self.fillet_check.yield_safety_factor,
+                "fatigue_safety_factor": self.fillet_check.fatigue_safety_factor},
             "paper_comparison": list(self.comparisons),
             "details": dict(a.details),
             "mesh": a.details.get("mesh"),
@@ -224,9 +236,12 @@ class DesignReport:
 
 
 def _compare(analysis: PivotAnalysis, res: ResonanceSummary | None,
-             models: ModelComparison | None = None) -> tuple[dict[str, Any], ...]:
+             models: ModelComparison | None = None,
+             fillet_check: PivotAnalysis | None = None) -> tuple[dict[str, Any], ...]:
     at_60 = math.isclose(analysis.max_rotation, math.radians(60.0), rel_tol=1e-9)
     peak = analysis.peak_von_mises
+    if fillet_check is not None:  # the plate sees the fillets the beam network cannot
+        peak = max(peak, fillet_check.peak_von_mises)
     if models is not None:  # the solid sees the fillets: design against its extrapolated peak
         sc = models.solid_convergence
         solid_peak = sc.stress_converged if math.isfinite(sc.stress_converged) else float(
@@ -266,7 +281,7 @@ def report(design: PivotDesign, model: ModelOptions | None = None,
            resonance_options: ResonanceOptions | None = None, *,
            with_resonance: bool = True,
            tolerances: dict[str, float] | None = None,
-           compare: bool = False) -> DesignReport:
+           compare: bool = False, fillet_check: bool = True) -> DesignReport:
     """Analyse a design and put it in the paper's transmission.
 
     Parameters
@@ -286,6 +301,11 @@ def report(design: PivotDesign, model: ModelOptions | None = None,
     compare : bool
         Also run the plate and solid models with mesh-convergence studies
         (:func:`compare_models`; about 10 s for the paper's pivot).
+    fillet_check : bool
+        With the beam model (and without ``compare``): also run the linear plate
+        model with the fillets refined (~2 s on the paper's pivot), and judge the
+        paper's stress claim by the larger peak.  The beam network's peak on the
+        paper's pivot is 0.45 GPa, the fillets' 0.78 GPa.
 
     Raises
     ------
@@ -301,6 +321,12 @@ def report(design: PivotDesign, model: ModelOptions | None = None,
         tol = tolerance_analysis(design, tolerances, model=model, options=aopt,
                                  resonance_options=ropt)
     models = compare_models(design, aopt) if compare else None
+    check = None
+    if fillet_check and models is None and analysis.model == "beam" \
+            and design.fillet_radius > 0:
+        from flexure._plate_model import PlateModelOptions
+
+        check = analyze(design, PlateModelOptions(), replace(aopt, drift=False, n_modes=0))
     return DesignReport(design=design, summary=summarize(design), analysis=analysis,
-                        resonance=res, comparisons=_compare(analysis, res, models),
-                        tolerance=tol, models=models)
+                        resonance=res, comparisons=_compare(analysis, res, models, check),
+                        tolerance=tol, models=models, fillet_check=check)

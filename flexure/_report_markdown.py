@@ -47,6 +47,21 @@ def markdown(rep: DesignReport, pictures: Sequence[str] = ()) -> str:
         f"{_f(a.fatigue_safety_factor, digits=3)} "
         f"({'OK' if ok_fatigue else 'NOT OK' if a.fatigue_safety_factor else 'unknown'}).",
     ]
+    fc = rep.fillet_check
+    if fc is not None:
+        ok_fy = fc.yield_safety_factor is not None and fc.yield_safety_factor > 1
+        ok_ff = fc.fatigue_safety_factor is not None and fc.fatigue_safety_factor > 1
+        x, y = (v * 1e3 for v in fc.peak_location[:2])
+        lines.append(
+            f"- At the fillets (plate model, fillets meshed at a quarter of their radius; the "
+            f"beam network cannot see them): peak **{_f(fc.peak_von_mises, 1e-9, 3)} GPa** at "
+            f"({x:.3f}, {y:.3f}) mm, yield safety factor {_f(fc.yield_safety_factor, digits=3)} "
+            f"({'OK' if ok_fy else 'NOT OK'}), fatigue safety factor "
+            f"{_f(fc.fatigue_safety_factor, digits=3)} "
+            f"({'OK' if ok_ff else 'NOT OK' if fc.fatigue_safety_factor else 'unknown'})."
+            + ("" if ok_ff or not fc.fatigue_safety_factor else
+               " **Enlarge the fillets or the connectors, or reduce the stroke, for fatigue "
+               "life.**"))
     if r is not None:
         lines.append(
             f"- In the paper's transmission (m_r = {_f(r.resonant_mass, 1e6)} mg): steady-state "

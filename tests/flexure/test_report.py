@@ -110,3 +110,26 @@ def test_report_compares_the_three_models(tmp_path: Path) -> None:
     files = {p.name for p in flexure.write_report(rep, tmp_path)}
     assert "von_mises_plate.png" in files
     assert "## Beam, plate and solid models" in (tmp_path / "report.md").read_text()
+
+
+def test_fillet_check_beside_the_beam_model(paper_report: flexure.DesignReport) -> None:
+    # The default report adds the plate model's fillet peak to the beam analysis: the
+    # beam network sees 0.45 GPa on the paper's pivot, the fillets (plate, r / 4 mesh)
+    # 0.78 GPa; the reference is the same plate model run on its own, and the paper's
+    # stress claim is judged by the larger peak.
+    fc = paper_report.fillet_check
+    assert fc is not None and fc.model == "plate"
+    alone = flexure.analyze(paper_report.design, flexure.PlateModelOptions(),
+                            flexure.AnalysisOptions(drift=False, n_modes=0))
+    assert fc.peak_von_mises == pytest.approx(alone.peak_von_mises, rel=1e-9)
+    assert fc.peak_von_mises > 1.5 * paper_report.analysis.peak_von_mises
+    m = paper_report.design.material
+    assert fc.fatigue_safety_factor == pytest.approx(m.fatigue_strength / fc.peak_von_mises)
+    stress_row = next(c for c in paper_report.comparisons if "0.8 GPa" in c["claim"])
+    assert stress_row["computed"] == pytest.approx(fc.peak_von_mises * 1e-9)
+    data = json.loads(report_json(paper_report))
+    assert data["fillet_check"]["peak_von_mises_Pa"] == pytest.approx(fc.peak_von_mises)
+    assert len(data["fillet_check"]["peak_location_m"]) == 3
+    skipped = flexure.report(paper_report.design, with_resonance=False, fillet_check=False)
+    assert skipped.fillet_check is None
+    assert report_json(skipped).count('"fillet_check": null') == 1
