@@ -56,8 +56,8 @@ class SolidModelOptions:
         Grade the in-plane mesh from ``fillet_mesh_size`` on the fillets to
         ``mesh_size`` as the plate model does.  Default False: the refined solid
         costs ~4x the elements (10x the time on the nonlinear path to 60 deg of
-        the paper's pivot), and k_t and T(theta) do not need it (< 0.1 %); turn it
-        on for the peak stress at the fillets.
+        the paper's pivot), and k_t and T(theta) hardly need it (the plate model's
+        k_t moves by 0.12 % with it); turn it on for the peak stress at the fillets.
     fillet_mesh_size : float or None, m
         In-plane edge on the fillets with ``refine_fillets`` (default
         fillet_radius / 4 at the default mesh size, in proportion for others).
