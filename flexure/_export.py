@@ -16,6 +16,7 @@ from flexure._designs import LeafPivot, PivotDesign, SerpentinePivot
 from flexure._errors import DesignError
 from flexure._layout import Layout, layout
 from flexure._outline import outline
+from flexure._validate import check_length
 
 __all__ = ["EXPORT_FORMATS", "default_fillet_mesh_size", "default_mesh_size", "export",
            "fillet_refinement", "mesh_regions", "pivot_meshes"]
@@ -66,12 +67,9 @@ def fillet_refinement(design: PivotDesign, mesh_size: float,
     if not refine:
         return None, math.inf
     f = default_fillet_mesh_size(design, mesh_size) if fillet_mesh_size is None \
-        else float(fillet_mesh_size)
+        else check_length("fillet_mesh_size", fillet_mesh_size)
     if f is None or design.fillet_radius <= 0 or f >= mesh_size:
         return None, math.inf
-    if not (np.isfinite(f) and f > 0):
-        raise DesignError(f"fillet_mesh_size = {fillet_mesh_size!r} must be a length > 0",
-                          field="fillet_mesh_size")
     # Arcs up to the fillet radius (kerf compensation makes inner fillets smaller);
     # the pads' bolt holes are larger and keep the coarse mesh.
     return f, design.fillet_radius * (1 + 1e-6)

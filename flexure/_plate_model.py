@@ -31,6 +31,7 @@ from flexure._continuum_common import (
 from flexure._designs import PivotDesign
 from flexure._errors import DesignError
 from flexure._results import PivotAnalysis, StrokeCurve
+from flexure._validate import check_length
 
 __all__ = ["PlateModelOptions", "analyze_plate"]
 
@@ -68,14 +69,9 @@ class PlateModelOptions:
     solver: fem.SolverOptions = field(default_factory=fem.SolverOptions)
 
     def __post_init__(self) -> None:
-        if self.fillet_mesh_size is not None and not (np.isfinite(self.fillet_mesh_size)
-                                                      and self.fillet_mesh_size > 0):
-            raise DesignError(f"fillet_mesh_size = {self.fillet_mesh_size!r} must be a "
-                              "length > 0", field="fillet_mesh_size")
-        if self.mesh_size is not None and not (np.isfinite(self.mesh_size)
-                                               and self.mesh_size > 0):
-            raise DesignError(f"mesh_size = {self.mesh_size!r} must be a length > 0",
-                              field="mesh_size")
+        for name in ("mesh_size", "fillet_mesh_size"):
+            if getattr(self, name) is not None:
+                check_length(name, getattr(self, name))
         if not (np.isfinite(self.shear_correction) and self.shear_correction > 0):
             raise DesignError(f"shear_correction = {self.shear_correction!r} must be > 0",
                               field="shear_correction")

@@ -40,6 +40,7 @@ from flexure._continuum_common import (
 from flexure._designs import PivotDesign
 from flexure._errors import DesignError
 from flexure._results import PivotAnalysis, StrokeCurve
+from flexure._validate import check_length
 
 __all__ = ["SolidModelOptions", "analyze_solid"]
 
@@ -86,14 +87,9 @@ class SolidModelOptions:
     newton: fem.NonlinearOptions | None = None
 
     def __post_init__(self) -> None:
-        if self.fillet_mesh_size is not None and not (np.isfinite(self.fillet_mesh_size)
-                                                      and self.fillet_mesh_size > 0):
-            raise DesignError(f"fillet_mesh_size = {self.fillet_mesh_size!r} must be a "
-                              "length > 0", field="fillet_mesh_size")
-        if self.mesh_size is not None and not (np.isfinite(self.mesh_size)
-                                               and self.mesh_size > 0):
-            raise DesignError(f"mesh_size = {self.mesh_size!r} must be a length > 0",
-                              field="mesh_size")
+        for name in ("mesh_size", "fillet_mesh_size"):
+            if getattr(self, name) is not None:
+                check_length(name, getattr(self, name))
         if isinstance(self.layers, bool) or not isinstance(self.layers, int) \
                 or not 1 <= self.layers <= 16:
             raise DesignError(f"layers = {self.layers!r} must be an integer in [1, 16]",

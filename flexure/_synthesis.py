@@ -17,9 +17,10 @@ The search, for each design family (:data:`flexure._synthesis_families.FAMILIES`
    footprint area with k_t on target and the peak von Mises stress at or
    below the limit along the whole stroke to ``angle``;
 3. with ``verify="auto"``, calibration of the best few combinations to the
-   plate model (:mod:`flexure._synthesis_calibration`: each corrected by its
-   own plate / beam ratios of k_t and peak stress until its plate
-   verification passes; optionally over several fillet radii);
+   plate model (:mod:`flexure._synthesis_calibration`: each that misses in the
+   plate model is searched again, first with the beam model for targets scaled
+   by its own plate / beam ratios, then with the plate model itself;
+   optionally over several fillet radii);
 4. ranking (footprint area, then stress margin; or margin first) and
    verification of the best ``n_best`` with the plate model (``"auto"``) or
    the beam model with 16 elements per beam (``"beam"``); a candidate is
@@ -180,8 +181,9 @@ def _candidate(o: SearchOutcome, target: SynthesisTarget,
                verification: Verification | None = None) -> SynthesisCandidate:
     """The candidate of an outcome: numbers against the original targets, but
     ``feasible`` in the search model against the calibrated ones (stiffness /
-    calibration[0], stress limit / calibration[1]; the corrected searches aim
-    within a quarter of the tolerance, so this holds them to half of it)."""
+    calibration[0], stress limit / calibration[1]).  A calibrated candidate's
+    factors are its own plate / beam ratios, so this repeats its plate check, held
+    to half the stiffness tolerance (the plate search aims within a quarter)."""
     kf, sf = calibration
     p = o.problem
     assert o.design is not None
@@ -284,7 +286,7 @@ def synthesize(target_stiffness: float, *, angle: float = math.radians(60.0),
         Default: the template's radius only.  Radii the design cannot take
         (>= gap / 2, > beam width / 2) are skipped.
     calibration : CalibrationOptions
-        Passes and combinations of the calibration to the plate model.
+        Combinations, aims and budgets of the calibration to the plate model.
     jobs : int
         Worker processes for the FE searches.
     progress : callable, optional
@@ -377,8 +379,8 @@ def synthesize(target_stiffness: float, *, angle: float = math.radians(60.0),
     verified: dict[Key, Verification] = {}
     if verify == "auto" and latest:
         # Calibration to the plate model (flexure._synthesis_calibration): the
-        # best few combinations by the search model, each corrected by its own
-        # plate / beam ratios until its plate verification passes.
+        # best few combinations by the search model, each that misses in the plate
+        # model searched again, finally in the plate model itself.
         first = _ranked([_candidate(o, target) for o in latest.values()], rank_by)
         pool = [_key(c) for c in first[:calibration.combinations]]
         done = calibrate(latest, pool, target, fillet_radii, calibration,

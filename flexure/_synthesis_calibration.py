@@ -48,7 +48,7 @@ TRUST = 2.0
 
 @dataclass(frozen=True)
 class CalibrationOptions:
-    """Settings of the calibration loop.
+    """Settings of the calibration to the plate model.
 
     Attributes
     ----------
@@ -127,6 +127,18 @@ def _with_fillet(o: SearchOutcome, radius: float) -> SearchOutcome | None:
     return replace(o, problem=problem, design=design, outline_error="")
 
 
+def _free_connector(p: ComboProblem, design: PivotDesign, c_max: float
+                    ) -> tuple[float, float, float] | None:
+    """``ComboProblem.connector`` bounds (c0, c_min, c_max) that free ``design``'s
+    connector from its length, down to the template's (or the minimum feature);
+    None for leaves."""
+    if not (isinstance(p.template, SerpentinePivot) and isinstance(design, SerpentinePivot)):
+        return None
+    c0 = design.connector_length
+    c_lo = max(min(p.template.connector_length, c0), p.template.min_feature)
+    return (c0, c_lo, max(c0, c_max))
+
+
 def _recalibrated(o: SearchOutcome, target: SynthesisTarget, factors: tuple[float, float],
                   opts: CalibrationOptions) -> ComboProblem:
     """``o``'s problem for targets scaled by ``factors`` (plate / beam ratios of k_t
@@ -135,11 +147,7 @@ def _recalibrated(o: SearchOutcome, target: SynthesisTarget, factors: tuple[floa
     assert design is not None
     kf, sf = factors
     start = (getattr(design, p.family.length_field), getattr(design, p.family.width_field))
-    connector = None
-    if isinstance(p.template, SerpentinePivot) and isinstance(design, SerpentinePivot):
-        c0 = design.connector_length
-        c_lo = max(min(p.template.connector_length, c0), p.template.min_feature)
-        connector = (c0, c_lo, max(c0, _CONNECTOR_MAX))
+    connector = _free_connector(p, design, _CONNECTOR_MAX)
     (l_lo, l_hi), (w_lo, w_hi) = p.bounds
     bounds = ((min(l_lo, start[0]), max(l_hi, start[0])),
               (min(w_lo, start[1]), max(w_hi, start[1])))
@@ -166,25 +174,24 @@ def polish(o: SearchOutcome, target: SynthesisTarget, opts: CalibrationOptions) 
     footprint with k_t on target and the peak stress within the limit), now
     with the plate model's k_t and peak von Mises, the connector length free
     (serpentines: the connectors' torsion stress, concentrated at the fillets,
-    does not depend on the beams), forward-difference gradients of step 2e-2,
-    the stiffness aimed within ``stiffness_aim * tolerance`` and the stress
-    ``stress_aim`` inside the limit.  The plate design found is analysed with
-    the search model again (for its numbers) and verified by the plate model.
+    does not depend on the beams), a trust region of x2 about the start,
+    forward-difference gradients of step 5e-2 (the stress row from the p = 16
+    norm of :func:`flexure._synthesis_search.smooth_peak`), the stiffness aimed
+    within ``stiffness_aim * tolerance`` and the stress ``stress_aim`` inside the
+    limit.  An answer still over the limit is scaled up (:func:`_repair`).  The
+    plate design found is analysed with the search model again (for its numbers)
+    and verified by the plate model.
     """
     from flexure._plate_model import PlateModelOptions
 
     p, d0 = o.problem, o.design
     assert d0 is not None
     start = (getattr(d0, p.family.length_field), getattr(d0, p.family.width_field))
-    connector = None
     # A trust region of x / TRUST .. x * TRUST about the start: the plate model's
     # mesh grows with the pivot, and far designs are not what the start promised.
-    if isinstance(d0, SerpentinePivot) and isinstance(p.template, SerpentinePivot):
-        c0 = d0.connector_length
-        c_lo = max(min(p.template.connector_length, c0), p.template.min_feature)
-        c_hi = max(c0, min(_CONNECTOR_MAX, p.connector_ratio * start[1] * TRUST,
-                           c0 * TRUST * TRUST))
-        connector = (c0, c_lo, c_hi)
+    c0 = getattr(d0, "connector_length", 0.0)
+    connector = _free_connector(p, d0, min(_CONNECTOR_MAX, p.connector_ratio * start[1] * TRUST,
+                                           c0 * TRUST * TRUST))
     (l_lo, l_hi), (w_lo, w_hi) = p.bounds
     plate_problem = replace(
         p, start=start, connector=connector, model=PlateModelOptions(),

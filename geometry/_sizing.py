@@ -19,7 +19,7 @@ IJNME 33, 1992: the size follows the stress gradient).
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 from numpy.typing import NDArray
@@ -52,13 +52,14 @@ class ArcSizing:
     edge: float
     grading: float
     max_edge: float
+    _tree: cKDTree | None = field(init=False, repr=False)
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "_tree", cKDTree(self.points) if len(self.points) else None)
 
     def __call__(self, x: NDArray[np.float64]) -> NDArray[np.float64]:
         """Target edge at points ``x`` (shape (m, 2)) -> shape (m,)."""
-        tree = self.__dict__["_tree"]
+        tree = self._tree
         if tree is None:
             return np.full(len(x), self.max_edge)
         d, _ = tree.query(x)
