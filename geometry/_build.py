@@ -21,6 +21,7 @@ from geometry._polyops import (
     fmt_um,
     hole_count,
     rings,
+    round_offset,
     section_from_rings,
     signed_area,
 )
@@ -224,7 +225,7 @@ def build_outline(
     # 5. Kerf compensation.
     path = part
     if k > 0.0:
-        path = part.offset(k / 2, m3d.JoinType.Round, circular_segments=nseg)
+        path = round_offset(part, k / 2, nseg)
         _require_connected(path, "the kerf-compensated laser path")
         if hole_count(path) != hole_count(part):
             raise GeometryError(

@@ -28,11 +28,10 @@ import manifold3d as m3d
 import numpy as np
 from numpy.typing import NDArray
 
-from geometry._polyops import rings, signed_area, turning_angles
+from geometry._polyops import rings, round_offset, signed_area, turning_angles
 
 __all__ = ["Residue", "analyse_residue", "closing", "opening"]
 
-_ROUND = m3d.JoinType.Round
 _ON_TOL = 1e-4  # µm: a base vertex within this of a residue piece touches it
 _AREA_SLACK = 1.05  # allowance for the polygonal round joins
 
@@ -45,16 +44,12 @@ def closing(cs: m3d.CrossSection, radius: float, segments: int) -> m3d.CrossSect
     (Finer dilation joins would shrink them but make Clipper's erosion
     quadratic: 22 s at 16× for the serpentine.)
     """
-    return cs.offset(radius, _ROUND, circular_segments=segments).offset(
-        -radius, _ROUND, circular_segments=segments
-    )
+    return round_offset(round_offset(cs, radius, segments), -radius, segments)
 
 
 def opening(cs: m3d.CrossSection, radius: float, segments: int) -> m3d.CrossSection:
     """Erode then dilate by ``radius`` (µm) with round joins of ``segments`` per turn."""
-    return cs.offset(-radius, _ROUND, circular_segments=segments).offset(
-        radius, _ROUND, circular_segments=segments
-    )
+    return round_offset(round_offset(cs, -radius, segments), radius, segments)
 
 
 @dataclass(frozen=True)

@@ -29,6 +29,7 @@ __all__ = [
     "hole_count",
     "interior_point",
     "rings",
+    "round_offset",
     "section_from_rings",
     "signed_area",
     "turning_angles",
@@ -173,6 +174,31 @@ def section_from_rings(rings_: Sequence[NDArray[np.float64]]) -> m3d.CrossSectio
     if not rings_:
         return m3d.CrossSection()
     return m3d.CrossSection([np.ascontiguousarray(r, dtype=np.float64) for r in rings_])
+
+
+_QUALITY_KEYWORD = hasattr(m3d, "CircularQuality")
+"""manifold3d >= 4 takes ``quality=`` where 3.x took ``circular_segments=``."""
+
+
+def round_offset(cs: m3d.CrossSection, delta: float, segments: int) -> m3d.CrossSection:
+    """Offset with round joins of ``segments`` per full turn, on manifold3d 3.x and 4.x.
+
+    manifold3d 4.0 renamed ``CrossSection.offset``'s ``circular_segments=`` to
+    ``quality=`` (an int there still means segments per 360°); this is the one
+    place that knows.
+
+    Parameters
+    ----------
+    cs : manifold3d.CrossSection
+        Region to offset (µm).
+    delta : float, µm
+        Offset distance; positive grows the material.
+    segments : int
+        Segments per 360° of the round joins.
+    """
+    if _QUALITY_KEYWORD:
+        return cs.offset(delta, m3d.JoinType.Round, quality=segments)
+    return cs.offset(delta, m3d.JoinType.Round, circular_segments=segments)
 
 
 def rings(cs: m3d.CrossSection) -> list[NDArray[np.float64]]:
