@@ -51,8 +51,7 @@ from flexure._synthesis import (
 )
 from flexure._tolerance import ToleranceAnalysis, ToleranceEffect, perturb, tolerance_analysis
 from flexure._units import format_quantity, parse_quantity, to_unit
-
-__version__ = "0.1.0"
+from flexure._version import __version__
 
 __all__ = [
     "EXPORT_FORMATS",

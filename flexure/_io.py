@@ -1,37 +1,18 @@
-"""Atomic file writes: a temporary file in the target folder, fsync, then rename."""
+"""Atomic file writes (:func:`geometry.atomic_write_bytes`) and JSON-ready values."""
 
 from __future__ import annotations
 
 import io
 import math
 import os
-import tempfile
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
+from geometry import atomic_write_bytes
+
 __all__ = ["atomic_write_bytes", "atomic_write_text", "json_ready", "save_figure"]
-
-
-def atomic_write_bytes(path: str | os.PathLike[str], data: bytes) -> Path:
-    """Write ``data`` to ``path`` so that it is either complete or absent.
-
-    The folder must exist (a missing or unwritable one raises ``OSError``).
-    """
-    p = Path(path)
-    fd, tmp = tempfile.mkstemp(prefix=f".{p.name}.", suffix=".tmp", dir=p.parent)
-    try:
-        with os.fdopen(fd, "wb") as fh:
-            fh.write(data)
-            fh.flush()
-            os.fsync(fh.fileno())
-        os.chmod(tmp, 0o644)
-        os.replace(tmp, p)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
-    return p
 
 
 def atomic_write_text(path: str | os.PathLike[str], text: str) -> Path:

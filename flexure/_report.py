@@ -53,20 +53,25 @@ PAPER_CLAIMS = (
 )
 
 
+#: Distributions whose release can change a result, as named on PyPI.
+_RESULT_LIBRARIES = ("numpy", "scipy", "scikit-fem", "manifold3d", "triangle", "trimesh",
+                     "meshio", "ezdxf", "cvxopt", "pyamg", "pint", "matplotlib")
+
+
 def versions() -> dict[str, str]:
-    """Versions of flexure and the numerical libraries it ran with."""
-    import manifold3d
-    import scipy
-    import skfem
+    """Versions of flexure, Python and the libraries it ran with (installed distributions)."""
+    from importlib import metadata
 
-    import flexure
+    from flexure._version import __version__
 
-    def v(mod: Any) -> str:
-        return str(getattr(mod, "__version__", "unknown"))
+    def v(name: str) -> str:
+        try:
+            return metadata.version(name)
+        except metadata.PackageNotFoundError:
+            return "not installed"
 
-    return {"flexure": flexure.__version__, "python": platform.python_version(),
-            "numpy": np.__version__, "scipy": scipy.__version__, "skfem": v(skfem),
-            "manifold3d": v(manifold3d)}
+    return {"flexure": __version__, "python": platform.python_version(),
+            **{name: v(name) for name in _RESULT_LIBRARIES}}
 
 
 @dataclass(frozen=True, eq=False)

@@ -22,11 +22,12 @@ Pipeline
 ``mesh_outline`` (:class:`TriMesh2D`) → ``extrude_mesh`` (:class:`TetMesh`,
 ``to_quadratic()`` → :class:`Tet10Mesh`) / ``extrude_prisms``
 (:class:`PrismMesh`); writers ``write_dxf``, ``write_svg``, ``write_solid``,
-``write_mesh``, ``write_png`` (all atomic).
+``write_mesh``, ``write_png`` (all atomic: ``atomic_path``, ``atomic_write_bytes``).
 """
 
 from __future__ import annotations
 
+from geometry._atomic import atomic_path, atomic_write_bytes
 from geometry._build import Circle, HoleSpec, build_outline
 from geometry._drawing import Dimension, write_png
 from geometry._errors import GeometryError
@@ -51,6 +52,8 @@ __all__ = [
     "Tet10Mesh",
     "TetMesh",
     "TriMesh2D",
+    "atomic_path",
+    "atomic_write_bytes",
     "build_outline",
     "extrude",
     "extrude_mesh",

@@ -8,7 +8,7 @@ import tempfile
 from collections.abc import Iterator
 from pathlib import Path
 
-__all__ = ["atomic_path"]
+__all__ = ["atomic_path", "atomic_write_bytes"]
 
 
 def _fail(exc: OSError, target: Path) -> OSError:
@@ -69,3 +69,19 @@ def atomic_path(path: str | os.PathLike[str]) -> Iterator[Path]:
             os.fsync(dfd)
         finally:
             os.close(dfd)
+
+
+def atomic_write_bytes(path: str | os.PathLike[str], data: bytes) -> Path:
+    """Write ``data`` to ``path`` so that it is either complete or absent.
+
+    See :func:`atomic_path`: the file gets the permissions of a file the user
+    creates (``0o666 & ~umask``), and a failure leaves an existing file as it was.
+
+    Returns
+    -------
+    Path
+        ``path``.
+    """
+    with atomic_path(path) as tmp:
+        tmp.write_bytes(data)
+    return Path(os.fspath(path))

@@ -63,6 +63,12 @@ def write_dxf(
             for (x, y), b in zip(c.vertices, c.bulges, strict=True)
         ]
         msp.add_lwpolyline(pts, format="xyb", close=True, dxfattribs={"layer": layer})
+    # ezdxf adds a CLASS for each entity type in use when saving, in the order of
+    # a set (so of the hash seed); registered here in sorted order first, the
+    # CLASSES section is the same from run to run.  ($TDUPDATE and $VERSIONGUID
+    # stay what they are: the time and identity of this save.)
+    for dxftype in sorted(doc.entitydb.dxf_types_in_use()):
+        doc.classes.add_class(dxftype)
     target = Path(os.fspath(path))
     with atomic_path(target) as tmp:
         doc.saveas(tmp)

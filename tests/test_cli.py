@@ -3,6 +3,8 @@
 from __future__ import annotations
 
 import json
+import os
+import stat
 import subprocess
 import sys
 from pathlib import Path
@@ -94,15 +96,38 @@ def test_solver_failure_exits_1(monkeypatch: pytest.MonkeyPatch, tmp_path: Path,
     assert not (tmp_path / "r").exists()
 
 
+def _without_versions(report_json: bytes) -> bytes:
+    """The report's bytes with the "versions" block (the last key) cut off."""
+    cut = report_json.rindex(b'"versions"')
+    return report_json[:cut]
+
+
 def test_report_json_and_files(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
-    code, out, _ = run(["report", "--out", str(tmp_path), "--json"], capsys)
+    # Written under a umask of 027, every file must get the mode a file created by the
+    # user gets (0o666 & ~umask = 0o640), not mkstemp's 0o600 or a fixed 0o644.
+    mask = os.umask(0o027)
+    try:
+        code, out, _ = run(["report", "--out", str(tmp_path / "a"), "--json"], capsys)
+    finally:
+        os.umask(mask)
     assert code == 0
     data = json.loads(out)
     assert data["model"] == "beam" and data["max_rotation_deg"] == pytest.approx(60)
-    names = {p.name for p in tmp_path.iterdir()}
+    files = {p.name: p for p in (tmp_path / "a").iterdir()}
     assert {"report.json", "report.md", "pivot.dxf", "pivot.svg", "torque_angle.png",
-            "stress_angle.png", "von_mises.png", "stroke.png"} <= names
-    assert json.loads((tmp_path / "report.json").read_text()) == data
+            "stress_angle.png", "von_mises.png", "stroke.png"} <= set(files)
+    assert {n: oct(stat.S_IMODE(p.stat().st_mode)) for n, p in files.items()} == {
+        n: oct(0o640) for n in files}
+    assert json.loads((tmp_path / "a" / "report.json").read_text()) == data
+    # The same input gives the same report.json, byte for byte apart from the versions
+    # block, in another process with another hash seed (ARPACK's start vector, set
+    # iteration order, ... must not leak into the result).
+    again = subprocess.run([sys.executable, "-m", "cli", "report", "--out", str(tmp_path / "b")],
+                           capture_output=True, text=True, timeout=600,
+                           env={**os.environ, "PYTHONHASHSEED": "12345", "MPLBACKEND": "Agg"})
+    assert again.returncode == 0, again.stderr
+    first, second = ((tmp_path / d / "report.json").read_bytes() for d in ("a", "b"))
+    assert _without_versions(first) == _without_versions(second)
 
 
 def test_subprocess_entry_points(tmp_path: Path) -> None:

@@ -103,7 +103,8 @@ class FrameModes:
     omega : (k,) float, rad/s
     modes : (k, n, 6) float
         Mass-normalised mode shapes (``phi^T M phi = 1``, units m/sqrt(kg), rad/(sqrt(kg) m)),
-        slaves included.
+        slaves included; the sign is fixed so that the largest free DOF is positive.
+        The result is the same from run to run (ARPACK starts from a seeded vector).
     """
 
     frequencies: _F
@@ -223,11 +224,17 @@ def frame_modes(
         mu, vec = mu[::-1], vec[:, ::-1]
         w2 = 1.0 / mu - shift
     else:
-        w2, vec = spla.eigsh(kf, k=n_modes, M=mf, sigma=-shift, which="LM")
+        # A fixed start vector: ARPACK's default is random, and the modes would
+        # change in the last digits from run to run.  A seeded generic vector, not
+        # ones(), which is orthogonal to the antisymmetric modes of a mirrored part.
+        v0 = np.random.default_rng(0).standard_normal(nf)
+        w2, vec = spla.eigsh(kf, k=n_modes, M=mf, sigma=-shift, which="LM", v0=v0)
         order = np.argsort(w2)
         w2, vec = w2[order], vec[:, order]
     norm = np.sqrt(np.einsum("ik,ik->k", vec, mf @ vec))
-    vec = vec / norm
+    # Mass-normalised, with the sign fixed: the largest component is positive.
+    big = vec[np.argmax(np.abs(vec), axis=0), np.arange(vec.shape[1])]
+    vec = vec * (np.where(big < 0.0, -1.0, 1.0) / norm)
     modes = np.empty((n_modes, model.n_nodes, 6))
     for i in range(n_modes):
         u = np.zeros(sys.ndof)

@@ -7,9 +7,9 @@ into place, so a reader never sees a half-written image.
 
 from __future__ import annotations
 
+import io
 import math
 import os
-import tempfile
 from pathlib import Path
 
 import numpy as np
@@ -18,23 +18,16 @@ from matplotlib.figure import Figure
 
 from flexure._dynamics._continuation import FrequencyResponse
 from flexure._dynamics._results import PeriodicSolution, TransientResult
+from geometry import atomic_write_bytes
 
 __all__ = ["plot_frequency_response", "plot_phase_portrait", "plot_time_history"]
 
 
 def _save(fig: Figure, path: str | os.PathLike[str]) -> Path:
-    target = Path(path)
     FigureCanvasAgg(fig)
-    fd, tmp = tempfile.mkstemp(prefix=f".{target.name}.", suffix=".tmp", dir=target.parent)
-    try:
-        with os.fdopen(fd, "wb") as handle:
-            fig.savefig(handle, format="png", dpi=120)
-        os.replace(tmp, target)
-    except BaseException:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
-        raise
-    return target
+    buf = io.BytesIO()
+    fig.savefig(buf, format="png", dpi=120)
+    return atomic_write_bytes(path, buf.getvalue())
 
 
 def _drive_label(model: str) -> tuple[str, float]:

@@ -46,6 +46,14 @@ def test_dense_and_sparse_paths_agree() -> None:
     d = frame_modes(model, lc, n_modes=5)
     s = frame_modes(model, lc, n_modes=5, dense_limit=10)
     assert np.allclose(d.frequencies, s.frequencies, rtol=1e-9)
+    # The ARPACK path is repeatable bit for bit (seeded start vector) and both paths
+    # fix the sign of each mode the same way (largest component positive): the shapes
+    # agree.  The cantilever's two bending planes have equal frequencies only for a
+    # square section; SEC is not square, so every mode is simple and its shape unique.
+    again = frame_modes(model, lc, n_modes=5, dense_limit=10)
+    assert np.array_equal(s.frequencies, again.frequencies)
+    assert np.array_equal(s.modes, again.modes)
+    assert np.allclose(d.modes, s.modes, rtol=1e-6, atol=1e-6 * np.abs(d.modes).max())
 
 
 def test_tip_mass_exact_and_rayleigh() -> None:

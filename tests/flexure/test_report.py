@@ -37,7 +37,7 @@ def test_json_schema(paper_report: flexure.DesignReport) -> None:
     assert set(data["resonance"]) >= {"frequency_Hz", "stroke_amplitude_deg", "steady_state",
                                       "resonant_mass_kg"}
     assert data["resonance"]["steady_state"] is True
-    assert set(data["versions"]) >= {"flexure", "numpy", "scipy", "skfem"}
+    assert set(data["versions"]) >= {"flexure", "numpy", "scipy", "scikit-fem", "manifold3d"}
     assert all(isinstance(f, float) for f in data["modes_Hz"])
     # every numeric top-level key names its unit (or is dimensionless by name)
     for key, value in data.items():

@@ -8,6 +8,7 @@ import numpy as np
 import pytest
 
 import flexure
+from flexure._solid_model import SolidModelOptions
 from flexure._synthesis import synthesize
 from flexure._synthesis_calibration import CalibrationOptions
 from flexure._synthesis_families import FAMILIES
@@ -94,26 +95,40 @@ def test_plate_verified_design_after_calibration() -> None:
     # The plate model sees the fillet stress concentrations the beam model cannot:
     # the beam-model optimum of the 8-beam serpentine verifies in the plate model
     # at k_t -1 % and a stress margin of -29 % (1.4 GPa for the 0.8 GPa limit, the
-    # fillets refined to r / 4).  The calibration's plate search must return a
-    # design that meets both targets in the plate model, its own verification.
-    target = 20e-6
-    result = synthesize(target, angle=math.radians(60), max_stress=0.8e9,
+    # fillets refined to r / 4).  The contract: the accepted design meets both targets
+    # in the plate model, its own verification, and models that took no part in the
+    # search agree.  (How the search gets there -- its calibration factors, the number
+    # of passes -- moves with every numpy / scipy / triangle release and is not tested.)
+    target, limit = 20e-6, 0.8e9
+    result = synthesize(target, angle=math.radians(60), max_stress=limit,
                         families=("serpentine",), beams=(8,), n_best=1,
                         calibration=CalibrationOptions(combinations=1))
     best = result.best
     v = best.verification
     assert v is not None and v.model.startswith("plate"), v
-    assert abs(v.stiffness_error) <= result.target.tolerance
+    assert abs(v.stiffness / target - 1) <= result.target.tolerance
+    assert v.peak_von_mises <= limit
     assert v.stress_margin >= 0 and v.feasible and best.accepted
-    # The answer's plate numbers are the plate model's own for that design: an
-    # independent re-analysis gives the same k_t and stress.
+    # Re-analysed through the public API in the plate model (a new mesh and solve),
+    # the design meets the same targets.
     again = flexure.analyze(best.design, flexure.PlateModelOptions(),
                             flexure.AnalysisOptions(max_rotation=math.radians(60),
                                                     drift=False, n_modes=0))
-    assert again.stiffness_linear == pytest.approx(v.stiffness, rel=1e-9)
-    assert again.peak_von_mises <= 0.8e9
+    assert abs(again.stiffness_linear / target - 1) <= result.target.tolerance
+    assert again.peak_von_mises <= limit
+    # An independent model: the linear quadratic-tet solid (h = 50 um, 2 layers), which
+    # agrees with the plate on k_t to 0.5 % on the presets (test_cross_model.py), gives
+    # the target within the synthesis tolerance plus that model difference.
+    solid = flexure.analyze(best.design, SolidModelOptions(nonlinear=False, mesh_size=50e-6),
+                            flexure.AnalysisOptions(drift=False, n_modes=0, n_steps=2))
+    assert abs(solid.stiffness_linear / target - 1) <= result.target.tolerance + 0.005
+    # The reason for the plate verification: the beam network, blind to the fillets,
+    # reads the same design's peak stress far lower (0.45 vs 0.78 GPa on the paper's
+    # pivot, README), so its stress could not have been trusted.
+    beam = flexure.analyze(best.design, options=flexure.AnalysisOptions(
+        max_rotation=math.radians(60), drift=False, n_modes=0))
+    assert beam.peak_von_mises < v.peak_von_mises / 1.2
     kf, sf = result.calibration
-    assert 0.95 < kf < 1.05 and sf > 1.2  # plate stress well above the beam model's
     d = result.as_dict()
     assert d["calibration"] == {"stiffness_factor": kf, "stress_factor": sf}
     assert d["best"] == 0 and d["candidates"][0]["accepted"] is True
