@@ -7,7 +7,9 @@ constraints file may not carry them, and the extra's own packages are then
 resolved to releases compatible with the pinned one.  A requirement without a
 ``>=`` bound is an error: every dependency must declare its tested minimum.
 
-Usage: ``python .ci/min_constraints.py [group ...] > constraints.txt``
+Usage: ``python .ci/min_constraints.py [group ...] > constraints.txt``;
+``python .ci/min_constraints.py --check constraints.txt`` then confirms that each
+pinned distribution (whose marker applies) is installed at exactly its pin.
 """
 
 from __future__ import annotations
@@ -44,7 +46,36 @@ def pins(requirements: list[str]) -> list[str]:
     return out
 
 
+def check(constraints: Path) -> int:
+    """Exit status 1 unless every applicable pin is the installed version."""
+    from importlib import metadata
+
+    from packaging.requirements import Requirement
+
+    bad = []
+    for line in constraints.read_text("utf-8").splitlines():
+        if not line.strip() or line.startswith("#"):
+            continue
+        req = Requirement(line)
+        if req.marker is not None and not req.marker.evaluate():
+            continue
+        try:
+            have = metadata.version(req.name)
+        except metadata.PackageNotFoundError:
+            have = "not installed"
+        ok = have != "not installed" and req.specifier.contains(have, prereleases=True)
+        print(f"{req.name} {have}" + ("" if ok else f"  (pinned {req.specifier})"))
+        if not ok:
+            bad.append(req.name)
+    if bad:
+        print(f"not at the declared minimum: {', '.join(bad)}", file=sys.stderr)
+        return 1
+    return 0
+
+
 def main(argv: list[str]) -> int:
+    if argv[:1] == ["--check"] and len(argv) == 2:
+        return check(Path(argv[1]))
     project = tomllib.loads(
         (Path(__file__).resolve().parent.parent / "pyproject.toml").read_text("utf-8")
     )["project"]

@@ -104,16 +104,12 @@ def test_general_section_and_errors() -> None:
         solve_frame(model, FrameLoadCase.create(3))
 
 
-def test_200_elements_linear_is_fast() -> None:
-    # Not a benchmark: a generous bound catching accidental de-vectorisation (target: a few ms).
-    import time
-
+def test_200_elements_tip_deflection() -> None:
+    # Cantilever tip load: w = P L^3 / (3 E I) (Euler-Bernoulli, exact for cubic elements).
+    # (Its speed is measured in bench/bench_frame.py.)
     model = cantilever(200)
     lc = FrameLoadCase.create(201, clamped=[0], forces={200: [0, 1e-3, 1e-3, 0, 0, 0]})
-    solve_frame(model, lc)
-    t = time.perf_counter()
     res = solve_frame(model, lc)
-    assert time.perf_counter() - t < 0.25
     assert res.displacements[200, 2] == pytest.approx(1e-3 * L**3 / (3 * E * SEC.Iy), rel=1e-7)
 
 

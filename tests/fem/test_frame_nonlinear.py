@@ -50,8 +50,8 @@ def test_end_moment_rolls_into_circle(n_el: int) -> None:
         r_ex = rotvec_to_matrix(np.array([0.0, -th, 0.0]))
         assert np.allclose(step.rotations[n_el], r_ex, atol=1e-8)
     assert np.max(np.abs(res.final.positions[n_el])) < 1e-9 * L  # back at the root
-    # the finite-rotation chord predictor is exact for the first step (was 6 per step)
-    assert res.iterations[0] <= 2 and np.all(res.iterations <= 5)
+    # (Iteration counts of the chord predictor: bench/bench_frame.py.)
+    assert all(s.substeps == 1 for s in res.steps)
 
 
 def test_linear_local_strain_error_is_second_order() -> None:
@@ -257,8 +257,6 @@ def test_rigid_serpentine_in_one_to_six_steps() -> None:
         assert path.final.reactions[master, 3] == pytest.approx(ref.reactions[master, 3], rel=1e-8)
         assert np.allclose(path.final.positions, ref.positions, rtol=0, atol=1e-9 * L)
         assert np.array_equal(path.final.rotations[master], rotvec_to_matrix([np.pi / 3, 0, 0]))
-    its = {n: int(p.iterations.sum()) for n, p in paths.items()}
-    assert its[1] <= 10 and its[2] <= 14 and its[6] <= 30, its  # observed 7, 10, 23
     assert 15e-6 < ref.reactions[master, 3] / (np.pi / 3) < 25e-6  # ~20 uNm/rad
 
 

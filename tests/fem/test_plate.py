@@ -157,7 +157,10 @@ def test_pure_bending_stress_and_torque(tmp_path) -> None:
         f = write_plate_result(tmp_path / f"plate{suffix}", r)
         back = meshio.read(f)
         assert np.allclose(back.point_data["von_mises_top"], r.von_mises_top)
-    assert sorted(x.name for x in tmp_path.iterdir()) == ["plate.h5", "plate.vtu", "plate.xdmf"]
+    # The two files asked for (XDMF may add its heavy-data sidecar), no temporary left.
+    names = {x.name for x in tmp_path.iterdir()}
+    assert {"plate.vtu", "plate.xdmf"} <= names and names <= {"plate.vtu", "plate.xdmf",
+                                                              "plate.h5"}
 
 
 def test_plate_input_errors() -> None:

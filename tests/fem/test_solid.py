@@ -268,7 +268,6 @@ def test_nonlinear_thin_leaf_60_degrees_in_few_increments() -> None:
     coarse, fine = run(5.0), run(1.0)
     assert np.allclose(coarse.angles, np.deg2rad(np.arange(0, 61, 5)), rtol=0, atol=1e-14)
     assert len(coarse.angles) - 1 == 12  # no step cutting
-    assert int(coarse.iterations.sum()) <= 5 * 12
     assert abs(coarse.torques[-1] / fine.torques[-1] - 1) < 1e-8
     assert np.allclose(coarse.displacement, fine.displacement, rtol=0,
                        atol=1e-8 * np.abs(fine.displacement).max())

@@ -105,7 +105,11 @@ def test_convergence_with_elements_per_beam() -> None:
     # (co-rotational discretisation of the rotation field).  Reported, then checked.
     d = flexure.bhushan_tomlin()
     ns = [2, 4, 8, 16]
-    res = [flexure.analyze(d, BeamModelOptions(elements_per_beam=n), FAST) for n in ns]
+    # Newton tolerances well below the finest difference (8 -> 16 elements: ~7e-10 of T),
+    # so that the observed order is the discretisation's, not the solver's noise.
+    tight = dataclasses.replace(FAST, newton=fem.FrameNewtonOptions(force_tol=1e-12,
+                                                                    disp_tol=1e-12))
+    res = [flexure.analyze(d, BeamModelOptions(elements_per_beam=n), tight) for n in ns]
     k = np.array([r.stiffness_linear for r in res])
     t = np.array([r.torque_at_max for r in res])
     print("\nelements/beam   k_t (uN*m/rad)     T(60 deg) (uN*m)")

@@ -18,29 +18,42 @@ def paper() -> flexure.SerpentinePivot:
     return flexure.bhushan_tomlin()
 
 
-def test_graded_mesh_matches_the_uniform_mesh_of_the_fillet_size(paper) -> None:
+@pytest.fixture(scope="module")
+def fillet_study(paper) -> dict[str, flexure.PivotAnalysis]:
+    """The plate model on graded meshes (fillet elements 10, 5, 2.5 um, 25 um away),
+    uniform 25 um and uniform 5 um."""
+    def plate(**kw: object) -> flexure.PivotAnalysis:
+        return flexure.analyze(paper, flexure.PlateModelOptions(**kw), OPTS)
+
+    out = {f"graded {f * 1e6:g}": plate(fillet_mesh_size=f) for f in (10e-6, 5e-6, 2.5e-6)}
+    out["uniform 25"] = plate(refine_fillets=False)
+    out["uniform 5"] = plate(mesh_size=5e-6, refine_fillets=False)
+    return out
+
+
+def test_graded_mesh_matches_the_uniform_mesh_of_the_fillet_size(fillet_study) -> None:
     # Reference: the same plate model on a uniform mesh of the fillet element size
-    # (5 um = r / 4 everywhere).  Grading back to 25 um away from the fillets must
-    # keep the peak von Mises (it sits on a connector fillet) and k_t, with far
-    # fewer unknowns.  Measured: 781.9 vs 782.1 MPa, 113k vs 699k DOF.
-    graded = flexure.analyze(paper, flexure.PlateModelOptions(), OPTS)
-    uniform = flexure.analyze(paper, flexure.PlateModelOptions(mesh_size=5e-6,
-                                                               refine_fillets=False), OPTS)
+    # (5 um = r / 4 everywhere).  Grading back to 25 um away from the fillets must keep
+    # the peak von Mises (it sits on a connector fillet) to better than the
+    # discretisation error at that fillet size -- the change from one more halving of
+    # the fillet elements -- and k_t to 0.1 %, a twentieth of the 2 % k_t bar of the
+    # synthesis brief (k_t itself converges slowly in the far-field size, order < 1:
+    # 25 -> 12.5 um moves it by 1.9e-4), with far fewer unknowns.
+    graded, uniform = fillet_study["graded 5"], fillet_study["uniform 5"]
     assert graded.details["mesh"]["fillet_mesh_size_m"] == pytest.approx(5e-6)
     assert uniform.details["mesh"]["fillet_mesh_size_m"] is None
-    assert graded.peak_von_mises == pytest.approx(uniform.peak_von_mises, rel=0.01)
+    halving = abs(fillet_study["graded 2.5"].peak_von_mises - graded.peak_von_mises)
+    assert abs(graded.peak_von_mises - uniform.peak_von_mises) < halving
     assert graded.stiffness_linear == pytest.approx(uniform.stiffness_linear, rel=1e-3)
     assert graded.details["mesh"]["dof"] < 0.5 * uniform.details["mesh"]["dof"]
 
 
-def test_peak_stress_converges_under_fillet_refinement(paper) -> None:
+def test_peak_stress_converges_under_fillet_refinement(fillet_study) -> None:
     # Mesh-convergence rate at the fillets: 10, 5, 2.5 um.  The peak grows towards
     # its limit with shrinking increments (observed order ~1: a nodal peak of linear
     # elements), and the unrefined 25 um mesh is 17 % below the 2.5 um value.
-    peaks = [flexure.analyze(paper, flexure.PlateModelOptions(fillet_mesh_size=f),
-                             OPTS).peak_von_mises for f in (10e-6, 5e-6, 2.5e-6)]
-    coarse = flexure.analyze(paper, flexure.PlateModelOptions(refine_fillets=False),
-                             OPTS).peak_von_mises
+    peaks = [fillet_study[f"graded {f}"].peak_von_mises for f in ("10", "5", "2.5")]
+    coarse = fillet_study["uniform 25"].peak_von_mises
     d1, d2 = peaks[1] - peaks[0], peaks[2] - peaks[1]
     assert d1 > 0 and d2 > 0
     order = math.log2(d1 / d2)

@@ -120,3 +120,20 @@ def test_success_overwrites_with_normal_permissions(small: g.Outline, tmp_path: 
     os.umask(mask)
     assert target.stat().st_mode & 0o777 == 0o666 & ~mask
     assert os.listdir(tmp_path) == ["part.svg"]
+
+
+@pytest.mark.parametrize("umask", [0o022, 0o077])
+def test_written_files_get_the_umask_permissions(
+    small: g.Outline, tmp_path: Path, umask: int
+) -> None:
+    # A written file gets the mode of any file the user creates, 0o666 & ~umask
+    # (POSIX open(2) with mode 0o666), not mkstemp's private 0o600.
+    writers = _writers(small)
+    old = os.umask(umask)
+    try:
+        paths = [write(tmp_path / f"part.{ext}") for ext, write in writers.items()]
+        paths.append(g.atomic_write_bytes(tmp_path / "raw.bin", b"x"))
+    finally:
+        os.umask(old)
+    assert {p.name: oct(p.stat().st_mode & 0o777) for p in paths} == {
+        p.name: oct(0o666 & ~umask) for p in paths}

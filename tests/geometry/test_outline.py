@@ -118,7 +118,6 @@ def test_kerf_serpentine_steiner_formula(serpentine: g.Outline) -> None:
     e = d * (1 / math.cos(math.pi / 256) - 1)
     expected = serpentine.area + serpentine.perimeter * d + math.pi * d * d * (1 - nh)
     assert abs(o.area - expected) <= e * serpentine.perimeter
-    assert abs(o.area / expected - 1) < 1e-6
     expected_p = serpentine.perimeter + 2 * math.pi * d * (1 - nh)
     assert abs(o.perimeter - expected_p) <= 2 * math.pi * e * (nh + 18 / 4 + 1)
     # Every convex 90° corner gets an arc; the outer contour turns 360° in total

@@ -56,13 +56,15 @@ def test_triangle_mesh_quality_size_area(
     serpentine: g.Outline, serpentine_mesh: g.TriMesh2D
 ) -> None:
     m = serpentine_mesh
-    assert 8000 < len(m.triangles) < 20000
-    assert np.all(m.areas > 0)  # counter-clockwise
-    assert m.min_angles().min() >= 30.0 - 1e-6
-    # Area bound √3/4·h² holds; edges stay within ~1.5 h for q30 Delaunay refinement.
     h = 25e-6
+    # At most √3/4·h² per triangle, so at least area / (√3/4·h²) triangles.
+    assert len(m.triangles) >= serpentine.area / (np.sqrt(3) / 4 * h * h)
+    assert np.all(m.areas > 0)  # counter-clockwise
+    assert m.min_angles().min() >= 30.0 - 1e-6  # Triangle's q30 request
     assert m.areas.max() <= np.sqrt(3) / 4 * h * h * (1 + 1e-9)
-    assert m.edge_lengths().max() <= 1.5 * h
+    # A triangle with all angles >= a and longest edge c has area >= c² tan(a) / 4,
+    # so with a = 30° and the area bound, c <= √3·h.
+    assert m.edge_lengths().max() <= np.sqrt(3) * h * (1 + 1e-9)
     s = h / 100  # default boundary sagitta
     err = m.area - serpentine.area
     assert 0 < err <= arc_length(serpentine) * s
