@@ -16,8 +16,8 @@ import math
 import time
 from collections.abc import Callable
 
-import fem
 import flexure
+from flexure import fem
 
 
 def best(fn: Callable[[], object], repeat: int = 7) -> tuple[float, float]:

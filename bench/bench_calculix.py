@@ -43,7 +43,7 @@ from pathlib import Path
 import numpy as np
 from bench_solid import MAT, serpentine_case, strip_case
 
-from fem import (
+from flexure.fem import (
     NonlinearOptions,
     RigidRotation,
     SolidModel,

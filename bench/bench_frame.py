@@ -15,7 +15,7 @@ from collections.abc import Callable
 
 import numpy as np
 
-from fem import (
+from flexure.fem import (
     FrameLoadCase,
     FrameModel,
     RectangularSection,

@@ -12,9 +12,7 @@ import sys
 import time
 
 import flexure
-from flexure._analyze import ModelOptions
-from flexure._plate_model import PlateModelOptions
-from flexure._solid_model import SolidModelOptions
+from flexure import ModelOptions, PlateModelOptions, SolidModelOptions
 
 
 def main(nonlinear: bool = False) -> None:

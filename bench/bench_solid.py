@@ -20,7 +20,7 @@ import time
 import numpy as np
 import skfem as fe
 
-from fem import (
+from flexure.fem import (
     IsotropicMaterial,
     RigidRotation,
     SolidModel,

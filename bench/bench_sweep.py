@@ -21,7 +21,7 @@ import resource
 import time
 
 import flexure
-from flexure._sweep import sweep
+from flexure import sweep
 
 
 def main() -> None:

@@ -2,6 +2,6 @@
 
 from __future__ import annotations
 
-from cli._app import main
+from flexure.cli._app import main
 
 __all__ = ["main"]

@@ -1,5 +1,5 @@
 import sys
 
-from cli._app import main
+from flexure.cli._app import main
 
 sys.exit(main())

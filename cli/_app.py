@@ -29,7 +29,7 @@ class _Parser(argparse.ArgumentParser):
 
 def build_parser() -> argparse.ArgumentParser:
     """Return the top-level parser with every sub-command registered."""
-    from cli import _cmd_design
+    from flexure.cli import _cmd_design
 
     parser = _Parser(
         prog="flexure",
@@ -40,9 +40,9 @@ def build_parser() -> argparse.ArgumentParser:
     _cmd_design.register(sub)
     for name in ("_cmd_analysis", "_cmd_sweep", "_cmd_dynamics"):
         try:
-            module = __import__(f"cli.{name}", fromlist=["register"])
+            module = __import__(f"flexure.cli.{name}", fromlist=["register"])
         except ModuleNotFoundError as exc:  # sub-command not built yet
-            if exc.name != f"cli.{name}":
+            if exc.name != f"flexure.cli.{name}":
                 raise
             continue
         module.register(sub)

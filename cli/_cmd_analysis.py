@@ -8,7 +8,7 @@ import math
 from typing import Any
 
 import flexure
-from cli._common import add_design_arguments, design_from_args
+from flexure.cli._common import add_design_arguments, design_from_args
 
 __all__ = ["register"]
 
@@ -118,7 +118,7 @@ def _report(args: argparse.Namespace) -> int:
                          compare=args.compare, fillet_check=not args.no_fillet_check)
     written = flexure.write_report(rep, args.out)
     if args.json:
-        from flexure._report_files import report_json
+        from flexure.reporting import report_json
 
         print(report_json(rep))
         return 0

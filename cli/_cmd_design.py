@@ -7,7 +7,7 @@ from pathlib import Path
 from typing import Any
 
 import flexure
-from cli._common import add_design_arguments, design_from_args, dump_json
+from flexure.cli._common import add_design_arguments, design_from_args, dump_json
 
 __all__ = ["register"]
 

@@ -17,7 +17,6 @@ from typing import Any
 import numpy as np
 
 import flexure
-from cli._common import dump_json
 from flexure import (
     AmplitudeTuning,
     DesignError,
@@ -40,6 +39,7 @@ from flexure import (
     transient,
     tune_amplitude,
 )
+from flexure.cli._common import dump_json
 
 __all__ = ["register"]
 

@@ -29,7 +29,6 @@ from typing import Any
 import numpy as np
 
 import flexure
-from cli._common import add_design_arguments, design_from_args, dump_json
 from flexure import (
     DEFAULT_FAMILIES,
     FAMILIES,
@@ -45,6 +44,7 @@ from flexure import (
     sweep,
     synthesize,
 )
+from flexure.cli._common import add_design_arguments, design_from_args, dump_json
 
 __all__ = ["parse_vary", "register"]
 

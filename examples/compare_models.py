@@ -12,10 +12,7 @@ import time
 from pathlib import Path
 
 import flexure
-from flexure._analyze import ModelOptions
-from flexure._continuum_common import write_fields
-from flexure._plate_model import PlateModelOptions
-from flexure._solid_model import SolidModelOptions
+from flexure import ModelOptions, PlateModelOptions, SolidModelOptions, write_fields
 
 
 def main(name: str = "bhushan-tomlin", *, nonlinear: bool = False,

@@ -16,7 +16,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from fem import FrameLoadCase, FrameModel, RectangularSection, solve_frame_nonlinear
+from flexure.fem import FrameLoadCase, FrameModel, RectangularSection, solve_frame_nonlinear
 
 
 def main(n_elements: int = 32, n_steps: int = 16) -> float:

@@ -11,7 +11,7 @@ import math
 import sys
 from pathlib import Path
 
-from flexure._dynamics import (
+from flexure import (
     PitchParameters,
     pitch_magnitudes,
     plot_phase_portrait,

@@ -10,7 +10,7 @@ import math
 import sys
 from pathlib import Path
 
-from flexure._dynamics import (
+from flexure import (
     StrokeParameters,
     frequency_response,
     plot_frequency_response,

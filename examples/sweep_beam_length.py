@@ -17,7 +17,7 @@ from pathlib import Path
 import numpy as np
 
 import flexure
-from flexure._sweep import sweep
+from flexure import sweep
 
 
 def main(out: Path, quick: bool = False) -> None:

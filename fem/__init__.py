@@ -14,9 +14,9 @@ Plates and solids (:mod:`fem._continuum`)
 
 from __future__ import annotations
 
-from fem import _continuum, _frame
-from fem._continuum import *  # noqa: F403
-from fem._errors import ConvergenceError, ModelError
-from fem._frame import *  # noqa: F403
+from flexure.fem import _continuum, _frame
+from flexure.fem._continuum import *  # noqa: F403
+from flexure.fem._errors import ConvergenceError, ModelError
+from flexure.fem._frame import *  # noqa: F403
 
 __all__ = ["ConvergenceError", "ModelError", *_frame.__all__, *_continuum.__all__]

@@ -1,9 +1,18 @@
 """flexure: design, solve and verify planar compliant pivots.
 
-The domain layer and public face of the project: materials, pivot designs,
-design files, the analysis pipeline (design -> geometry -> FE models ->
-results), the lumped stroke and pitch dynamics, sweeps and synthesis.
-SI units everywhere (m, N, Pa, kg, rad, s); unit strings only at the edges.
+The public face of the project.  Its subpackages follow the data flow:
+
+* :mod:`flexure.design` -- material, pivot designs, presets, design files, layout, outline;
+* :mod:`flexure.models` -- the beam, plate and solid analyses (``analyze``) and mesh studies;
+* :mod:`flexure.dynamics` -- the lumped stroke (eq. 1-2) and pitch (eq. 4) models;
+* :mod:`flexure.studies` -- sweeps, synthesis, tolerance propagation;
+* :mod:`flexure.reporting` -- the design report;
+* :mod:`flexure.io` -- exports and file writing; :mod:`flexure.visuals` -- pictures;
+
+beside the generic layers :mod:`flexure.geometry` (outlines, meshes, cut files) and
+:mod:`flexure.fem` (solvers), which know nothing of pivots, and :mod:`flexure.cli`, the
+``flexure`` command.  Every public name is also here, at the top.  SI units everywhere
+(m, N, Pa, kg, rad, s); unit strings only at the edges.
 
 >>> import flexure
 >>> design = flexure.bhushan_tomlin()
@@ -13,126 +22,238 @@ SI units everywhere (m, N, Pa, kg, rad, s); unit strings only at the edges.
 
 from __future__ import annotations
 
-from fem import ConvergenceError
-from flexure import _dynamics
-from flexure._analysis import AnalysisOptions
-from flexure._analyze import ModelOptions, analyze
-from flexure._beam_model import BeamModel, BeamModelOptions, build_beam_model
-from flexure._continuum_common import MeshConvergence, convergence, write_fields
-from flexure._designfile import design_from_dict, design_to_dict, load_design, save_design
-from flexure._designs import LeafPivot, PivotDesign, SerpentinePivot
-from flexure._dynamics import *  # noqa: F403
+from typing import Any
+
 from flexure._errors import DesignError, FlexureError, UnitError
-from flexure._export import EXPORT_FORMATS, export, pivot_meshes
-from flexure._io import atomic_write_text, json_ready
-from flexure._layout import Layout, layout
-from flexure._materials import STEEL_301, Material, Temper, steel_301
-from flexure._network import BeamNetwork, BodyRole, RigidBody, Segment, SegmentRole
-from flexure._outline import DesignSummary, outline, summarize
-from flexure._plate_model import PlateModelOptions
-from flexure._presets import PRESETS, bhushan_tomlin, preset
-from flexure._report import DesignReport, ModelComparison, compare_models, report, versions
-from flexure._report_files import write_report
-from flexure._resonance import ResonanceOptions, ResonanceSummary, resonance, torque_curve
-from flexure._results import PivotAnalysis, StrokeCurve
-from flexure._solid_model import SolidModelOptions
-from flexure._sweep import SWEEP_OPTIONS, SweepResult, SweepRow, sweep
-from flexure._sweep_load import load_sweep, sweep_from_dict
-from flexure._sweep_space import SAMPLES, field_kinds
-from flexure._synthesis import (
+from flexure._units import format_quantity, parse_quantity, to_unit
+from flexure._version import __version__
+from flexure.design import (
+    PRESETS,
+    STEEL_301,
+    BeamNetwork,
+    BodyRole,
+    DesignSummary,
+    Layout,
+    LeafPivot,
+    Material,
+    PivotDesign,
+    RigidBody,
+    Segment,
+    SegmentRole,
+    SerpentinePivot,
+    Temper,
+    bhushan_tomlin,
+    design_from_dict,
+    design_to_dict,
+    layout,
+    load_design,
+    outline,
+    preset,
+    save_design,
+    steel_301,
+    summarize,
+)
+from flexure.dynamics import (
+    AmplitudeTuning,
+    EnergyBalance,
+    FrequencyResponse,
+    IntegrationOptions,
+    PeriodicSolution,
+    PitchMagnitudes,
+    PitchParameters,
+    ResonanceOptions,
+    ResonancePeak,
+    ResonanceSummary,
+    Retuning,
+    Spring,
+    StrokeMagnitudes,
+    StrokeParameters,
+    TorqueCurve,
+    TransientResult,
+    backbone_frequency,
+    equivalent_stiffness,
+    frequency_response,
+    paper_damping,
+    pitch_magnitudes,
+    resonance,
+    resonant_frequency,
+    retune,
+    steady_state,
+    stroke_magnitudes,
+    torque_curve,
+    transient,
+    tune_amplitude,
+)
+from flexure.fem import ConvergenceError
+from flexure.io import EXPORT_FORMATS, atomic_write_text, export, json_ready, pivot_meshes
+from flexure.models import (
+    AnalysisOptions,
+    BeamModel,
+    BeamModelOptions,
+    ContinuumModelOptions,
+    MeshConvergence,
+    ModelOptions,
+    PivotAnalysis,
+    PlateModelOptions,
+    SolidModelOptions,
+    StrokeCurve,
+    analyze,
+    build_beam_model,
+    convergence,
+    write_fields,
+)
+from flexure.reporting import (
+    DesignReport,
+    ModelComparison,
+    compare_models,
+    report,
+    versions,
+    write_report,
+)
+from flexure.studies import (
     DEFAULT_FAMILIES,
     FAMILIES,
+    SAMPLES,
+    SWEEP_OPTIONS,
     CalibrationOptions,
+    SweepResult,
+    SweepRow,
     SynthesisCandidate,
     SynthesisResult,
     SynthesisTarget,
+    ToleranceAnalysis,
+    ToleranceEffect,
     Verification,
+    field_kinds,
+    load_sweep,
+    perturb,
+    sweep,
+    sweep_from_dict,
     synthesize,
+    tolerance_analysis,
 )
-from flexure._tolerance import ToleranceAnalysis, ToleranceEffect, perturb, tolerance_analysis
-from flexure._units import format_quantity, parse_quantity, to_unit
-from flexure._version import __version__
+
+#: Pictures, loaded (with matplotlib) on first use: ``flexure.plot_time_history`` ...
+_VISUALS = ("plot_frequency_response", "plot_phase_portrait", "plot_sweep", "plot_time_history")
+
+
+def __getattr__(name: str) -> Any:
+    if name in _VISUALS:
+        from flexure import visuals
+
+        return getattr(visuals, name)
+    raise AttributeError(f"module 'flexure' has no attribute {name!r}")
+
 
 __all__ = [
+    "DEFAULT_FAMILIES",
     "EXPORT_FORMATS",
-    "ModelComparison",
-    "compare_models",
-    "MeshConvergence",
-    "convergence",
-    "write_fields",
-    "ModelOptions",
-    "PlateModelOptions",
-    "SolidModelOptions",
     "FAMILIES",
+    "PRESETS",
+    "SAMPLES",
+    "STEEL_301",
     "SWEEP_OPTIONS",
-    "SweepResult",
-    "SweepRow",
-    "CalibrationOptions",
-    "SynthesisCandidate",
-    "SynthesisResult",
-    "SynthesisTarget",
-    "Verification",
-    "sweep",
-    "synthesize",
-    "ToleranceAnalysis",
-    "ToleranceEffect",
-    "perturb",
-    "tolerance_analysis",
-    "DesignReport",
-    "report",
-    "versions",
-    "write_report",
-    "ResonanceOptions",
-    "ResonanceSummary",
-    "resonance",
-    "torque_curve",
+    "AmplitudeTuning",
     "AnalysisOptions",
     "BeamModel",
     "BeamModelOptions",
-    "PivotAnalysis",
-    "StrokeCurve",
-    "analyze",
-    "build_beam_model",
-    "PRESETS",
-    "DesignSummary",
-    "export",
-    "outline",
-    "pivot_meshes",
-    "summarize",
-    "STEEL_301",
     "BeamNetwork",
     "BodyRole",
+    "CalibrationOptions",
+    "ContinuumModelOptions",
     "ConvergenceError",
     "DesignError",
+    "DesignReport",
+    "DesignSummary",
+    "EnergyBalance",
     "FlexureError",
+    "FrequencyResponse",
+    "IntegrationOptions",
     "Layout",
     "LeafPivot",
     "Material",
+    "MeshConvergence",
+    "ModelComparison",
+    "ModelOptions",
+    "PeriodicSolution",
+    "PitchMagnitudes",
+    "PitchParameters",
+    "PivotAnalysis",
     "PivotDesign",
+    "PlateModelOptions",
+    "ResonanceOptions",
+    "ResonancePeak",
+    "ResonanceSummary",
+    "Retuning",
     "RigidBody",
     "Segment",
     "SegmentRole",
     "SerpentinePivot",
+    "SolidModelOptions",
+    "Spring",
+    "StrokeCurve",
+    "StrokeMagnitudes",
+    "StrokeParameters",
+    "SweepResult",
+    "SweepRow",
+    "SynthesisCandidate",
+    "SynthesisResult",
+    "SynthesisTarget",
     "Temper",
+    "ToleranceAnalysis",
+    "ToleranceEffect",
+    "TorqueCurve",
+    "TransientResult",
     "UnitError",
+    "Verification",
     "__version__",
+    "analyze",
+    "atomic_write_text",
+    "backbone_frequency",
     "bhushan_tomlin",
+    "build_beam_model",
+    "compare_models",
+    "convergence",
     "design_from_dict",
     "design_to_dict",
+    "equivalent_stiffness",
+    "export",
+    "field_kinds",
     "format_quantity",
+    "frequency_response",
+    "json_ready",
     "layout",
     "load_design",
-    "parse_quantity",
-    "preset",
-    "save_design",
-    "steel_301",
-    "to_unit",
-    "DEFAULT_FAMILIES",
-    "SAMPLES",
-    "atomic_write_text",
-    "field_kinds",
-    "json_ready",
     "load_sweep",
+    "outline",
+    "paper_damping",
+    "parse_quantity",
+    "perturb",
+    "pitch_magnitudes",
+    "pivot_meshes",
+    "plot_frequency_response",
+    "plot_phase_portrait",
+    "plot_sweep",
+    "plot_time_history",
+    "preset",
+    "report",
+    "resonance",
+    "resonant_frequency",
+    "retune",
+    "save_design",
+    "steady_state",
+    "steel_301",
+    "stroke_magnitudes",
+    "summarize",
+    "sweep",
     "sweep_from_dict",
-    *_dynamics.__all__,
+    "synthesize",
+    "to_unit",
+    "tolerance_analysis",
+    "torque_curve",
+    "transient",
+    "tune_amplitude",
+    "versions",
+    "write_fields",
+    "write_report",
 ]

@@ -27,16 +27,16 @@ Pipeline
 
 from __future__ import annotations
 
-from geometry._atomic import atomic_path, atomic_write_bytes
-from geometry._build import Circle, HoleSpec, build_outline
-from geometry._drawing import Dimension, write_png
-from geometry._errors import GeometryError
-from geometry._extrude import DEFAULT_SAGITTA, extrude
-from geometry._mesh2d import FREE_TAG, TriMesh2D, mesh_outline
-from geometry._mesh3d import PrismMesh, Tet10Mesh, TetMesh, extrude_mesh, extrude_prisms
-from geometry._mesh_export import AnyMesh, write_mesh, write_solid
-from geometry._outline import Contour, Outline
-from geometry._vector_export import write_dxf, write_svg
+from flexure.geometry._atomic import atomic_path, atomic_write_bytes
+from flexure.geometry._build import Circle, HoleSpec, build_outline
+from flexure.geometry._drawing import Dimension, write_png
+from flexure.geometry._errors import GeometryError
+from flexure.geometry._extrude import DEFAULT_SAGITTA, extrude
+from flexure.geometry._mesh2d import FREE_TAG, TriMesh2D, mesh_outline
+from flexure.geometry._mesh3d import PrismMesh, Tet10Mesh, TetMesh, extrude_mesh, extrude_prisms
+from flexure.geometry._mesh_export import AnyMesh, write_mesh, write_solid
+from flexure.geometry._outline import Contour, Outline
+from flexure.geometry._vector_export import write_dxf, write_svg
 
 __all__ = [
     "DEFAULT_SAGITTA",

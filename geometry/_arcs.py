@@ -14,7 +14,7 @@ import math
 import numpy as np
 from numpy.typing import NDArray
 
-from geometry._polyops import signed_area, turning_angles
+from flexure.geometry._polyops import signed_area, turning_angles
 
 __all__ = [
     "arc_centres",

@@ -10,11 +10,11 @@ import manifold3d as m3d
 import numpy as np
 from numpy.typing import ArrayLike
 
-from geometry._arcs import recover_arcs
-from geometry._errors import GeometryError
-from geometry._morphology import Residue, analyse_residue, closing, opening
-from geometry._outline import Contour, Outline
-from geometry._polyops import (
+from flexure.geometry._arcs import recover_arcs
+from flexure.geometry._errors import GeometryError
+from flexure.geometry._morphology import Residue, analyse_residue, closing, opening
+from flexure.geometry._outline import Contour, Outline
+from flexure.geometry._polyops import (
     UM,
     as_polygon,
     fmt_mm,

@@ -14,9 +14,9 @@ from matplotlib.patches import PathPatch
 from matplotlib.path import Path as MplPath
 from numpy.typing import ArrayLike
 
-from geometry._atomic import atomic_path
-from geometry._errors import GeometryError
-from geometry._outline import Outline
+from flexure.geometry._atomic import atomic_path
+from flexure.geometry._errors import GeometryError
+from flexure.geometry._outline import Outline
 
 __all__ = ["Dimension", "write_png"]
 

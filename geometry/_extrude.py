@@ -8,9 +8,9 @@ import manifold3d as m3d
 import numpy as np
 import trimesh
 
-from geometry._errors import GeometryError
-from geometry._outline import Outline
-from geometry._polyops import UM, section_from_rings
+from flexure.geometry._errors import GeometryError
+from flexure.geometry._outline import Outline
+from flexure.geometry._polyops import UM, section_from_rings
 
 __all__ = ["DEFAULT_SAGITTA", "extrude"]
 

@@ -14,10 +14,17 @@ from matplotlib.path import Path as MplPath
 from numpy.typing import ArrayLike, NDArray
 from scipy.spatial import cKDTree
 
-from geometry._errors import GeometryError
-from geometry._outline import Outline
-from geometry._polyops import UM, as_polygon, interior_point, rings, section_from_rings, signed_area
-from geometry._sizing import ArcSizing, arc_sizing
+from flexure.geometry._errors import GeometryError
+from flexure.geometry._outline import Outline
+from flexure.geometry._polyops import (
+    UM,
+    as_polygon,
+    interior_point,
+    rings,
+    section_from_rings,
+    signed_area,
+)
+from flexure.geometry._sizing import ArcSizing, arc_sizing
 
 __all__ = ["FREE_TAG", "TriMesh2D", "mesh_outline", "tag_cells"]
 

@@ -9,8 +9,8 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from geometry._errors import GeometryError
-from geometry._mesh2d import TriMesh2D, check_tags
+from flexure.geometry._errors import GeometryError
+from flexure.geometry._mesh2d import TriMesh2D, check_tags
 
 __all__ = ["PrismMesh", "Tet10Mesh", "TetMesh", "extrude_mesh", "extrude_prisms"]
 

@@ -10,10 +10,10 @@ import meshio
 import numpy as np
 import trimesh
 
-from geometry._atomic import atomic_path
-from geometry._errors import GeometryError
-from geometry._mesh2d import TriMesh2D
-from geometry._mesh3d import PrismMesh, Tet10Mesh, TetMesh
+from flexure.geometry._atomic import atomic_path
+from flexure.geometry._errors import GeometryError
+from flexure.geometry._mesh2d import TriMesh2D
+from flexure.geometry._mesh3d import PrismMesh, Tet10Mesh, TetMesh
 
 __all__ = ["AnyMesh", "write_mesh", "write_solid"]
 

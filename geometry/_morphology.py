@@ -28,7 +28,7 @@ import manifold3d as m3d
 import numpy as np
 from numpy.typing import NDArray
 
-from geometry._polyops import rings, round_offset, signed_area, turning_angles
+from flexure.geometry._polyops import rings, round_offset, signed_area, turning_angles
 
 __all__ = ["Residue", "analyse_residue", "closing", "opening"]
 

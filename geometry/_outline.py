@@ -8,8 +8,8 @@ import manifold3d as m3d
 import numpy as np
 from numpy.typing import NDArray
 
-from geometry._arcs import bulge_area, bulge_bounds, bulge_flatten, bulge_lengths
-from geometry._errors import GeometryError
+from flexure.geometry._arcs import bulge_area, bulge_bounds, bulge_flatten, bulge_lengths
+from flexure.geometry._errors import GeometryError
 
 __all__ = ["Contour", "Outline"]
 

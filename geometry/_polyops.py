@@ -17,7 +17,7 @@ import numpy as np
 import triangle as tr
 from numpy.typing import ArrayLike, NDArray
 
-from geometry._errors import GeometryError
+from flexure.geometry._errors import GeometryError
 
 __all__ = [
     "DUP_TOL",

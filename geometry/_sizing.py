@@ -25,9 +25,9 @@ import numpy as np
 from numpy.typing import NDArray
 from scipy.spatial import cKDTree
 
-from geometry._arcs import arc_centres
-from geometry._errors import GeometryError
-from geometry._outline import Outline
+from flexure.geometry._arcs import arc_centres
+from flexure.geometry._errors import GeometryError
+from flexure.geometry._outline import Outline
 
 __all__ = ["ArcSizing", "arc_sizing"]
 

@@ -10,10 +10,10 @@ from xml.sax.saxutils import escape
 import ezdxf
 from ezdxf import units as dxf_units
 
-from geometry._arcs import arc_centres
-from geometry._atomic import atomic_path
-from geometry._errors import GeometryError
-from geometry._outline import Outline
+from flexure.geometry._arcs import arc_centres
+from flexure.geometry._atomic import atomic_path
+from flexure.geometry._errors import GeometryError
+from flexure.geometry._outline import Outline
 
 __all__ = ["write_dxf", "write_svg"]
 

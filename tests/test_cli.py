@@ -13,7 +13,7 @@ import ezdxf
 import pytest
 
 import flexure
-from cli import main
+from flexure.cli import main
 
 
 def run(args: list[str], capsys: pytest.CaptureFixture[str]) -> tuple[int, str, str]:
@@ -32,7 +32,7 @@ def test_init_show_round_trip(tmp_path: Path, capsys: pytest.CaptureFixture[str]
     code, out, _ = run(["show", str(f), "--json"], capsys)
     data = json.loads(out)
     assert code == 0 and data["n_beams"] == 16
-    # footprint of 2 x 8 beams + pads (layout in flexure/_layout.py): 5.2 mm x 1.2 mm
+    # footprint of 2 x 8 beams + pads (layout in flexure/design/_layout.py): 5.2 mm x 1.2 mm
     assert data["footprint_m"] == pytest.approx([5.2e-3, 1.2e-3], rel=1e-9)
 
 
@@ -120,19 +120,25 @@ def test_report_json_and_files(tmp_path: Path, capsys: pytest.CaptureFixture[str
         n: oct(0o640) for n in files}
     assert json.loads((tmp_path / "a" / "report.json").read_text()) == data
     # The same input gives the same report.json, byte for byte apart from the versions
-    # block, in another process with another hash seed (ARPACK's start vector, set
-    # iteration order, ... must not leak into the result).
-    again = subprocess.run([sys.executable, "-m", "cli", "report", "--out", str(tmp_path / "b")],
-                           capture_output=True, text=True, timeout=600,
-                           env={**os.environ, "PYTHONHASHSEED": "12345", "MPLBACKEND": "Agg"})
-    assert again.returncode == 0, again.stderr
-    first, second = ((tmp_path / d / "report.json").read_bytes() for d in ("a", "b"))
+    # block, in two processes with different hash seeds (ARPACK's start vector, set
+    # iteration order, ... must not leak into the result).  Both get the same BLAS
+    # thread settings: the thread count moves the last digit of a sparse Cholesky
+    # solve (the plate's k_t: 1.8571008938344763e-05 on 1 thread, ...767e-05 on 2), and
+    # a library run earlier in this process (dask) may have set them in os.environ.
+    env = {k: v for k, v in os.environ.items() if not k.endswith("_NUM_THREADS")}
+    for seed, folder in (("1", "b"), ("12345", "c")):
+        done = subprocess.run([sys.executable, "-m", "flexure", "report", "--out",
+                               str(tmp_path / folder)], capture_output=True, text=True,
+                              timeout=600, env={**env, "PYTHONHASHSEED": seed,
+                                                "MPLBACKEND": "Agg"})
+        assert done.returncode == 0, done.stderr
+    first, second = ((tmp_path / d / "report.json").read_bytes() for d in ("b", "c"))
     assert _without_versions(first) == _without_versions(second)
 
 
 def test_subprocess_entry_points(tmp_path: Path) -> None:
-    # The installed console script and `python -m cli` behave alike.
-    for cmd in (["flexure"], [sys.executable, "-m", "cli"]):
+    # The installed console script and `python -m flexure` behave alike.
+    for cmd in (["flexure"], [sys.executable, "-m", "flexure"]):
         ok = subprocess.run([*cmd, "show", "--preset", "bending-leaf", "--json"],
                             capture_output=True, text=True, timeout=120)
         assert ok.returncode == 0, ok.stderr
@@ -182,7 +188,7 @@ def test_report_tolerance_option(tmp_path: Path, capsys: pytest.CaptureFixture[s
 def test_fillet_mesh_options(capsys: pytest.CaptureFixture[str]) -> None:
     import argparse
 
-    from cli._cmd_analysis import _model_options
+    from flexure.cli._cmd_analysis import _model_options
 
     def ns(**kw: object) -> argparse.Namespace:
         base = {"model": "plate", "mesh_size": None, "fillet_mesh_size": None,

@@ -11,9 +11,9 @@ from pathlib import Path
 
 import pytest
 
-import fem
-from cli import main
-from cli._cmd_sweep import parse_vary
+from flexure import fem
+from flexure.cli import main
+from flexure.cli._cmd_sweep import parse_vary
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -62,7 +62,7 @@ def test_unconverged_sweep_exits_1(monkeypatch, capsys) -> None:
     def no_convergence(*args, **kwargs):
         raise fem.ConvergenceError("test: forced")
 
-    monkeypatch.setattr("flexure._sweep_point.analyze", no_convergence)
+    monkeypatch.setattr("flexure.studies.sweeps._point.analyze", no_convergence)
     rc = main(["sweep", "--preset", "torsion-bar", "--vary", "length=2mm", "--geometry",
                "layout"])
     assert rc == 1
@@ -118,7 +118,7 @@ def test_synthesize_template_and_fillets_are_parsed(tmp_path, monkeypatch) -> No
         seen.update(kwargs)
         raise flexure.DesignError("stop here", field="target")
 
-    monkeypatch.setattr("cli._cmd_sweep.synthesize", fake)
+    monkeypatch.setattr("flexure.cli._cmd_sweep.synthesize", fake)
     template = flexure.save_design(flexure.SerpentinePivot(gap=0.15e-3), tmp_path / "t.toml")
     rc = main(["synthesize", "--stiffness", "20uN*m/rad", "--template", str(template),
                "--fillets", "20um,35um", "--calibrate", "1"])
@@ -147,10 +147,10 @@ def _run(args: list[str], cwd: Path) -> subprocess.CompletedProcess[str]:
 
 
 def test_subprocess_exit_codes(tmp_path) -> None:
-    ok = _run(["-m", "cli", "sweep", "--preset", "torsion-bar", "--vary", "length=2mm,3mm",
+    ok = _run(["-m", "flexure", "sweep", "--preset", "torsion-bar", "--vary", "length=2mm,3mm",
                "--geometry", "layout", "--steps", "6"], ROOT)
     assert ok.returncode == 0, ok.stderr
-    bad = _run(["-m", "cli", "sweep", "--vary", "nope=1"], ROOT)
+    bad = _run(["-m", "flexure", "sweep", "--vary", "nope=1"], ROOT)
     assert bad.returncode == 2 and "unknown field 'nope'" in bad.stderr
 
 

@@ -55,7 +55,7 @@ def test_readme_cli_tour_runs(tmp_path: Path) -> None:
             continue
         args = shlex.split(command)
         assert args[0] == "flexure"
-        done = subprocess.run([sys.executable, "-m", "cli", *args[1:]], capture_output=True,
+        done = subprocess.run([sys.executable, "-m", "flexure", *args[1:]], capture_output=True,
                               text=True, timeout=300, cwd=tmp_path)
         assert done.returncode == 0, f"{command}: {done.stderr}"
 

@@ -8,21 +8,28 @@ or ``(points, cells)`` arrays, SI units; regions are selected by integer cell ta
 
 from __future__ import annotations
 
-from fem._continuum._common import IsotropicMaterial, RigidRotation, rotation_matrix
-from fem._continuum._convergence import RichardsonResult, convergence_study, richardson
-from fem._continuum._io import write_mesh_fields, write_plate_result, write_solid_result
-from fem._continuum._plate import PlateOptions, PlateResult, as_mesh_tri, solve_plate
-from fem._continuum._solid import (
-    NonlinearOptions,
-    NonlinearSolidResult,
+from flexure.fem._continuum._common import IsotropicMaterial, RigidRotation, rotation_matrix
+from flexure.fem._continuum._convergence import RichardsonResult, convergence_study, richardson
+from flexure.fem._continuum._io import write_mesh_fields, write_plate_result, write_solid_result
+from flexure.fem._continuum._plate import PlateOptions, PlateResult, as_mesh_tri, solve_plate
+from flexure.fem._continuum._solid import (
     SolidModel,
     SolidOptions,
     SolidResult,
     solve_solid,
-    solve_solid_nonlinear,
     von_mises,
 )
-from fem._continuum._solvers import SolverOptions, available_solvers, rigid_body_modes, solve_spd
+from flexure.fem._continuum._solid_nonlinear import (
+    NonlinearOptions,
+    NonlinearSolidResult,
+    solve_solid_nonlinear,
+)
+from flexure.fem._continuum._solvers import (
+    SolverOptions,
+    available_solvers,
+    rigid_body_modes,
+    solve_spd,
+)
 
 __all__ = [
     "IsotropicMaterial",

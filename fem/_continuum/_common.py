@@ -9,7 +9,7 @@ import scipy.sparse as sp
 from skfem import CellBasis, Mesh
 from skfem.element import Element
 
-from fem._errors import ModelError
+from flexure.fem._errors import ModelError
 
 __all__ = ["IsotropicMaterial", "RigidRotation", "rotation_matrix"]
 

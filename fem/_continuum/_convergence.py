@@ -19,7 +19,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.optimize import brentq
 
-from fem._errors import ConvergenceError, ModelError
+from flexure.fem._errors import ConvergenceError, ModelError
 
 __all__ = ["RichardsonResult", "convergence_study", "richardson"]
 

@@ -19,7 +19,7 @@ from typing import Literal
 import meshio
 import numpy as np
 
-from fem._errors import ModelError
+from flexure.fem._errors import ModelError
 
 __all__ = ["write_mesh_fields", "write_plate_result", "write_solid_result"]
 

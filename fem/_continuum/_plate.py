@@ -54,7 +54,7 @@ import numpy as np
 import scipy.sparse as sp
 from skfem import BilinearForm, CellBasis, ElementTriCR, ElementTriMini, LinearForm, MeshTri, asm
 
-from fem._continuum._common import (
+from flexure.fem._continuum._common import (
     IsotropicMaterial,
     RigidRotation,
     basis_at_local_nodes,
@@ -63,8 +63,8 @@ from fem._continuum._common import (
     reduce_system,
     region_elements,
 )
-from fem._continuum._solvers import SolverOptions, solve_spd
-from fem._errors import ModelError
+from flexure.fem._continuum._solvers import SolverOptions, solve_spd
+from flexure.fem._errors import ModelError
 
 __all__ = ["PlateOptions", "PlateResult", "as_mesh_tri", "solve_plate"]
 

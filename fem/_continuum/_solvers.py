@@ -48,7 +48,7 @@ import numpy as np
 import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 
-from fem._errors import ConvergenceError, ModelError
+from flexure.fem._errors import ConvergenceError, ModelError
 
 __all__ = ["SPDSolver", "SolverOptions", "available_solvers", "rigid_body_modes", "solve_spd"]
 

@@ -20,14 +20,23 @@ local axes from an orientation vector per element (local z = its part normal to 
 
 from __future__ import annotations
 
-from fem._frame.dynamics import FrameModes, frame_condensed_stiffness, frame_modes
-from fem._frame.linear import FrameResult, solve_frame
-from fem._frame.model import FrameLoadCase, FrameModel, FramePointMass
-from fem._frame.nonlinear import FrameNewtonOptions, FramePath, FrameState, solve_frame_nonlinear
-from fem._frame.rotations import rotation_matrix as rotvec_to_matrix
-from fem._frame.rotations import rotation_vector as matrix_to_rotvec
-from fem._frame.sections import GeneralSection, RectangularSection, rectangular_torsion_coefficients
-from fem._frame.stress import FRAME_SECTION_POINTS, FrameStressResult, frame_stresses
+from flexure.fem._frame._dynamics import FrameModes, frame_condensed_stiffness, frame_modes
+from flexure.fem._frame._linear import FrameResult, solve_frame
+from flexure.fem._frame._model import FrameLoadCase, FrameModel, FramePointMass
+from flexure.fem._frame._nonlinear import (
+    FrameNewtonOptions,
+    FramePath,
+    FrameState,
+    solve_frame_nonlinear,
+)
+from flexure.fem._frame._rotations import rotation_matrix as rotvec_to_matrix
+from flexure.fem._frame._rotations import rotation_vector as matrix_to_rotvec
+from flexure.fem._frame._sections import (
+    GeneralSection,
+    RectangularSection,
+    rectangular_torsion_coefficients,
+)
+from flexure.fem._frame._stress import FRAME_SECTION_POINTS, FrameStressResult, frame_stresses
 
 __all__ = [
     "FRAME_SECTION_POINTS",

@@ -1,7 +1,7 @@
 """Independent references for the dynamics tests: the paper's equations written out independently.
 
 These right-hand sides are transcribed directly from the paper (Bhushan & Tomlin,
-eq. 1 and eq. 4, in real time t) and share no code with flexure._dynamics, so the
+eq. 1 and eq. 4, in real time t) and share no code with flexure.dynamics, so the
 tests compare the library against an independent implementation.
 """
 

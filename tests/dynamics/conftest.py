@@ -8,6 +8,6 @@ import pytest
 @pytest.fixture(scope="session")
 def paper_stroke():
     """Steady state of the paper's stroke set-up (computed once per session)."""
-    from flexure._dynamics import StrokeParameters, steady_state
+    from flexure.dynamics import StrokeParameters, steady_state
 
     return steady_state(StrokeParameters())

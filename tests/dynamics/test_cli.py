@@ -7,7 +7,7 @@ import math
 
 import pytest
 
-import cli
+from flexure import cli
 
 
 def _run(capsys, argv):

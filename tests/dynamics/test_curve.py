@@ -7,7 +7,8 @@ import math
 import numpy as np
 import pytest
 
-from flexure._dynamics import (
+from flexure._errors import DesignError
+from flexure.dynamics import (
     StrokeParameters,
     TorqueCurve,
     backbone_frequency,
@@ -15,7 +16,6 @@ from flexure._dynamics import (
     resonant_frequency,
     steady_state,
 )
-from flexure._errors import DesignError
 
 K = 20e-6
 

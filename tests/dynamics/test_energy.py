@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import math
 
-from flexure._dynamics import PitchParameters, StrokeParameters, steady_state
+from flexure.dynamics import PitchParameters, StrokeParameters, steady_state
 from tests.dynamics._reference import eq1_rhs, integrate
 
 

@@ -8,7 +8,7 @@ from pathlib import Path
 
 import pytest
 
-from flexure._dynamics import (
+from flexure import (
     StrokeParameters,
     frequency_response,
     plot_frequency_response,

@@ -7,7 +7,7 @@ import math
 import numpy as np
 from scipy.optimize import minimize_scalar
 
-from flexure._dynamics import (
+from flexure.dynamics import (
     IntegrationOptions,
     StrokeParameters,
     TorqueCurve,

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import math
 
-from flexure._dynamics import (
+from flexure.dynamics import (
     StrokeParameters,
     paper_damping,
     resonant_frequency,

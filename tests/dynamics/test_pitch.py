@@ -6,7 +6,7 @@ import math
 
 import numpy as np
 
-from flexure._dynamics import (
+from flexure.dynamics import (
     IntegrationOptions,
     PitchParameters,
     pitch_magnitudes,

@@ -7,8 +7,8 @@ import math
 import numpy as np
 import pytest
 
-from fem import ConvergenceError
-from flexure._dynamics import IntegrationOptions, StrokeParameters, steady_state, transient
+from flexure.dynamics import IntegrationOptions, StrokeParameters, steady_state, transient
+from flexure.fem import ConvergenceError
 from tests.dynamics._reference import eq1_rhs, integrate, linear_closed_form
 
 

@@ -6,14 +6,14 @@ import math
 
 import pytest
 
-from flexure._dynamics import (
+from flexure._errors import DesignError
+from flexure.dynamics import (
     StrokeParameters,
     retune,
     steady_state,
     transient,
     tune_amplitude,
 )
-from flexure._errors import DesignError
 
 
 def test_mass_for_target_amplitude_round_trip():

@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from fem import (
+from flexure.fem import (
     FrameLoadCase,
     FrameNewtonOptions,
     ModelError,

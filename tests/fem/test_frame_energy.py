@@ -12,7 +12,7 @@ import numpy as np
 import pytest
 from scipy.integrate import simpson
 
-from fem import FrameLoadCase, FrameNewtonOptions, solve_frame_nonlinear
+from flexure.fem import FrameLoadCase, FrameNewtonOptions, solve_frame_nonlinear
 from tests.fem.test_frame_helpers import SEC, E, L, cantilever, rotation_case, zigzag
 
 OPT = FrameNewtonOptions(force_tol=1e-11, disp_tol=1e-11)

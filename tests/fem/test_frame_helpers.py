@@ -8,7 +8,7 @@ import math
 import numpy as np
 from numpy.typing import NDArray
 
-from fem import FrameLoadCase, FrameModel, RectangularSection
+from flexure.fem import FrameLoadCase, FrameModel, RectangularSection
 
 E = 193e9
 NU = 0.3

@@ -13,7 +13,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from fem import FrameNewtonOptions, frame_stresses, solve_frame, solve_frame_nonlinear
+from flexure.fem import FrameNewtonOptions, frame_stresses, solve_frame, solve_frame_nonlinear
 from tests.fem.test_frame_helpers import random_rotation, rotation_case, zigzag
 
 AXIS = np.array([1.0, 0.0, 0.0])

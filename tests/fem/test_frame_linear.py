@@ -7,7 +7,7 @@ import math
 import numpy as np
 import pytest
 
-from fem import (
+from flexure.fem import (
     FrameLoadCase,
     FrameModel,
     GeneralSection,
@@ -115,7 +115,7 @@ def test_200_elements_tip_deflection() -> None:
 
 def test_mechanisms_are_reported() -> None:
     # A free-floating beam and a beam with an unconnected node: both singular.
-    from fem import solve_frame_nonlinear
+    from flexure.fem import solve_frame_nonlinear
 
     model = cantilever(3)
     with pytest.raises(ModelError):

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 from scipy.optimize import brentq
 
-from fem import (
+from flexure.fem import (
     FrameLoadCase,
     FramePointMass,
     frame_modes,
@@ -129,7 +129,7 @@ def test_point_masses_on_rigid_arm_slaves() -> None:
     # y): torsion sees the rotary inertia 2 m r^2 (f = sqrt(G J/(L 2 m r^2))/2 pi) and
     # out-of-plane bending the mass 2 m (f = sqrt(3 E Iy/(2 m L^3))/2 pi), exactly (beam
     # theory, decoupled by symmetry).
-    from fem import FrameModel
+    from flexure.fem import FrameModel
     from tests.fem.test_frame_helpers import G
 
     base = cantilever(4, rho=0.0)

@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from fem import (
+from flexure.fem import (
     ConvergenceError,
     FrameLoadCase,
     FrameNewtonOptions,
@@ -13,7 +13,7 @@ from fem import (
     rotvec_to_matrix,
     solve_frame_nonlinear,
 )
-from fem._frame.nonlinear import Evaluator
+from flexure.fem._frame._nonlinear import Evaluator
 from tests.fem.test_frame_helpers import (
     SEC,
     E,
@@ -187,7 +187,7 @@ def test_serpentine_pivot_to_60_degrees() -> None:
     # beam bends ~60/8 = 7.5 deg, sigma ~ E t theta/(2 L) = 0.48 GPa, and the stiffness is
     # close to the paper's 20 uNm/rad (peer CalculiX result quoted in the notes). Loose
     # tolerances: the notes give approximate values.
-    from fem import frame_stresses, solve_frame
+    from flexure.fem import frame_stresses, solve_frame
     from tests.fem.test_frame_helpers import serpentine
 
     model, master, clamped = serpentine()
@@ -227,7 +227,7 @@ def test_end_moment_convergence_orders() -> None:
 def test_timoshenko_small_load_matches_linear() -> None:
     # The co-rotational element reuses the (Timoshenko) local stiffness: for a small load the
     # nonlinear tip deflection equals P L^3/(3EI) + P L/(kappa G A) to O(load).
-    from fem import RectangularSection, solve_frame
+    from flexure.fem import RectangularSection, solve_frame
 
     sec = RectangularSection(1e-4, 2e-4)
     model = cantilever(5, length=4e-4, section=sec, shear_deformation=True)

@@ -7,7 +7,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from fem import (
+from flexure.fem import (
     FrameLoadCase,
     FrameModel,
     FrameNewtonOptions,

@@ -9,7 +9,12 @@ import pytest
 import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 
-from fem import GeneralSection, ModelError, RectangularSection, rectangular_torsion_coefficients
+from flexure.fem import (
+    GeneralSection,
+    ModelError,
+    RectangularSection,
+    rectangular_torsion_coefficients,
+)
 
 
 def _beta_direct(r: float, n_max: int = 20001) -> float:

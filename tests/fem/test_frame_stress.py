@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from fem import (
+from flexure.fem import (
     FRAME_SECTION_POINTS,
     FrameLoadCase,
     FrameNewtonOptions,
@@ -112,7 +112,7 @@ def test_nonlinear_small_load_matches_linear() -> None:
 
 
 def test_needs_rectangular_sections() -> None:
-    from fem import FrameModel, GeneralSection
+    from flexure.fem import FrameModel, GeneralSection
 
     model = FrameModel(
         np.array([[0, 0, 0], [L, 0, 0.0]]), np.array([[0, 1]]), GeneralSection(1, 1, 1, 1), E, E

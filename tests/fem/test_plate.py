@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 import skfem as fe
 
-from fem import (
+from flexure.fem import (
     IsotropicMaterial,
     ModelError,
     PlateOptions,

@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 import skfem as fe
 
-from fem import (
+from flexure.fem import (
     ConvergenceError,
     IsotropicMaterial,
     ModelError,

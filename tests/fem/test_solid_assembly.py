@@ -7,8 +7,8 @@ import pytest
 import skfem as fe
 from skfem.models.elasticity import linear_elasticity
 
-from fem import IsotropicMaterial, RigidRotation, SolidModel
-from fem._continuum._assembly import assemble_svk
+from flexure.fem import IsotropicMaterial, RigidRotation, SolidModel
+from flexure.fem._continuum._assembly import assemble_svk
 
 MAT = IsotropicMaterial(193e9, 0.3)
 T38 = 38e-6

@@ -7,7 +7,7 @@ import pytest
 import scipy.sparse as sp
 import skfem as fe
 
-from fem import (
+from flexure.fem import (
     ConvergenceError,
     IsotropicMaterial,
     ModelError,
@@ -110,7 +110,7 @@ def test_richardson_errors() -> None:
 
 def test_reusing_solver_across_matrices_of_one_pattern() -> None:
     # Newton-like use: symbolic analysis / hierarchy kept, values change
-    from fem._continuum._solvers import SPDSolver
+    from flexure.fem._continuum._solvers import SPDSolver
 
     K, b, model = _system()
     for method in [m for m in ("superlu", "cholmod", "amg") if m in available_solvers()]:

@@ -10,9 +10,8 @@ import pytest
 from scipy.integrate import simpson
 from scipy.spatial.transform import Rotation
 
-import fem
 import flexure
-from flexure import AnalysisOptions, BeamModelOptions, LeafPivot
+from flexure import AnalysisOptions, BeamModelOptions, LeafPivot, fem
 
 FAST = AnalysisOptions(n_modes=0, drift=False)
 

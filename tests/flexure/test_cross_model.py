@@ -9,7 +9,7 @@ one of the two mirror branches solved):
   connectors overlap as rigid: 1/k_plate - 1/k_beam was the same 4125 rad/(N m) at
   beam lengths 1, 2 and 4 mm, about one gap-length of connector torsion per
   connector.  With the connectors flexible from beam centre line to beam centre line
-  (flexure/_layout.py) the beam network gives 1.867e-5, within 0.5 % of both.
+  (flexure/design/_layout.py) the beam network gives 1.867e-5, within 0.5 % of both.
 """
 
 from __future__ import annotations
@@ -19,9 +19,8 @@ import math
 import pytest
 
 import flexure
-from flexure._plate_model import PlateModelOptions
-from flexure._presets import bending_leaf
-from flexure._solid_model import SolidModelOptions
+from flexure.design._presets import bending_leaf
+from flexure.models._options import PlateModelOptions, SolidModelOptions
 
 LIN = flexure.AnalysisOptions(n_modes=0, drift=False, n_steps=2)
 NL60 = flexure.AnalysisOptions(n_modes=0, drift=False, n_steps=12,

@@ -7,7 +7,7 @@ import math
 import pytest
 
 import flexure
-from flexure._export import default_fillet_mesh_size, default_mesh_size
+from flexure.io._export import default_fillet_mesh_size, default_mesh_size
 
 OPTS = flexure.AnalysisOptions(max_rotation=math.radians(60), n_steps=4, drift=False,
                                n_modes=0)

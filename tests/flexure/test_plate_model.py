@@ -18,9 +18,10 @@ import numpy as np
 import pytest
 
 import flexure
-from flexure._continuum_common import convergence, prepare_mesh, write_fields
-from flexure._plate_model import PlateModelOptions
-from flexure._presets import bending_leaf, torsion_bar
+from flexure.design._presets import bending_leaf, torsion_bar
+from flexure.models._continuum import prepare_mesh, write_fields
+from flexure.models._convergence import convergence
+from flexure.models._options import PlateModelOptions
 
 OPT = flexure.AnalysisOptions(n_modes=0, drift=False, n_steps=4)
 

@@ -9,7 +9,7 @@ from pathlib import Path
 import pytest
 
 import flexure
-from flexure._report_files import report_json
+from flexure.reporting._files import report_json
 
 
 @pytest.fixture(scope="module")
@@ -75,7 +75,7 @@ def test_markdown_states_claims_and_links_pictures(tmp_path: Path,
                                                    paper_report: flexure.DesignReport) -> None:
     files = flexure.write_report(paper_report, tmp_path)
     md = (tmp_path / "report.md").read_text()
-    for claim in flexure._report.PAPER_CLAIMS:
+    for claim in flexure.reporting._report.PAPER_CLAIMS:
         assert claim.text in md
     for p in files:
         if p.suffix == ".png":

@@ -19,9 +19,9 @@ import numpy as np
 import pytest
 
 import flexure
-from flexure._continuum_common import write_fields
-from flexure._presets import bending_leaf, torsion_bar
-from flexure._solid_model import SolidModelOptions
+from flexure.design._presets import bending_leaf, torsion_bar
+from flexure.models._continuum import write_fields
+from flexure.models._options import SolidModelOptions
 from tests.flexure.test_plate_model import ei, gj
 
 LIN = flexure.AnalysisOptions(n_modes=0, drift=False, n_steps=4)

@@ -13,10 +13,10 @@ import math
 import numpy as np
 import pytest
 
-import fem
 import flexure
-from flexure._sweep import SWEEP_OPTIONS, sweep
-from flexure._sweep_space import make_points, normalize_variations
+from flexure import fem
+from flexure.studies.sweeps._space import make_points, normalize_variations
+from flexure.studies.sweeps._sweep import SWEEP_OPTIONS, sweep
 
 CHEAP = flexure.AnalysisOptions(drift=False, n_modes=0, n_steps=6)
 
@@ -152,7 +152,7 @@ def test_csv_json_and_plot_files(tmp_path) -> None:
     # Annealed 301 has no fatigue data: the column is empty, not invented.
     assert rows[1]["temper"] == "annealed" and rows[1]["fatigue_safety_factor"] == ""
     # Torsion bar k_t = G J / L within the beam model's Saint-Venant J (0.5 %).
-    from flexure._outline import rectangle_torsion_constant
+    from flexure.design._summary import rectangle_torsion_constant
 
     m = base.material
     kt = m.shear_modulus * rectangle_torsion_constant(base.width, base.thickness) / 2e-3

@@ -8,10 +8,10 @@ import numpy as np
 import pytest
 
 import flexure
-from flexure._solid_model import SolidModelOptions
-from flexure._synthesis import synthesize
-from flexure._synthesis_calibration import CalibrationOptions
-from flexure._synthesis_families import FAMILIES
+from flexure.models._options import SolidModelOptions
+from flexure.studies.synthesis._calibration import CalibrationOptions
+from flexure.studies.synthesis._families import FAMILIES
+from flexure.studies.synthesis._synthesis import synthesize
 
 CHEAP = flexure.AnalysisOptions(drift=False, n_modes=0)
 
@@ -151,15 +151,15 @@ def test_verification_failure_is_not_a_design() -> None:
 
 
 def test_fillet_variants_share_the_search_and_skip_invalid_radii() -> None:
-    from flexure._synthesis_calibration import _with_fillet
-    from flexure._synthesis_search import SearchOutcome
+    from flexure.studies.synthesis._calibration import _with_fillet
+    from flexure.studies.synthesis._search import SearchOutcome
 
     result = synthesize(20e-6, max_stress=0.8e9, families=("serpentine",), beams=(8,),
                         n_best=1, verify="none")
     c = result.best
     # A stand-in outcome of that design (problem fields are what _with_fillet uses).
-    from flexure._synthesis import _screen
-    from flexure._synthesis_families import family
+    from flexure.studies.synthesis._families import family
+    from flexure.studies.synthesis._synthesis import _screen
 
     fam = family("serpentine")
     problem, _, _ = _screen(fam, fam.template(None, c.design.material, 38e-6), 8, 2,
@@ -191,7 +191,7 @@ def test_smooth_peak_is_an_area_weighted_p_norm() -> None:
     # node areas are (sum of adjacent triangle areas) / 3.
     from types import SimpleNamespace
 
-    from flexure._synthesis_search import smooth_peak
+    from flexure.studies.synthesis._search import smooth_peak
 
     pts = np.array([[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0]])
     tri = np.array([[0, 1, 2], [0, 2, 3]])

@@ -105,7 +105,7 @@ def test_failure_in_rename_removes_temporary(
     def no_replace(src: str, dst: str) -> None:
         raise OSError(5, "I/O error")
 
-    monkeypatch.setattr("geometry._atomic.os.replace", no_replace)
+    monkeypatch.setattr("flexure.geometry._atomic.os.replace", no_replace)
     with pytest.raises(OSError, match="I/O error"):
         g.write_svg(small, tmp_path / "part.svg")
     assert os.listdir(tmp_path) == []

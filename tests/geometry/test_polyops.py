@@ -12,8 +12,8 @@ import manifold3d as m3d
 import numpy as np
 import pytest
 
-from geometry._morphology import closing, opening
-from geometry._polyops import rings, round_offset, signed_area
+from flexure.geometry._morphology import closing, opening
+from flexure.geometry._polyops import rings, round_offset, signed_area
 
 S, R = 100.0, 10.0  # square side and offset radius, um (the unit of all CrossSection work)
 

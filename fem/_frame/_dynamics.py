@@ -1,0 +1,253 @@
+"""Condensed stiffness and modal analysis of beam networks (linear or about a nonlinear state)."""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import numpy as np
+import scipy.linalg as sla
+import scipy.sparse as sp
+import scipy.sparse.linalg as spla
+from numpy.typing import NDArray
+
+from flexure.fem._errors import ModelError
+from flexure.fem._frame._assembly import System, factorize
+from flexure.fem._frame._corotational import local_state
+from flexure.fem._frame._elements import local_mass, to_global
+from flexure.fem._frame._linear import global_element_stiffness
+from flexure.fem._frame._model import FrameLoadCase, FrameModel, FramePointMass
+from flexure.fem._frame._nonlinear import Evaluator, FrameState
+
+__all__ = ["FrameModes", "frame_condensed_stiffness", "frame_modes"]
+
+_F = NDArray[np.float64]
+
+
+def _stiffness(
+    model: FrameModel, loads: FrameLoadCase, state: FrameState | None
+) -> tuple[System, sp.csc_matrix, _F]:
+    """Reduced stiffness (linear, or consistent tangent at ``state``) and slave offsets."""
+    if state is None:
+        sys = System(model, loads)
+        ke = global_element_stiffness(model).copy()
+        sys.transform_elements(ke, None, sys.r0)
+        return sys, sys.matrix(sys.assemble_matrix(ke)), sys.r0
+    ev = Evaluator(model, loads)
+    x, rot = state.positions, state.rotations
+    _, _, data, _ = ev.evaluate(x, rot, state.load_factor)
+    assert data is not None
+    s = ev.sys
+    return s, s.matrix(data), x[s.slaves] - x[s.slave_master]
+
+
+def frame_condensed_stiffness(
+    model: FrameModel,
+    loads: FrameLoadCase,
+    node: int,
+    state: FrameState | None = None,
+) -> _F:
+    """Stiffness of one node condensed over all other free DOFs (Schur complement).
+
+    ``S = K_rr - K_rf K_ff^{-1} K_fr`` with ``r`` the six DOFs of ``node`` (released from any
+    support or prescribed motion it has in ``loads``) and ``f`` the free DOFs of the rest;
+    all other supports and prescribed DOFs of ``loads`` are held fixed.
+
+    Parameters
+    ----------
+    model : FrameModel
+    loads : FrameLoadCase
+        Supports (its prescribed values and forces only matter for the nonlinear tangent).
+    node : int
+        An independent node (e.g. the master of a rigid output pad).
+    state : FrameState, optional
+        Converged nonlinear state; the consistent tangent there (geometric stiffness
+        included) is condensed. Default: the linear stiffness.
+
+    Returns
+    -------
+    (6, 6) float
+        In global axes, blocks N/m, N/rad, N m/m, N m/rad (rotations as spatial spins).
+        Essentially symmetric at equilibrium (the co-rotational tangent in spins is exactly
+        symmetric only at equilibrium).
+    """
+    if not 0 <= node < model.n_nodes:
+        raise ModelError(f"node {node} out of range")
+    if model.master[node] != node:
+        raise ModelError(f"node {node} is a rigid-link slave; condense at its master")
+    fixed = np.array(loads.fixed)
+    fixed[node] = False
+    lc = FrameLoadCase(fixed, np.where(fixed, loads.prescribed, 0.0), loads.forces)
+    sys, k, _ = _stiffness(model, lc, state)
+    k = k.tocsc()
+    k_idx = int(np.flatnonzero(sys.indep == node)[0])
+    r = 6 * k_idx + np.arange(6)
+    f = np.setdiff1d(sys.free_idx, r)
+    krr = k[r][:, r].toarray()
+    if f.size == 0:
+        return krr
+    kff = k[f][:, f].tocsc()
+    krf = k[r][:, f].toarray()
+    kfr = k[f][:, r].toarray()
+    lu = factorize(kff)
+    return np.asarray(krr - krf @ lu.solve(kfr), dtype=float)
+
+
+@dataclass(frozen=True, eq=False)
+class FrameModes:
+    """Result of :func:`frame_modes`.
+
+    Attributes
+    ----------
+    frequencies : (k,) float, Hz
+    omega : (k,) float, rad/s
+    modes : (k, n, 6) float
+        Mass-normalised mode shapes (``phi^T M phi = 1``, units m/sqrt(kg), rad/(sqrt(kg) m)),
+        slaves included; the sign is fixed so that the largest free DOF is positive.
+        The result is the same from run to run (ARPACK starts from a seeded vector).
+    """
+
+    frequencies: _F
+    omega: _F
+    modes: _F
+
+
+def mass_matrix(
+    model: FrameModel,
+    sys: System,
+    offsets: _F,
+    point_masses: Sequence[FramePointMass] = (),
+    state: FrameState | None = None,
+    rotary_inertia: bool = True,
+) -> sp.csc_matrix:
+    """Reduced consistent mass matrix plus point masses (rotated to the state if given)."""
+    el = model.elements
+    if state is None:
+        frames = model.frames
+        rot = None
+    else:
+        _, frames, _, _, _ = local_state(
+            state.positions[el[:, 0]], state.positions[el[:, 1]], state.rotations[el],
+            model.frames, model.lengths,
+        )  # fmt: skip
+        rot = state.rotations
+    p = model.props
+    m12 = (
+        p["M12"]
+        if rotary_inertia
+        else local_mass(model.lengths, p["rho"], p["A"], p["Iy"], p["Iz"], p["Ip"], rotary=False)
+    )
+    me = to_global(m12, frames)
+    sys.transform_elements(me, None, offsets)
+    diag = np.zeros((sys.indep.size, 6, 6))
+    for pm in point_masses:
+        if not 0 <= pm.node < model.n_nodes:
+            raise ModelError(f"point mass node {pm.node} out of range")
+        blk = pm.matrix()
+        if rot is not None:
+            r = rot[pm.node]
+            blk[3:, 3:] = r @ blk[3:, 3:] @ r.T
+        j = (
+            int(np.flatnonzero(sys.slaves == pm.node)[0])
+            if model.master[pm.node] != pm.node
+            else -1
+        )
+        if j >= 0:  # map through the rigid offset: T^T M T
+            t = np.eye(6)
+            a = offsets[j]
+            t[0:3, 3:6] = -np.array([[0, -a[2], a[1]], [a[2], 0, -a[0]], [-a[1], a[0], 0]])
+            blk = t.T @ blk @ t
+        diag[sys.node_ind[pm.node]] += blk
+    return sys.matrix(sys.assemble_matrix(me, diag))
+
+
+def frame_modes(
+    model: FrameModel,
+    loads: FrameLoadCase,
+    n_modes: int = 6,
+    *,
+    point_masses: Sequence[FramePointMass] = (),
+    state: FrameState | None = None,
+    shift: float = 0.0,
+    dense_limit: int = 600,
+    rotary_inertia: bool = True,
+) -> FrameModes:
+    """Natural frequencies and modes, ``K phi = omega^2 M phi``.
+
+    Parameters
+    ----------
+    model : FrameModel
+        Densities give the consistent mass (Przemieniecki), including rotary and torsional
+        inertia.
+    loads : FrameLoadCase
+        Its fixed DOFs are the supports (held at zero in the vibration).
+    n_modes : int
+        Number of lowest modes.
+    point_masses : sequence of FramePointMass
+        Lumped masses and rotary inertias (global axes, reference configuration).
+    state : FrameState, optional
+        Vibrate about this converged state: tangent stiffness (pre-stress included) and
+        mass in the current configuration.
+    shift : float, (rad/s)^2
+        Spectral shift ``s`` (> 0 allows unsupported structures): modes of
+        ``(K + s M)``, ``omega^2 = 1/mu - s``.
+    rotary_inertia : bool
+        Keep the rotary inertia of bending in the consistent mass (default); False gives
+        the Euler-Bernoulli (no rotary inertia) mass, for comparison with classical formulas.
+    dense_limit : int
+        Dense generalised eigensolver (``scipy.linalg.eigh`` on ``M x = mu (K + s M) x``,
+        which allows a singular ``M``) up to this many free DOFs, else ARPACK shift-invert
+        (``eigsh`` with ``sigma = -s``).
+
+    Returns
+    -------
+    FrameModes
+    """
+    sys, k, off = _stiffness(model, loads, state)
+    m = mass_matrix(model, sys, off, point_masses, state, rotary_inertia)
+    free = sys.free_idx
+    kf = k[free][:, free]
+    kf = (0.5 * (kf + kf.T)).tocsc()
+    mf = m[free][:, free].tocsc()
+    nf = free.size
+    n_modes = min(n_modes, nf)
+    if n_modes < 1:
+        raise ModelError("no free DOFs")
+    if nf <= dense_limit or n_modes >= nf - 1:
+        kd = kf.toarray() + shift * mf.toarray()
+        try:
+            mu, vec = sla.eigh(mf.toarray(), kd, subset_by_index=[nf - n_modes, nf - 1])
+        except np.linalg.LinAlgError as exc:
+            raise ModelError(
+                f"stiffness not positive definite (add supports or a shift): {exc}"
+            ) from exc
+        mu, vec = mu[::-1], vec[:, ::-1]
+        w2 = 1.0 / mu - shift
+    else:
+        # A fixed start vector: ARPACK's default is random, and the modes would
+        # change in the last digits from run to run.  A seeded generic vector, not
+        # ones(), which is orthogonal to the antisymmetric modes of a mirrored part.
+        v0 = np.random.default_rng(0).standard_normal(nf)
+        w2, vec = spla.eigsh(kf, k=n_modes, M=mf, sigma=-shift, which="LM", v0=v0)
+        order = np.argsort(w2)
+        w2, vec = w2[order], vec[:, order]
+    norm = np.sqrt(np.einsum("ik,ik->k", vec, mf @ vec))
+    # Mass-normalised, with the sign fixed: the largest component is positive.
+    big = vec[np.argmax(np.abs(vec), axis=0), np.arange(vec.shape[1])]
+    vec = vec * (np.where(big < 0.0, -1.0, 1.0) / norm)
+    modes = np.empty((n_modes, model.n_nodes, 6))
+    for i in range(n_modes):
+        u = np.zeros(sys.ndof)
+        u[free] = vec[:, i]
+        modes[i] = sys.expand_linear(u) if state is None else _expand_at(sys, u, off)
+    omega = np.sqrt(np.maximum(w2, 0.0))
+    return FrameModes(frequencies=omega / (2.0 * np.pi), omega=omega, modes=modes)
+
+
+def _expand_at(sys: System, u: _F, offsets: _F) -> _F:
+    out = sys.to_nodal(u)
+    if sys.slaves.size:
+        um = out[sys.slave_master]
+        out[sys.slaves, :3] = um[:, :3] + np.cross(um[:, 3:], offsets)
+        out[sys.slaves, 3:] = um[:, 3:]
+    return out

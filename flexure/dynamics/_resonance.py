@@ -1,0 +1,144 @@
+"""Feed a pivot analysis into the paper's stroke model (eq. 1-2): amplitude, frequency, mass."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+from flexure._errors import DesignError, FlexureError
+from flexure.dynamics._curve import TorqueCurve
+from flexure.dynamics._options import IntegrationOptions
+from flexure.dynamics._results import PeriodicSolution
+from flexure.dynamics._shooting import steady_state
+from flexure.dynamics._stroke import StrokeParameters
+from flexure.dynamics._tuning import tune_amplitude
+from flexure.models._results import PivotAnalysis
+
+__all__ = ["ResonanceOptions", "ResonanceSummary", "resonance", "torque_curve"]
+
+
+@dataclass(frozen=True)
+class ResonanceOptions:
+    """The stroke set-up around the pivot (paper values by default).
+
+    Parameters
+    ----------
+    z_max : float, m
+        Actuator displacement amplitude (paper: 0.8 mm).
+    resonant_mass : float, kg
+        m_r (paper: 2 mg); ignored when ``drive_frequency`` is given.
+    arm : float, m
+        L, radius of m_r (paper: 2.5 mm).
+    wing_arm : float, m
+        L_w (paper: 4.4 mm); damping b from paper eq. (2).
+    drive_frequency : float or None, Hz
+        None: drive at the natural frequency sqrt(k_t / I) of the given m_r
+        (the paper's choice).  A number: m_r is chosen so that the small-angle
+        resonance sits at this frequency, m_r = (k_t / w^2 - I_pivot) / L^2.
+    target_amplitude : float or None, rad
+        Also find the m_r that gives this steady-state amplitude at the drive
+        frequency (default 60 deg; None to skip).
+    include_pivot_inertia : bool
+        Add the pivot's own rotary inertia (from the FE mass) to m_r L^2.
+    integration : IntegrationOptions
+        Tolerances of the steady-state (shooting) solves.
+    """
+
+    z_max: float = 0.8e-3
+    resonant_mass: float = 2e-6
+    arm: float = 2.5e-3
+    wing_arm: float = 4.4e-3
+    drive_frequency: float | None = None
+    target_amplitude: float | None = math.radians(60.0)
+    include_pivot_inertia: bool = True
+    integration: IntegrationOptions = field(default_factory=IntegrationOptions)
+
+
+@dataclass(frozen=True, eq=False)
+class ResonanceSummary:
+    """Steady-state stroke of the pivot in the paper's transmission.
+
+    Attributes
+    ----------
+    frequency : float, Hz
+        Drive frequency.
+    natural_frequency : float, Hz
+        sqrt(k_t / I) / 2 pi with I = m_r L^2 (+ the pivot's inertia).
+    stroke_amplitude : float, rad
+        Steady-state max |theta| (periodic orbit found by shooting).
+    steady_state : bool
+        True: the amplitude is from the periodic steady state, not a transient.
+    resonant_mass : float, kg
+        m_r used.
+    mass_for_target : float or None, kg
+        m_r that gives ``target_amplitude`` at the drive frequency.
+    target_amplitude : float or None, rad
+    extrapolated : bool
+        The orbit went beyond the analysed angle, where the torque curve is
+        continued with its end tangent.
+    stability : str
+    solution : PeriodicSolution
+    """
+
+    frequency: float
+    natural_frequency: float
+    stroke_amplitude: float
+    steady_state: bool
+    resonant_mass: float
+    mass_for_target: float | None
+    target_amplitude: float | None
+    extrapolated: bool
+    stability: str
+    solution: PeriodicSolution
+    note: str = ""
+
+
+def torque_curve(analysis: PivotAnalysis) -> TorqueCurve:
+    """The analysed torque-angle curve as a nonlinear spring (linear beyond its end)."""
+    return TorqueCurve(analysis.curve.angles, analysis.curve.torques, extrapolate=True)
+
+
+def resonance(analysis: PivotAnalysis, options: ResonanceOptions | None = None) -> ResonanceSummary:
+    """Steady-state stroke of the pivot's torque curve in the paper's eq. (1).
+
+    Raises
+    ------
+    fem.ConvergenceError
+        The shooting solve did not converge.
+    """
+    opt = options or ResonanceOptions()
+    spring = torque_curve(analysis)
+    extra = (analysis.rotary_inertia or 0.0) if opt.include_pivot_inertia else 0.0
+    mass = opt.resonant_mass
+    if opt.drive_frequency is not None:
+        omega = 2 * math.pi * opt.drive_frequency
+        mass = (analysis.stiffness_linear / omega**2 - extra) / opt.arm**2
+        if mass <= 0:
+            raise DesignError(
+                f"drive_frequency = {opt.drive_frequency:.6g} Hz is above the pivot's own "
+                "resonance: no resonant mass can tune it", field="drive_frequency")
+    params = StrokeParameters(z_max=opt.z_max, mass=mass, arm=opt.arm, stiffness=spring,
+                              wing_arm=opt.wing_arm, frequency=opt.drive_frequency,
+                              extra_inertia=extra)
+    sol = steady_state(params, opt.integration)
+    target_mass: float | None = None
+    note = ""
+    if opt.target_amplitude is not None:
+        try:
+            tuned = tune_amplitude(params, opt.target_amplitude, "mass", options=opt.integration)
+            target_mass = tuned.value
+        except FlexureError as exc:  # no crossing in the search range
+            note = f"no m_r gives {math.degrees(opt.target_amplitude):.4g} deg: {exc}"
+    return ResonanceSummary(
+        frequency=params.drive_frequency,
+        natural_frequency=params.natural_frequency,
+        stroke_amplitude=sol.amplitude,
+        steady_state=sol.source == "steady_state",
+        resonant_mass=mass,
+        mass_for_target=target_mass,
+        target_amplitude=opt.target_amplitude,
+        extrapolated=bool(sol.amplitude > analysis.max_rotation),
+        stability=sol.stability,
+        solution=sol,
+        note=note,
+    )

@@ -1,0 +1,53 @@
+"""One entry point for the three models: ``analyze(design, model_options)``."""
+
+from __future__ import annotations
+
+from flexure.design._pivots import PivotDesign
+from flexure.models._beam import analyze_beam
+from flexure.models._options import (
+    AnalysisOptions,
+    BeamModelOptions,
+    ModelOptions,
+    PlateModelOptions,
+    SolidModelOptions,
+)
+from flexure.models._plate import analyze_plate
+from flexure.models._results import PivotAnalysis
+from flexure.models._solid import analyze_solid
+
+__all__ = ["analyze"]
+
+
+def analyze(design: PivotDesign, model: ModelOptions | None = None,
+            options: AnalysisOptions | None = None) -> PivotAnalysis:
+    """Analyse a pivot: stiffness, torque-angle curve, peak stress, margins, drift, modes.
+
+    Parameters
+    ----------
+    design : SerpentinePivot or LeafPivot
+    model : BeamModelOptions, PlateModelOptions or SolidModelOptions, optional
+        Which model and its discretisation (default: the beam network with
+        8 elements per beam); the plate and solid models compute no drift or
+        modes.
+    options : AnalysisOptions, optional
+        Angle, steps, resonant mass and what to compute.
+
+    Returns
+    -------
+    PivotAnalysis
+
+    Examples
+    --------
+    >>> import flexure
+    >>> result = flexure.analyze(flexure.bhushan_tomlin())
+    >>> 15e-6 < result.stiffness_linear < 25e-6
+    True
+    """
+    chosen = model or BeamModelOptions()
+    if isinstance(chosen, BeamModelOptions):
+        return analyze_beam(design, options, chosen)
+    if isinstance(chosen, PlateModelOptions):
+        return analyze_plate(design, options, chosen)
+    if isinstance(chosen, SolidModelOptions):
+        return analyze_solid(design, options, chosen)
+    raise TypeError(f"unknown model options {chosen!r}")

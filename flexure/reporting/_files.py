@@ -1,0 +1,49 @@
+"""Write a design report: report.json, report.md, pictures, and the files to cut."""
+
+from __future__ import annotations
+
+import json
+import os
+from pathlib import Path
+
+from flexure.io._export import export
+from flexure.io._files import atomic_write_text, json_ready
+from flexure.reporting._markdown import markdown
+from flexure.reporting._report import DesignReport
+
+__all__ = ["report_json", "write_report"]
+
+
+def report_json(rep: DesignReport) -> str:
+    """The report's JSON text (NaN and infinities written as null)."""
+    return json.dumps(json_ready(rep.as_dict()), indent=2)
+
+
+def write_report(rep: DesignReport, out_dir: str | os.PathLike[str]) -> list[Path]:
+    """Write the report files into ``out_dir`` (created); return their paths.
+
+    ``report.json``, ``report.md``, ``torque_angle.png``, ``stress_angle.png``,
+    ``von_mises.png``, ``stroke.png`` (with a resonance), and the cut files
+    ``pivot.dxf``, ``pivot.svg`` plus the drawing ``pivot.png``.
+    """
+    from flexure.visuals._dynamics import plot_time_history
+    from flexure.visuals._report import field_plot, stress_plot, torque_plot
+
+    folder = Path(out_dir)
+    folder.mkdir(parents=True, exist_ok=True)
+    written = export(rep.design, folder, formats=("dxf", "svg", "png"))
+    written.append(torque_plot(rep, folder / "torque_angle.png"))
+    written.append(stress_plot(rep, folder / "stress_angle.png"))
+    field_png = field_plot(rep, folder / "von_mises.png")
+    if field_png is not None:
+        written.append(field_png)
+    if rep.models is not None:
+        plate_png = field_plot(rep, folder / "von_mises_plate.png", rep.models.plate)
+        if plate_png is not None:
+            written.append(plate_png)
+    if rep.resonance is not None:
+        written.append(plot_time_history(rep.resonance.solution, folder / "stroke.png"))
+    pictures = [p.name for p in written if p.suffix == ".png"]
+    written.append(atomic_write_text(folder / "report.md", markdown(rep, pictures)))
+    written.append(atomic_write_text(folder / "report.json", report_json(rep)))
+    return written

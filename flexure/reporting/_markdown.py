@@ -1,0 +1,190 @@
+"""The Markdown text of a design report, readable on its own."""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+
+from flexure.design._file import design_to_dict
+from flexure.reporting._report import DesignReport
+
+__all__ = ["markdown"]
+
+
+def _f(value: float | None, scale: float = 1.0, digits: int = 4, unit: str = "") -> str:
+    if value is None or (isinstance(value, float) and not math.isfinite(value)):
+        return "n/a"
+    return f"{value * scale:.{digits}g}{' ' + unit if unit else ''}"
+
+
+def _tol(name: str, value: float) -> str:
+    return f"{value / 1e9:.3g} GPa" if name == "youngs_modulus" else f"{value * 1e6:.3g} um"
+
+
+def markdown(rep: DesignReport, pictures: Sequence[str] = ()) -> str:
+    """Return the report as Markdown (pictures linked by file name)."""
+    a, d, s, r = rep.analysis, rep.design, rep.summary, rep.resonance
+    m = d.material
+    deg = math.degrees(a.max_rotation)
+    lines = [
+        f"# Pivot design report: {d.kind} pivot",
+        "",
+        f"Model: **{a.model}**; output pad turned about the fixed axis (x) to {deg:.4g} deg, "
+        "base pads clamped; geometrically nonlinear. flexure "
+        f"{rep.versions.get('flexure', '?')}.",
+        "",
+        "## Verdict",
+        "",
+    ]
+    ok_yield = a.yield_safety_factor is not None and a.yield_safety_factor > 1
+    ok_fatigue = a.fatigue_safety_factor is not None and a.fatigue_safety_factor > 1
+    lines += [
+        f"- Stiffness k_t = **{_f(a.stiffness_linear, 1e6)} uN*m/rad** (linear), torque at "
+        f"{deg:.4g} deg = **{_f(a.torque_at_max, 1e6)} uN*m**.",
+        f"- Peak von Mises stress **{_f(a.peak_von_mises, 1e-9, 3)} GPa**: yield safety "
+        f"factor {_f(a.yield_safety_factor, digits=3)} "
+        f"({'OK' if ok_yield else 'NOT OK'}), fatigue safety factor "
+        f"{_f(a.fatigue_safety_factor, digits=3)} "
+        f"({'OK' if ok_fatigue else 'NOT OK' if a.fatigue_safety_factor else 'unknown'}).",
+    ]
+    fc = rep.fillet_check
+    if fc is not None:
+        ok_fy = fc.yield_safety_factor is not None and fc.yield_safety_factor > 1
+        ok_ff = fc.fatigue_safety_factor is not None and fc.fatigue_safety_factor > 1
+        x, y = (v * 1e3 for v in fc.peak_location[:2])
+        lines.append(
+            f"- At the fillets (plate model, fillets meshed at a quarter of their radius; the "
+            f"beam network cannot see them): peak **{_f(fc.peak_von_mises, 1e-9, 3)} GPa** at "
+            f"({x:.3f}, {y:.3f}) mm, yield safety factor {_f(fc.yield_safety_factor, digits=3)} "
+            f"({'OK' if ok_fy else 'NOT OK'}), fatigue safety factor "
+            f"{_f(fc.fatigue_safety_factor, digits=3)} "
+            f"({'OK' if ok_ff else 'NOT OK' if fc.fatigue_safety_factor else 'unknown'})."
+            + " (The fillet peak converges from below under refinement: on the paper's "
+            "pivot 0.782 GPa at r/4, 0.802 GPa at r/8, about 0.82 GPa extrapolated.)"
+            + ("" if ok_ff or not fc.fatigue_safety_factor else
+               " **Enlarge the fillets or the connectors, or reduce the stroke, for fatigue "
+               "life.**"))
+    if r is not None:
+        lines.append(
+            f"- In the paper's transmission (m_r = {_f(r.resonant_mass, 1e6)} mg): steady-state "
+            f"stroke **+-{_f(r.stroke_amplitude, 180 / math.pi)} deg** at "
+            f"**{_f(r.frequency)} Hz** ({r.stability}).")
+    lines += ["", "## The paper's claims beside the computed values", "",
+              "| claim (Bhushan & Tomlin) | paper | computed | verdict |", "|---|---|---|---|"]
+    for c in rep.comparisons:
+        lines.append(f"| {c['claim']} | {_f(c['paper'])} {c['unit']} | "
+                     f"{_f(c['computed'])} {c['unit'] if c['computed'] is not None else ''} | "
+                     f"{c['verdict']} |")
+    lines += ["", "## Stiffness and stress", "", "| quantity | value |", "|---|---|"]
+    rows = [
+        ("linear k_t (fixed axis)", _f(a.stiffness_linear, 1e6, unit="uN*m/rad")),
+        ("k_t under a pure torque", _f(a.stiffness_pure_torque, 1e6, unit="uN*m/rad")),
+        (f"secant stiffness at {deg:.4g} deg", _f(a.stiffness_secant, 1e6, unit="uN*m/rad")),
+        (f"tangent stiffness at {deg:.4g} deg",
+         _f(float(a.curve.tangent_stiffness[-1]), 1e6, unit="uN*m/rad")),
+        (f"torque at {deg:.4g} deg", _f(a.torque_at_max, 1e6, unit="uN*m")),
+        ("peak von Mises", _f(a.peak_von_mises, 1e-9, 4, "GPa")),
+        ("at (x, y, z)", ", ".join(f"{v * 1e3:.4g}" for v in a.peak_location) + " mm"),
+        ("axis drift under a pure torque", _f(a.axis_drift, 1e6, unit="um")),
+        ("rotary inertia of the pivot", _f(a.rotary_inertia, 1e12, unit="mg*mm^2")),
+        ("first modes (with m_r at L)", ", ".join(f"{f:.4g}" for f in a.modes_hz) + " Hz"),
+    ]
+    lines += [f"| {k} | {v} |" for k, v in rows]
+    if a.parasitic_ratios:
+        lines += ["", "Off-axis stiffness over k_t (translations times L^2, L = resonant arm):", "",
+                  "| direction | at 0 deg | at max |", "|---|---|---|"]
+        keys = sorted({k.rsplit("_", 1)[0] for k in a.parasitic_ratios})
+        for k in keys:
+            lines.append(f"| {k.replace('_', ' ')} | {_f(a.parasitic_ratios.get(k + '_0deg'))} | "
+                         f"{_f(a.parasitic_ratios.get(k + '_max'))} |")
+    lines += ["", "## Material", "",
+              f"{m.name}, {m.temper or 'user defined'}: E = {_f(m.youngs_modulus, 1e-9)} GPa, "
+              f"nu = {m.poissons_ratio:.3g}, rho = {m.density:.5g} kg/m^3, yield used "
+              f"{_f(m.design_yield_strength, 1e-6)} MPa (lower of tensile and compressive), "
+              f"fatigue {_f(m.fatigue_strength, 1e-6, unit='MPa') if m.fatigue_strength else '?'}."
+              f" Source: {m.source}.", "",
+              "## Design", "", "| parameter | value |", "|---|---|"]
+    for k, v in design_to_dict(d)["pivot"].items():
+        lines.append(f"| {k} | {v} |")
+    w, h = s.footprint * 1e3
+    lines += [f"| footprint | {w:.4g} mm x {h:.4g} mm |",
+              f"| outline area | {s.outline_area * 1e6:.5g} mm^2 |",
+              f"| mass | {s.mass * 1e6:.4g} mg |"]
+    if r is not None:
+        lines += ["", "## Resonance (paper eq. 1-2)", "",
+                  f"Drive z = {_f(getattr(r.solution.parameters, 'z_max', None), 1e3)} mm "
+                  "sin(wt); the pivot's "
+                  "torque-angle curve is the spring; the amplitude is the periodic steady state "
+                  "found by "
+                  f"shooting (residual {r.solution.residual:.2g} rad), not a transient.", "",
+                  "| quantity | value |", "|---|---|",
+                  f"| drive frequency | {_f(r.frequency)} Hz |",
+                  f"| small-angle natural frequency | {_f(r.natural_frequency)} Hz |",
+                  f"| stroke amplitude (steady state) | +-{_f(r.stroke_amplitude, 180 / math.pi)}"
+                  " deg |",
+                  f"| resonant mass m_r | {_f(r.resonant_mass, 1e6)} mg |",
+                  f"| m_r for +-{_f(r.target_amplitude, 180 / math.pi)} deg at this frequency | "
+                  f"{_f(r.mass_for_target, 1e6, unit='mg')} |"]
+        if r.extrapolated:
+            lines.append("\nThe orbit goes beyond the analysed angle; there the torque curve is "
+                         "continued with its end tangent.")
+        if r.note:
+            lines.append(f"\nNote: {r.note}")
+    if rep.models is not None:
+        model_rows = rep.models.rows(a)
+        lines += ["", "## Beam, plate and solid models", "",
+                  "The beam network is nonlinear; the plate (Reissner-Mindlin, mesh graded "
+                  "from a quarter of the fillet radius at the fillets) and solid "
+                  "(quadratic tetrahedra, 2 layers, uniform mesh) are linear, their torque "
+                  "and stress scaled "
+                  f"to {deg:.4g} deg. Converged values by Richardson extrapolation "
+                  "(order 2 assumed).", "",
+                  "| model | k_t (uN*m/rad) | converged k_t | torque at max (uN*m) | "
+                  "peak von Mises (GPa) | converged peak | mesh | DOF |",
+                  "|---|---|---|---|---|---|---|---|"]
+        for row in model_rows:
+            lines.append(
+                f"| {row['model']} | {_f(row['stiffness_linear_Nm_per_rad'], 1e6)} | "
+                f"{_f(row.get('stiffness_converged_Nm_per_rad'), 1e6)} | "
+                f"{_f(row['torque_at_max_Nm'], 1e6)} | {_f(row['peak_von_mises_Pa'], 1e-9, 3)} | "
+                f"{_f(row.get('stress_converged_Pa'), 1e-9, 3)} | "
+                f"{_f(row['mesh_size_m'], 1e6, unit='um') if row['mesh_size_m'] else 'frame'} | "
+                f"{row['dof']} |")
+        solid = model_rows[-1]
+        lines += ["", f"Solid model discretisation error (finest mesh vs. extrapolated): k_t "
+                  f"{solid['stiffness_error_estimate']:+.2%}, peak stress "
+                  f"{solid['stress_error_estimate']:+.1%}. The beam network cannot see the "
+                  "stress concentration at the fillets; the plate and solid peaks sit there "
+                  "and are the ones to design against."]
+        m_yield = m.design_yield_strength
+        peak = solid.get("stress_converged_Pa") or solid["peak_von_mises_Pa"]
+        if m.fatigue_strength and peak > m.fatigue_strength:
+            lines.append(f"**At the fillets the solid model's peak ({_f(peak, 1e-9, 3)} GPa) "
+                         f"exceeds the fatigue strength ({_f(m.fatigue_strength, 1e-9, 3)} "
+                         "GPa): enlarge the fillets or reduce the stroke.**")
+        if m_yield and peak > m_yield:
+            lines.append(f"**It also exceeds the yield strength used "
+                         f"({_f(m_yield, 1e-9, 3)} GPa).**")
+    t = rep.tolerance
+    if t is not None:
+        tol_text = ", ".join(f"{e.name} +-{_tol(e.name, e.tolerance)}" for e in t.effects)
+        lines += ["", "## Manufacturing tolerances", "",
+                  f"Tolerances (one standard deviation): {tol_text}. k_t and frequency are "
+                  "propagated linearly; the stroke amplitude by Monte Carlo "
+                  f"({t.n_samples} samples) for a pivot driven at the nominal frequency with the "
+                  "nominal m_r.", "",
+                  "| quantity | nominal | spread (1 sigma) |", "|---|---|---|",
+                  f"| k_t | {_f(t.stiffness, 1e6)} uN*m/rad | +-{_f(t.stiffness_std, 1e6)} "
+                  f"uN*m/rad ({t.stiffness_std / t.stiffness:.1%}) |",
+                  f"| natural frequency | {_f(t.frequency)} Hz | +-{_f(t.frequency_std)} Hz |",
+                  f"| stroke amplitude | +-{_f(t.amplitude, 180 / math.pi)} deg | mean "
+                  f"{_f(t.amplitude_mean, 180 / math.pi)} deg, 5-95 %: "
+                  f"{_f(t.amplitude_p05, 180 / math.pi)}-{_f(t.amplitude_p95, 180 / math.pi)} "
+                  "deg |", "",
+                  "Retune the resonant mass after cutting: `flexure tune --measured-frequency`."]
+    if pictures:
+        lines += ["", "## Pictures", ""]
+        lines += [f"![{p}]({p})" for p in pictures]
+    lines += ["", "## Files to cut", "",
+              "`pivot.dxf` (mm, layer CUT, true arcs) and `pivot.svg` (mm), drawn 1:1.", ""]
+    return "\n".join(lines)

@@ -1,0 +1,335 @@
+"""The design report: one analysis, its margins and its resonance, as data.
+
+:func:`report` runs the analysis and the stroke model and returns a
+:class:`DesignReport`; :meth:`DesignReport.as_dict` is the JSON document
+(SI units, every key names its unit); :func:`write_report` writes it with
+the Markdown report, the pictures and the files to cut.
+"""
+
+from __future__ import annotations
+
+import math
+import platform
+from dataclasses import dataclass, field, replace
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+
+from flexure.design._file import design_to_dict
+from flexure.design._pivots import PivotDesign
+from flexure.design._summary import DesignSummary, summarize
+from flexure.dynamics._resonance import ResonanceOptions, ResonanceSummary, resonance
+from flexure.models._dispatch import analyze
+from flexure.models._options import AnalysisOptions, BeamModelOptions, ModelOptions
+from flexure.models._results import PivotAnalysis
+from flexure.studies._tolerance import ToleranceAnalysis, tolerance_analysis
+
+if TYPE_CHECKING:
+    from flexure.models._convergence import MeshConvergence
+
+__all__ = ["PAPER_CLAIMS", "DesignReport", "ModelComparison", "PaperClaim", "compare_models",
+           "report", "versions"]
+
+
+@dataclass(frozen=True)
+class PaperClaim:
+    """A number Bhushan & Tomlin state, and how to compare it."""
+
+    key: str
+    text: str
+    value: float
+    unit: str
+    kind: str  # "equal" (within tolerance) or "below"
+    tolerance: float = 0.1
+
+
+#: The paper's claims about the pivot and the stroke (section II).
+PAPER_CLAIMS = (
+    PaperClaim("stiffness", "k_t = 20 uN*m/rad", 20e-6, "uN*m/rad", "equal"),
+    PaperClaim("torque_at_60deg", "60 deg at 20 uN*m", 20e-6, "uN*m", "equal"),
+    PaperClaim("peak_stress", "stresses below 0.8 GPa", 0.8e9, "GPa", "below"),
+    PaperClaim("stroke", "+-60 deg stroke", math.radians(60.0), "deg", "equal", 0.02),
+)
+
+
+#: Distributions whose release can change a result, as named on PyPI.
+_RESULT_LIBRARIES = ("numpy", "scipy", "scikit-fem", "manifold3d", "triangle", "trimesh",
+                     "meshio", "ezdxf", "cvxopt", "pyamg", "pint", "matplotlib")
+
+
+def versions() -> dict[str, str]:
+    """Versions of flexure, Python and the libraries it ran with (installed distributions)."""
+    from importlib import metadata
+
+    from flexure._version import __version__
+
+    def v(name: str) -> str:
+        try:
+            return metadata.version(name)
+        except metadata.PackageNotFoundError:
+            return "not installed"
+
+    return {"flexure": __version__, "python": platform.python_version(),
+            **{name: v(name) for name in _RESULT_LIBRARIES}}
+
+
+@dataclass(frozen=True, eq=False)
+class ModelComparison:
+    """The beam, plate and solid models side by side (linear plate and solid).
+
+    Attributes
+    ----------
+    plate : PivotAnalysis
+        Plate model at the default mesh size (for the stress picture).
+    plate_convergence, solid_convergence : MeshConvergence
+        Linear k_t and peak stress at three mesh sizes with Richardson
+        estimates (order 2 assumed: the observed order is not yet asymptotic
+        at the fillets).
+    """
+
+    plate: PivotAnalysis
+    plate_convergence: MeshConvergence
+    solid_convergence: MeshConvergence
+
+    def rows(self, beam: PivotAnalysis) -> list[dict[str, Any]]:
+        """One dict per model: k_t, torque and peak stress at the max angle, mesh."""
+        out = [{"model": "beam", "stiffness_linear_Nm_per_rad": beam.stiffness_linear,
+                "torque_at_max_Nm": beam.torque_at_max, "nonlinear": True,
+                "peak_von_mises_Pa": beam.peak_von_mises, "mesh_size_m": None,
+                "dof": 6 * int(beam.details.get("n_nodes", 0)),
+                "stiffness_error_estimate": None, "stress_error_estimate": None}]
+        for c in (self.plate_convergence, self.solid_convergence):
+            out.append({
+                "model": c.model, "stiffness_linear_Nm_per_rad": float(c.stiffness[-1]),
+                "torque_at_max_Nm": float(c.stiffness[-1]) * beam.max_rotation,
+                "nonlinear": False, "peak_von_mises_Pa": float(c.peak_von_mises[-1]),
+                "mesh_size_m": float(c.sizes[-1]), "dof": int(c.dof[-1]),
+                "stiffness_converged_Nm_per_rad": c.stiffness_converged,
+                "stiffness_error_estimate": c.stiffness_error,
+                "stress_converged_Pa": c.stress_converged,
+                "stress_error_estimate": c.stress_error,
+            })
+        return out
+
+
+def compare_models(design: PivotDesign, options: AnalysisOptions) -> ModelComparison:
+    """Run the plate and the linear solid with mesh-convergence studies.
+
+    Plate at h0, 1.4 h0, 2 h0 and solid (TetP2, 2 layers) at 2 h0, 2.8 h0,
+    4 h0, with h0 the default mesh size (a quarter of the narrower of beam
+    width and gap).
+    """
+    from flexure.io._export import default_mesh_size
+    from flexure.models._convergence import convergence
+    from flexure.models._options import PlateModelOptions, SolidModelOptions
+
+    h0 = default_mesh_size(design)
+    plate = analyze(design, PlateModelOptions(mesh_size=h0), options)
+    pc = convergence(design, PlateModelOptions(), [2 * h0, 1.4 * h0, h0], options, order=2)
+    sc = convergence(design, SolidModelOptions(nonlinear=False), [4 * h0, 2.8 * h0, 2 * h0],
+                     options, order=2)
+    return ModelComparison(plate=plate, plate_convergence=pc, solid_convergence=sc)
+
+
+@dataclass(frozen=True, eq=False)
+class DesignReport:
+    """Everything the report says about one design.
+
+    Attributes
+    ----------
+    design : PivotDesign
+    summary : DesignSummary
+    analysis : PivotAnalysis
+    resonance : ResonanceSummary or None
+    comparisons : tuple of dict
+        The paper's claims beside the computed values.
+    tolerance : ToleranceAnalysis or None
+        Spread from manufacturing tolerances, when asked for.
+    fillet_check : PivotAnalysis or None
+        The plate model (fillets meshed at a quarter of their radius) beside a beam
+        analysis: the beam network cannot see the fillets, where the peak stress is.
+    models : ModelComparison or None
+        Beam, plate and solid side by side, when asked for.
+    versions : dict
+    """
+
+    design: PivotDesign
+    summary: DesignSummary
+    analysis: PivotAnalysis
+    resonance: ResonanceSummary | None
+    comparisons: tuple[dict[str, Any], ...]
+    tolerance: ToleranceAnalysis | None = None
+    models: ModelComparison | None = None
+    versions: dict[str, str] = field(default_factory=versions)
+    fillet_check: PivotAnalysis | None = None
+
+    def as_dict(self) -> dict[str, Any]:
+        """The JSON document of the report (SI units; keys carry the unit)."""
+        a = self.analysis
+        m = self.design.material
+        res: dict[str, Any] | None = None
+        if self.resonance is not None:
+            r = self.resonance
+            res = {
+                "frequency_Hz": r.frequency,
+                "natural_frequency_Hz": r.natural_frequency,
+                "stroke_amplitude_deg": math.degrees(r.stroke_amplitude),
+                "steady_state": r.steady_state,
+                "stability": r.stability,
+                "resonant_mass_kg": r.resonant_mass,
+                "mass_for_target_amplitude_kg": r.mass_for_target,
+                "target_amplitude_deg": (None if r.target_amplitude is None
+                                         else math.degrees(r.target_amplitude)),
+                "torque_curve_extrapolated": r.extrapolated,
+                "shooting_residual_rad": float(r.solution.residual),
+                "note": r.note,
+            }
+        c = a.curve
+        return {
+            "design": design_to_dict(self.design),
+            "derived": self.summary.as_dict(),
+            "material": {
+                "name": m.name, "temper": m.temper, "E_Pa": m.youngs_modulus,
+                "nu": m.poissons_ratio, "G_Pa": m.shear_modulus, "density_kg_per_m3": m.density,
+                "yield_Pa": m.yield_strength,
+                "compressive_yield_Pa": m.compressive_yield_strength,
+                "design_yield_Pa": m.design_yield_strength,
+                "ultimate_Pa": m.ultimate_strength, "fatigue_Pa": m.fatigue_strength,
+                "source": m.source,
+            },
+            "model": a.model,
+            "max_rotation_deg": math.degrees(a.max_rotation),
+            "stiffness_linear_Nm_per_rad": a.stiffness_linear,
+            "stiffness_secant_Nm_per_rad": a.stiffness_secant,
+            "stiffness_pure_torque_Nm_per_rad": a.stiffness_pure_torque,
+            "torque_at_max_Nm": a.torque_at_max,
+            "peak_von_mises_Pa": a.peak_von_mises,
+            "peak_location_m": [float(x) for x in a.peak_location],
+            "peak_angle_deg": math.degrees(a.peak_angle),
+            "yield_safety_factor": a.yield_safety_factor,
+            "fatigue_safety_factor": a.fatigue_safety_factor,
+            "axis_drift_m": a.axis_drift,
+            "parasitic_stiffness_ratios": dict(a.parasitic_ratios),
+            "modes_Hz": list(a.modes_hz),
+            "rotary_inertia_kg_m2": a.rotary_inertia,
+            "curve": {
+                "angle_deg": np.degrees(c.angles).tolist(),
+                "torque_Nm": c.torques.tolist(),
+                "tangent_stiffness_Nm_per_rad": c.tangent_stiffness.tolist(),
+                "secant_stiffness_Nm_per_rad": c.secant_stiffness.tolist(),
+                "peak_von_mises_Pa": c.peak_von_mises.tolist(),
+                "strain_energy_J": c.strain_energy.tolist(),
+            },
+            "resonance": res,
+            "tolerance": None if self.tolerance is None else self.tolerance.as_dict(),
+            "model_comparison": None if self.models is None else self.models.rows(a),
+            "fillet_check": None if self.fillet_check is None else {
+                "model": self.fillet_check.model,
+                "mesh": self.fillet_check.details.get("mesh"),
+                "stiffness_linear_Nm_per_rad": self.fillet_check.stiffness_linear,
+                "peak_von_mises_Pa": self.fillet_check.peak_von_mises,
+                "peak_location_m": [float(x) for x in self.fillet_check.peak_location],
+                "yield_safety_factor": self.fillet_check.yield_safety_factor,
+                "fatigue_safety_factor": self.fillet_check.fatigue_safety_factor},
+            "paper_comparison": list(self.comparisons),
+            "details": dict(a.details),
+            "mesh": a.details.get("mesh"),
+            "versions": dict(self.versions),
+        }
+
+
+def _compare(analysis: PivotAnalysis, res: ResonanceSummary | None,
+             models: ModelComparison | None = None,
+             fillet_check: PivotAnalysis | None = None) -> tuple[dict[str, Any], ...]:
+    at_60 = math.isclose(analysis.max_rotation, math.radians(60.0), rel_tol=1e-9)
+    peak = analysis.peak_von_mises
+    if fillet_check is not None:  # the plate sees the fillets the beam network cannot
+        peak = max(peak, fillet_check.peak_von_mises)
+    if models is not None:  # the solid sees the fillets: design against its extrapolated peak
+        sc = models.solid_convergence
+        solid_peak = sc.stress_converged if math.isfinite(sc.stress_converged) else float(
+            sc.peak_von_mises[-1])
+        peak = max(peak, solid_peak)
+    computed = {
+        "stiffness": analysis.stiffness_linear,
+        "torque_at_60deg": analysis.torque_at_max if at_60 else None,
+        "peak_stress": peak if at_60 else None,
+        "stroke": None if res is None else res.stroke_amplitude,
+    }
+    scale = {"uN*m/rad": 1e6, "uN*m": 1e6, "GPa": 1e-9, "deg": 180 / math.pi}
+    rows = []
+    for claim in PAPER_CLAIMS:
+        value = computed[claim.key]
+        if value is None:
+            verdict, diff = "not computed (needs the 60 deg analysis / resonance)", None
+        else:
+            diff = value / claim.value - 1
+            if claim.kind == "below":
+                verdict = ("agrees (below)" if value < claim.value
+                           else f"differs: {diff:+.1%} above the claim")
+            else:
+                verdict = ("agrees" if abs(diff) <= claim.tolerance
+                           else f"differs by {diff:+.1%}")
+                if abs(diff) <= claim.tolerance:
+                    verdict += f" ({diff:+.1%})"
+        s = scale[claim.unit]
+        rows.append({"claim": claim.text, "paper": claim.value * s,
+                     "computed": None if value is None else value * s, "unit": claim.unit,
+                     "relative_difference": diff, "verdict": verdict})
+    return tuple(rows)
+
+
+def report(design: PivotDesign, model: ModelOptions | None = None,
+           options: AnalysisOptions | None = None,
+           resonance_options: ResonanceOptions | None = None, *,
+           with_resonance: bool = True,
+           tolerances: dict[str, float] | None = None,
+           compare: bool = False, fillet_check: bool = True) -> DesignReport:
+    """Analyse a design and put it in the paper's transmission.
+
+    Parameters
+    ----------
+    design : PivotDesign
+    model : BeamModelOptions, optional
+        The model (default the beam network).
+    options : AnalysisOptions, optional
+    resonance_options : ResonanceOptions, optional
+        The stroke set-up (paper defaults); its resonant mass and arm are also
+        used for the modes when ``options`` is not given.
+    with_resonance : bool
+        Run the stroke model.
+    tolerances : dict of str to float, optional
+        Manufacturing tolerances (1 sigma, SI) to propagate, e.g.
+        ``{"kerf": 5e-6, "thickness": 2e-6}`` (see :func:`tolerance_analysis`).
+    compare : bool
+        Also run the plate and solid models with mesh-convergence studies
+        (:func:`compare_models`; about 10 s for the paper's pivot).
+    fillet_check : bool
+        With the beam model (and without ``compare``): also run the linear plate
+        model with the fillets refined (~2 s on the paper's pivot), and judge the
+        paper's stress claim by the larger peak.  The beam network's peak on the
+        paper's pivot is 0.45 GPa, the fillets' 0.78 GPa.
+
+    Raises
+    ------
+    fem.ConvergenceError
+        A solver did not converge (no partial report is returned).
+    """
+    ropt = resonance_options or ResonanceOptions()
+    aopt = options or AnalysisOptions(resonant_mass=ropt.resonant_mass, resonant_arm=ropt.arm)
+    analysis = analyze(design, model or BeamModelOptions(), aopt)
+    res = resonance(analysis, ropt) if with_resonance else None
+    tol = None
+    if tolerances:
+        tol = tolerance_analysis(design, tolerances, model=model, options=aopt,
+                                 resonance_options=ropt)
+    models = compare_models(design, aopt) if compare else None
+    check = None
+    if fillet_check and models is None and analysis.model == "beam" \
+            and design.fillet_radius > 0:
+        from flexure.models._options import PlateModelOptions
+
+        check = analyze(design, PlateModelOptions(), replace(aopt, drift=False, n_modes=0))
+    return DesignReport(design=design, summary=summarize(design), analysis=analysis,
+                        resonance=res, comparisons=_compare(analysis, res, models, check),
+                        tolerance=tol, models=models, fillet_check=check)
