@@ -73,7 +73,6 @@ class NonlinearOptions:
     reuse_contraction: float = 0.25
 
 
-
 @dataclass(frozen=True)
 class NonlinearSolidResult:
     """Geometrically nonlinear rotation path.
@@ -109,7 +108,6 @@ class NonlinearSolidResult:
     von_mises: np.ndarray
     ndof: int
     von_mises_path: np.ndarray | None = None
-
 
 
 def solve_solid_nonlinear(
@@ -216,7 +214,6 @@ def solve_solid_nonlinear(
     )
 
 
-
 def _linear_direction(model: SolidModel, solver: SPDSolver) -> np.ndarray:
     """Linear (small-rotation) displacement per radian of drive angle, shape (3n,)."""
     K = model.linear_stiffness()
@@ -225,7 +222,6 @@ def _linear_direction(model: SolidModel, solver: SPDSolver) -> np.ndarray:
     free = model.free_dofs
     u[free] = solver.solve(model.free_block(K), -(K @ u)[free])
     return u
-
 
 
 def _predict(model: SolidModel, u0: np.ndarray, u1: np.ndarray, ratio: float,
@@ -279,7 +275,6 @@ def _predict(model: SolidModel, u0: np.ndarray, u1: np.ndarray, ratio: float,
     u = u1.copy()
     u.reshape(-1, 3)[fn] = Un
     return u
-
 
 
 def _newton(model: SolidModel, u0: np.ndarray, angle: float, dn3: np.ndarray,

@@ -45,7 +45,6 @@ class PitchMagnitudes:
     source: str
 
 
-
 def pitch_magnitudes(params: PitchParameters,
                      solution: PeriodicSolution | None = None) -> PitchMagnitudes:
     """Magnitudes of paper §III; with a steady-state ``solution`` its amplitude is used."""

@@ -70,13 +70,11 @@ class MeshConvergence:
     stress_richardson: fem.RichardsonResult | None
 
 
-
 def _linear_only(model_options: PlateModelOptions | SolidModelOptions
                  ) -> PlateModelOptions | SolidModelOptions:
     if isinstance(model_options, SolidModelOptions):
         return replace(model_options, nonlinear=False)
     return model_options
-
 
 
 def _scaled(base: PlateModelOptions | SolidModelOptions, design: PivotDesign,
@@ -86,7 +84,6 @@ def _scaled(base: PlateModelOptions | SolidModelOptions, design: PivotDesign,
         return replace(base, mesh_size=h)
     h0 = default_mesh_size(design) if base.mesh_size is None else base.mesh_size
     return replace(base, mesh_size=h, fillet_mesh_size=base.fillet_mesh_size * h / h0)
-
 
 
 def convergence(design: PivotDesign, model_options: PlateModelOptions | SolidModelOptions,

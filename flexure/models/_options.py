@@ -72,7 +72,6 @@ class AnalysisOptions:
                 raise DesignError(f"{name} = {v!r} must be finite and > 0", field=name)
 
 
-
 @dataclass(frozen=True)
 class BeamModelOptions:
     """Discretisation of the beam network.
@@ -102,7 +101,6 @@ class BeamModelOptions:
             if isinstance(value, bool) or not isinstance(value, int) or not 1 <= value <= 1000:
                 raise DesignError(f"{name} = {value!r} must be an integer in [1, 1000]",
                                   field=name)
-
 
 
 @dataclass(frozen=True)
@@ -169,7 +167,6 @@ class PlateModelOptions(ContinuumModelOptions):
                               field="shear_correction")
 
 
-
 @dataclass(frozen=True)
 class SolidModelOptions(ContinuumModelOptions):
     """Discretisation and path of the 3D solid model.
@@ -215,7 +212,6 @@ class SolidModelOptions(ContinuumModelOptions):
                 or not 1 <= self.layers <= 16:
             raise DesignError(f"layers = {self.layers!r} must be an integer in [1, 16]",
                               field="layers")
-
 
 
 #: The model is chosen by the type of its options.

@@ -38,7 +38,6 @@ def torque_plot(rep: DesignReport, path: Path) -> Path:
     return save_figure(fig, path)
 
 
-
 def stress_plot(rep: DesignReport, path: Path) -> Path:
     a = rep.analysis
     m = rep.design.material
@@ -57,7 +56,6 @@ def stress_plot(rep: DesignReport, path: Path) -> Path:
     ax.grid(alpha=0.3)
     ax.legend()
     return save_figure(fig, path)
-
 
 
 def field_plot(rep: DesignReport, path: Path,
