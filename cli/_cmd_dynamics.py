@@ -1,6 +1,6 @@
 """``flexure stroke``, ``flexure pitch`` and ``flexure tune``: the lumped dynamics of the paper.
 
-Options take unit strings (``--mass 2mg``, ``--stiffness 20uN*m/rad``) with
+Options take unit strings (``--mass 2mg``, ``--stiffness '20uN*m/rad'``) with
 the paper's values as defaults.  Human-readable output is in engineering
 units; ``--json`` prints one JSON object whose keys carry their unit
 (``amplitude_deg``, ``frequency_Hz``, ``mass_kg``) and whose ``source`` says
@@ -101,8 +101,16 @@ def _torque_curve(path: str) -> TorqueCurve:
         raise DesignError(f"--torque-curve: no such file {path!r}", field="torque_curve")
     try:
         data = np.loadtxt(path, delimiter=",", comments="#", ndmin=2)
-    except ValueError:
-        data = np.loadtxt(path, delimiter=",", comments="#", ndmin=2, skiprows=1)
+    except ValueError:  # a header line
+        try:
+            data = np.loadtxt(path, delimiter=",", comments="#", ndmin=2, skiprows=1)
+        except (ValueError, UnicodeDecodeError) as exc:
+            raise DesignError(f"--torque-curve: {path} is not a CSV of numbers "
+                              f"(angle_deg, torque_N_m) after one header line: {exc}",
+                              field="torque_curve") from None
+    except UnicodeDecodeError as exc:
+        raise DesignError(f"--torque-curve: {path} is not a UTF-8 text file ({exc.reason})",
+                          field="torque_curve") from None
     if data.shape[1] != 2:
         raise DesignError(f"--torque-curve: {path} must have 2 columns (angle_deg, torque_N_m)",
                           field="torque_curve")

@@ -82,7 +82,8 @@ def register(sub: Any) -> None:
     p.set_defaults(func=_sweep)
 
     p = sub.add_parser("synthesize", help="pivot geometries for a target stiffness")
-    p.add_argument("--stiffness", required=True, help="target k_t, e.g. 20uN*m/rad")
+    p.add_argument("--stiffness", required=True,
+                   help="target k_t, e.g. '20uN*m/rad' (quoted: shells expand *)")
     p.add_argument("--angle", default="60deg", help="stroke angle for the stress limit (60deg)")
     group = p.add_mutually_exclusive_group()
     group.add_argument("--max-stress", help="peak von Mises limit, e.g. 0.8GPa")

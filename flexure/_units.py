@@ -86,6 +86,7 @@ def parse_quantity(value: object, dimension: str, *, field: str = "value") -> fl
             q: Any = ureg.Quantity(text)
         except Exception as exc:  # pint raises many types (UndefinedUnitError, SyntaxError, ...)
             raise UnitError(f"{field}: cannot parse {value!r} as a quantity ({exc})") from None
+        _check_form(text, value, field, ureg)
         if not isinstance(q, ureg.Quantity):
             number = float(q)
             if target not in ("", "rad"):
@@ -107,15 +108,38 @@ def parse_quantity(value: object, dimension: str, *, field: str = "value") -> fl
                 match = _NUMBER.match(text)
                 magnitude = float(q.magnitude)
                 # Use the digits as written when they are the whole magnitude
-                # ("2 mm*2" is 4 mm: then fall back to pint's float).
+                # (pint's float otherwise).
                 if match and float(match.group(1)) == magnitude:
                     exact = decimal.Decimal(match.group(1))
                 else:
                     exact = _decimal(magnitude)
                 number = float(exact * factor)
+    else:
+        raise UnitError(f"{field}: expected a quantity such as '1 mm' (a string) or a number, "
+                        f"got {type(value).__name__} {value!r}")
     if not math.isfinite(number):
         raise UnitError(f"{field}: {value!r} is not finite")
     return number
+
+
+def _check_form(text: str, value: str, field: str, ureg: pint.UnitRegistry) -> None:
+    """A quantity string is one number (one optional sign) and one unit, nothing else.
+
+    pint would evaluate an expression ("--1 mm" is +1 mm, "1 mm + 2 mm" is 3 mm);
+    a design value that is not written as a plain quantity is a typo, not a sum.
+    """
+    match = _NUMBER.match(text)
+    rest = text[match.end():].strip() if match else text
+    if match is not None and not rest:
+        return
+    if match is not None and rest[:1] not in "+-*/^(":
+        try:
+            ureg.Unit(rest)
+            return
+        except Exception:  # pint raises many types for a malformed unit
+            pass
+    raise UnitError(f"{field}: {value!r} is not a quantity (one number and one unit, "
+                    "e.g. '1 mm' or '20 uN*m/rad')")
 
 
 _NUMBER = re.compile(r"^\s*([+-]?(?:\d+\.?\d*|\.\d+)(?:[eE][+-]?\d+)?)(?=\s|[a-zA-Z]|$)")

@@ -125,7 +125,7 @@ def design_from_dict(data: Mapping[str, Any]) -> PivotDesign:
     if not isinstance(pivot, Mapping):
         raise DesignError("a design file needs a [pivot] table", field="pivot")
     kind = pivot.get("type")
-    if kind not in _TYPES:
+    if not isinstance(kind, str) or kind not in _TYPES:
         raise DesignError(
             f"pivot.type = {kind!r} is not allowed (choose one of: {', '.join(_TYPES)})",
             field="pivot.type",
@@ -177,6 +177,9 @@ def load_design(path: str | os.PathLike[str]) -> PivotDesign:
         data = tomllib.loads(p.read_text(encoding="utf-8"))
     except tomllib.TOMLDecodeError as exc:
         raise DesignError(f"{p}: malformed TOML ({exc})") from None
+    except UnicodeDecodeError as exc:
+        raise DesignError(f"{p}: not a UTF-8 text file, so not TOML ({exc.reason} at byte "
+                          f"{exc.start})") from None
     try:
         return design_from_dict(data)
     except FlexureError as exc:

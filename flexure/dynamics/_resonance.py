@@ -7,7 +7,7 @@ from dataclasses import dataclass, field
 
 from flexure._errors import DesignError, FlexureError
 from flexure.dynamics._curve import TorqueCurve
-from flexure.dynamics._options import IntegrationOptions
+from flexure.dynamics._options import IntegrationOptions, check_positive
 from flexure.dynamics._results import PeriodicSolution
 from flexure.dynamics._shooting import steady_state
 from flexure.dynamics._stroke import StrokeParameters
@@ -52,6 +52,16 @@ class ResonanceOptions:
     target_amplitude: float | None = math.radians(60.0)
     include_pivot_inertia: bool = True
     integration: IntegrationOptions = field(default_factory=IntegrationOptions)
+
+    def __post_init__(self) -> None:
+        check_positive(self.z_max, "z_max", "m")
+        check_positive(self.resonant_mass, "resonant_mass", "kg")
+        check_positive(self.arm, "arm", "m")
+        check_positive(self.wing_arm, "wing_arm", "m")
+        if self.drive_frequency is not None:
+            check_positive(self.drive_frequency, "drive_frequency", "Hz")
+        if self.target_amplitude is not None:
+            check_positive(self.target_amplitude, "target_amplitude", "rad")
 
 
 @dataclass(frozen=True, eq=False)

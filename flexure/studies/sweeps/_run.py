@@ -44,7 +44,11 @@ def _dask(items: Sequence[tuple[int, PointTask]], scheduler: Any, done: Done) ->
             "scheduler needs dask.distributed: pip install 'flexure[distributed]'",
             field="scheduler") from None
     own = isinstance(scheduler, str)
-    client = Client(scheduler) if own else scheduler
+    try:
+        client = Client(scheduler) if own else scheduler
+    except (ValueError, TypeError) as exc:  # a malformed address (a refused one is OSError)
+        raise DesignError(f"scheduler {scheduler!r} is not a Dask scheduler address "
+                          f"(tcp://host:8786): {exc}", field="scheduler") from None
     try:
         futures = client.map(run_point, [task for _, task in items], pure=False)
         index_of = {f.key: index for f, (index, _) in zip(futures, items, strict=True)}
