@@ -50,7 +50,8 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def main(argv: Sequence[str] | None = None) -> int:
-    """Run the command line; return the exit status (0, 1 or 2)."""
+    """Run the command line; return the exit status (0, 1 solver failure, 2 user error,
+    130 interrupted)."""
     try:
         parser = build_parser()
         args = parser.parse_args(argv)
@@ -75,6 +76,9 @@ def main(argv: Sequence[str] | None = None) -> int:
     except ConvergenceError as exc:
         _fail(f"solver did not converge: {exc}")
         return 1
+    except KeyboardInterrupt:  # Ctrl-C: files are written atomically, so none is half-written
+        _fail("interrupted")
+        return 130
 
 
 def _fail(message: str) -> None:

@@ -167,3 +167,33 @@ def test_example_synthesize_pivot(tmp_path) -> None:
                 tmp_path)
     assert done.returncode == 0, done.stderr
     assert (tmp_path / "pivot.dxf").exists() and "best footprint" in done.stdout
+
+
+def test_ctrl_c_exits_130_with_one_line_and_resumes(tmp_path: Path) -> None:
+    # Ctrl-C reaches the whole process group (parent and pool workers): exit 130, one
+    # line on stderr (no worker tracebacks), and the cache resumes the sweep.
+    import signal
+    import time
+
+    out, cache = tmp_path / "o", tmp_path / "cache"
+    cmd = [sys.executable, "-m", "flexure", "sweep", "--preset", "bhushan-tomlin", "--vary",
+           "beam_length=0.8mm:1.2mm:12", "--jobs", "2", "--cache", str(cache), "--out",
+           str(out)]
+    proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                            start_new_session=True, env={**os.environ, "MPLBACKEND": "Agg"})
+    deadline = time.monotonic() + 120
+    while not (cache.is_dir() and any(cache.glob("*.json"))):  # points are finishing
+        assert proc.poll() is None and time.monotonic() < deadline, proc.communicate()
+        time.sleep(0.2)
+    os.killpg(proc.pid, signal.SIGINT)
+    _, err = proc.communicate(timeout=120)
+    assert proc.returncode == 130, err
+    assert err.strip().splitlines() == ["flexure: error: interrupted"], err
+    assert not list(tmp_path.rglob("*.tmp*"))  # nothing half-written
+    n_done = len(list(cache.glob("*.json")))
+    assert 0 < n_done < 12
+    again = subprocess.run(cmd, capture_output=True, text=True, timeout=600,
+                           env={**os.environ, "MPLBACKEND": "Agg"})
+    assert again.returncode == 0, again.stderr
+    summary = json.loads((out / "sweep.json").read_text())
+    assert summary["n_cached"] >= n_done and len(summary["rows"]) == 12
