@@ -86,7 +86,7 @@ def parse_quantity(value: object, dimension: str, *, field: str = "value") -> fl
             q: Any = ureg.Quantity(text)
         except Exception as exc:  # pint raises many types (UndefinedUnitError, SyntaxError, ...)
             raise UnitError(f"{field}: cannot parse {value!r} as a quantity ({exc})") from None
-        _check_form(text, value, field, ureg)
+        digits = _check_form(text, value, field, ureg)
         if not isinstance(q, ureg.Quantity):
             number = float(q)
             if target not in ("", "rad"):
@@ -105,12 +105,11 @@ def parse_quantity(value: object, dimension: str, *, field: str = "value") -> fl
             if factor is None:  # offset units (degC): let pint convert
                 number = float(q.to(target).magnitude)
             else:
-                match = _NUMBER.match(text)
                 magnitude = float(q.magnitude)
                 # Use the digits as written when they are the whole magnitude
                 # (pint's float otherwise).
-                if match and float(match.group(1)) == magnitude:
-                    exact = decimal.Decimal(match.group(1))
+                if float(digits) == magnitude:
+                    exact = decimal.Decimal(digits)
                 else:
                     exact = _decimal(magnitude)
                 number = float(exact * factor)
@@ -122,24 +121,28 @@ def parse_quantity(value: object, dimension: str, *, field: str = "value") -> fl
     return number
 
 
-def _check_form(text: str, value: str, field: str, ureg: pint.UnitRegistry) -> None:
-    """A quantity string is one number (one optional sign) and one unit, nothing else.
+def _check_form(text: str, value: str, field: str, ureg: pint.UnitRegistry) -> str:
+    """Return the number's digits of a quantity string that is one number (one optional
+    sign) and one unit, nothing else; raise UnitError otherwise.
 
     pint would evaluate an expression ("--1 mm" is +1 mm, "1 mm + 2 mm" is 3 mm);
     a design value that is not written as a plain quantity is a typo, not a sum.
     """
     match = _NUMBER.match(text)
-    rest = text[match.end():].strip() if match else text
-    if match is not None and not rest:
-        return
-    if match is not None and rest[:1] not in "+-*/^(":
-        try:
-            ureg.Unit(rest)
-            return
-        except Exception:  # pint raises many types for a malformed unit
-            pass
+    if match is not None:
+        rest = text[match.end():].strip()
+        if not rest or (rest[:1] not in "+-*/^(" and _is_unit(rest, ureg)):
+            return match.group(1)
     raise UnitError(f"{field}: {value!r} is not a quantity (one number and one unit, "
                     "e.g. '1 mm' or '20 uN*m/rad')")
+
+
+def _is_unit(text: str, ureg: pint.UnitRegistry) -> bool:
+    try:
+        ureg.Unit(text)
+    except Exception:  # pint raises many types for a malformed unit
+        return False
+    return True
 
 
 _NUMBER = re.compile(r"^\s*([+-]?(?:\d+\.?\d*|\.\d+)(?:[eE][+-]?\d+)?)(?=\s|[a-zA-Z]|$)")

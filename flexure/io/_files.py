@@ -36,8 +36,13 @@ def json_ready(value: Any) -> Any:
     return value
 
 
-def save_figure(fig: Any, path: str | os.PathLike[str], dpi: int = 150) -> Path:
-    """Render a matplotlib figure to PNG in memory, then write it atomically."""
+def save_figure(fig: Any, path: str | os.PathLike[str], dpi: int = 150,
+                bbox_inches: str | None = "tight") -> Path:
+    """Render a matplotlib figure to PNG in memory, then write it atomically.
+
+    ``bbox_inches`` is matplotlib's (``"tight"`` crops to the drawn content; None keeps
+    the figure size).
+    """
     buf = io.BytesIO()
-    fig.savefig(buf, format="png", dpi=dpi, bbox_inches="tight")
+    fig.savefig(buf, format="png", dpi=dpi, bbox_inches=bbox_inches)
     return atomic_write_bytes(path, buf.getvalue())

@@ -7,7 +7,6 @@ into place, so a reader never sees a half-written image.
 
 from __future__ import annotations
 
-import io
 import math
 import os
 from pathlib import Path
@@ -18,16 +17,14 @@ from matplotlib.figure import Figure
 
 from flexure.dynamics._continuation import FrequencyResponse
 from flexure.dynamics._results import PeriodicSolution, TransientResult
-from flexure.geometry import atomic_write_bytes
+from flexure.io._files import save_figure
 
 __all__ = ["plot_frequency_response", "plot_phase_portrait", "plot_time_history"]
 
 
 def _save(fig: Figure, path: str | os.PathLike[str]) -> Path:
     FigureCanvasAgg(fig)
-    buf = io.BytesIO()
-    fig.savefig(buf, format="png", dpi=120)
-    return atomic_write_bytes(path, buf.getvalue())
+    return save_figure(fig, path, dpi=120, bbox_inches=None)
 
 
 def _drive_label(model: str) -> tuple[str, float]:

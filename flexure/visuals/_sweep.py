@@ -9,7 +9,6 @@ the points (random / LHS sweeps, or many combinations).
 
 from __future__ import annotations
 
-import io
 import os
 from collections.abc import Mapping, Sequence
 from pathlib import Path
@@ -18,7 +17,7 @@ from typing import Any, Protocol
 import numpy as np
 from numpy.typing import NDArray
 
-from flexure.io._files import atomic_write_bytes
+from flexure.io._files import save_figure
 
 __all__ = ["SweepLike", "plot_sweep"]
 
@@ -141,7 +140,5 @@ def plot_sweep(result: SweepLike, path: str | os.PathLike[str]) -> Path:
     n_bad = len(result.rows) - len(result.ok_rows)
     fig.suptitle(f"sweep of {result.base_design.kind} pivot: {len(result.rows)} points"
                  + (f" ({n_bad} invalid or not converged, not shown)" if n_bad else ""))
-    buf = io.BytesIO()
-    fig.savefig(buf, format="png", dpi=110)
-    return atomic_write_bytes(path, buf.getvalue())
+    return save_figure(fig, path, dpi=110, bbox_inches=None)
 
