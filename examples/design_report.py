@@ -19,8 +19,8 @@ def main(out_dir: str = "example-report") -> None:
     result = flexure.analyze(design)  # beam network, 60 deg in 12 steps
     print(f"k_t = {result.stiffness_linear * 1e6:.3f} uN*m/rad, "
           f"T(60 deg) = {result.torque_at_max * 1e6:.3f} uN*m, "
-          f"peak von Mises = {result.peak_von_mises / 1e9:.3f} GPa, "
-          f"fatigue safety = {result.fatigue_safety_factor:.2f}")
+          f"beam-network peak von Mises = {result.peak_von_mises / 1e9:.3f} GPa "
+          f"(beam centre lines: the fillets' concentration is not in it)")
 
     # A wider beam: stiffer (k ~ w) and the same bending stress (sigma ~ t theta / L).
     wider = dataclasses.replace(design, beam_width=0.12e-3)
@@ -34,7 +34,12 @@ def main(out_dir: str = "example-report") -> None:
           f"+-{math.degrees(res.stroke_amplitude):.1f} deg (periodic steady state, shooting "
           f"residual {res.solution.residual:.1e} rad)")
 
+    # The report judges stress by the plate's fillet refinement study and its band.
     report = flexure.report(design)
+    st = report.stress
+    if st is not None:
+        print(f"fillet stress ({st.model}, {len(st.levels)} levels): "
+              f"{st.value / 1e9:.3f} GPa, band {st.lower / 1e9:.3f}-{st.upper / 1e9:.3f} GPa")
     files = flexure.write_report(report, out_dir)
     print(f"wrote {len(files)} files to {out_dir}/")
 

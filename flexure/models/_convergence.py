@@ -75,6 +75,16 @@ class MeshConvergence:
     stress_richardson: fem.RichardsonResult | None
     peak_locations: NDArray[np.float64] | None = None
 
+    @property
+    def stiffness_uncertainty(self) -> fem.DiscretisationUncertainty:
+        """k_t's converged value and band from the *observed* order (three finest sizes).
+
+        :func:`fem.discretisation_uncertainty` with formal order 2 (the energy, hence
+        k_t, of the plate's linear fields converges as h^2; the solid's quadratic ones
+        at least as fast, so the wide band of a non-asymptotic sequence errs on the safe
+        side).  :attr:`stiffness_converged` is the order-``order`` Richardson value."""
+        return fem.discretisation_uncertainty(self.sizes, self.stiffness, formal_order=2.0)
+
 
 def _linear_only(model_options: PlateModelOptions | SolidModelOptions
                  ) -> PlateModelOptions | SolidModelOptions:

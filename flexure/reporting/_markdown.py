@@ -88,6 +88,14 @@ def _sf_text(st: StressEstimate, name: str, strength: float | None) -> str:
             f"{sf[1]:.3g} at the lower): {_WORDS[judge_below(st, strength or 0.0)]}")
 
 
+def _kt_cell(row: dict[str, object]) -> str:
+    value, u = row.get("stiffness_converged_Nm_per_rad"), row.get(
+        "stiffness_uncertainty_Nm_per_rad")
+    if not isinstance(value, float):
+        return "n/a"
+    return f"{_f(value, 1e6)} +- {_f(u if isinstance(u, float) else None, 1e6, 2)}"
+
+
 def _stress_cell(row: dict[str, object]) -> str:
     value, u = row.get("stress_converged_Pa"), row.get("stress_uncertainty_Pa")
     if not isinstance(value, float):
@@ -245,16 +253,16 @@ def markdown(rep: DesignReport, pictures: Sequence[str] = (), *,
                   "from a quarter of the fillet radius at the fillets) and solid "
                   "(quadratic tetrahedra, 2 layers, uniform mesh) of the mesh studies are "
                   "linear, their torque and stress scaled "
-                  f"to {deg:.4g} deg. Converged k_t by Richardson extrapolation (order 2 "
-                  "assumed); converged peak stress with its band from the observed order "
-                  "(Roache's GCI; see the Verdict).", "",
+                  f"to {deg:.4g} deg. Converged k_t and peak stress with their bands "
+                  "from the observed order (Roache's GCI; the finest value with a wide band "
+                  "where the sizes are not in the asymptotic range; see the Verdict).", "",
                   "| model | k_t (uN*m/rad) | converged k_t | torque at max (uN*m) | "
                   "peak von Mises (GPa) | converged peak | mesh | DOF |",
                   "|---|---|---|---|---|---|---|---|"]
         for row in model_rows:
             lines.append(
                 f"| {row['model']} | {_f(row['stiffness_linear_Nm_per_rad'], 1e6)} | "
-                f"{_f(row.get('stiffness_converged_Nm_per_rad'), 1e6)} | "
+                f"{_kt_cell(row)} | "
                 f"{_f(row['torque_at_max_Nm'], 1e6)} | {_f(row['peak_von_mises_Pa'], 1e-9, 3)} | "
                 f"{_stress_cell(row)} | "
                 f"{_f(row['mesh_size_m'], 1e6, unit='um') if row['mesh_size_m'] else 'frame'} | "

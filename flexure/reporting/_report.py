@@ -27,6 +27,7 @@ from flexure.models._stress import (
     StressEstimate,
     fillet_stress_study,
     judge_below,
+    safety_factor,
     stress_from_convergence,
 )
 from flexure.studies._tolerance import ToleranceAnalysis, check_tolerances, tolerance_analysis
@@ -232,8 +233,41 @@ class DesignReport:
     stress: StressEstimate | None = None
     stress_studies: tuple[StressEstimate, ...] = ()
 
+    def _governing_stress(self) -> dict[str, Any]:
+        """The top-level stress keys: the governing figure the verdicts use.
+
+        With a refinement study (:attr:`stress`), its extrapolated peak, band and the
+        safety factors from the band's upper bound; without one, the analysis model's
+        single-mesh peak, with ``null`` bounds and ``"cannot tell"`` verdicts."""
+        a, m = self.analysis, self.design.material
+        st = self.stress
+        out: dict[str, Any] = {
+            "peak_von_mises_Pa": a.peak_von_mises if st is None else st.value,
+            "peak_von_mises_lower_Pa": None if st is None else st.lower,
+            "peak_von_mises_upper_Pa": None if st is None else st.upper,
+            "peak_stress_source": (f"{a.model} model, single mesh, no uncertainty band"
+                                   if st is None else
+                                   f"{st.model} refinement study ({len(st.levels)} levels)"),
+            "peak_location_m": [float(x) for x in
+                                (a.peak_location if st is None else st.location)],
+        }
+        for name, strength, single in (
+                ("yield", m.design_yield_strength, a.yield_safety_factor),
+                ("fatigue", m.fatigue_strength, a.fatigue_safety_factor)):
+            sf = None if st is None else safety_factor(st, strength)
+            out[f"{name}_safety_factor"] = single if st is None else (
+                None if sf is None else sf[0])
+            out[f"{name}_safety_factor_range"] = None if sf is None else list(sf)
+            out[f"{name}_verdict"] = ("unknown" if strength is None
+                                      else judge_below(st, strength))
+        return out
+
     def as_dict(self) -> dict[str, Any]:
-        """The JSON document of the report (SI units; keys carry the unit)."""
+        """The JSON document of the report (SI units; keys carry the unit).
+
+        The top-level ``peak_von_mises_Pa``, ``*_safety_factor`` and ``*_verdict`` are
+        the governing figure (:attr:`stress`) when a refinement study ran; the analysis
+        model's own single-mesh figures are under ``model_stress``."""
         a = self.analysis
         m = self.design.material
         res: dict[str, Any] | None = None
@@ -264,11 +298,16 @@ class DesignReport:
             "stiffness_secant_Nm_per_rad": a.stiffness_secant,
             "stiffness_pure_torque_Nm_per_rad": a.stiffness_pure_torque,
             "torque_at_max_Nm": a.torque_at_max,
-            "peak_von_mises_Pa": a.peak_von_mises,
-            "peak_location_m": [float(x) for x in a.peak_location],
+            **self._governing_stress(),
             "peak_angle_deg": math.degrees(a.peak_angle),
-            "yield_safety_factor": a.yield_safety_factor,
-            "fatigue_safety_factor": a.fatigue_safety_factor,
+            # the analysis model's own single-mesh peak (no band: not judged by)
+            "model_stress": {
+                "model": a.model,
+                "peak_von_mises_Pa": a.peak_von_mises,
+                "peak_location_m": [float(x) for x in a.peak_location],
+                "yield_safety_factor": a.yield_safety_factor,
+                "fatigue_safety_factor": a.fatigue_safety_factor,
+            },
             "peak_stress_mesh_dependent": sharp_corners(self.design),
             "peak_stress_note": SHARP_CORNERS_NOTE if sharp_corners(self.design) else None,
             "axis_drift_m": a.axis_drift,

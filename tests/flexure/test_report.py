@@ -283,6 +283,19 @@ def test_stress_block_has_levels_order_and_band(paper_report: flexure.DesignRepo
                                                         / data["upper_Pa"])
     assert data["fatigue_safety_factor_range"] == pytest.approx(
         [m.fatigue_strength / data["upper_Pa"], m.fatigue_strength / data["lower_Pa"]])
+    # The top-level figures a JSON reader takes are the same governing ones (issue 11,
+    # item 2); the beam network's own single-mesh peak is only under model_stress.
+    top = json.loads(report_json(paper_report))
+    assert top["peak_von_mises_Pa"] == pytest.approx(data["extrapolated_Pa"], rel=1e-12)
+    assert top["peak_von_mises_upper_Pa"] == pytest.approx(data["upper_Pa"], rel=1e-12)
+    assert top["yield_safety_factor"] == pytest.approx(m.design_yield_strength
+                                                       / data["upper_Pa"])
+    assert top["fatigue_verdict"] == _rule(data["lower_Pa"], data["upper_Pa"],
+                                           m.fatigue_strength)
+    assert top["peak_stress_source"].startswith("plate refinement study")
+    assert top["model_stress"]["model"] == "beam"
+    assert top["model_stress"]["peak_von_mises_Pa"] == pytest.approx(
+        paper_report.analysis.peak_von_mises)
 
 
 def _rule(lower: float, upper: float, limit: float) -> str:
