@@ -20,14 +20,14 @@ from flexure.fem._lazy import lazy_exports
 
 if TYPE_CHECKING:
     from flexure.fem._continuum import *  # noqa: F403
-    from flexure.fem._errors import ConvergenceError, ModelError
+    from flexure.fem._errors import ConvergenceError, ModelError, SingularMatrixError
     from flexure.fem._frame import *  # noqa: F403
 else:
     from flexure.fem import _continuum, _frame  # their own lazy exports: cheap
 
     #: Module -> the names it exports here (imported on first use).
     _EXPORTS = {
-        "flexure.fem._errors": ("ConvergenceError", "ModelError"),
+        "flexure.fem._errors": ("ConvergenceError", "ModelError", "SingularMatrixError"),
         "flexure.fem._frame": _frame.__all__,
         "flexure.fem._continuum": _continuum.__all__,
     }

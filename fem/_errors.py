@@ -2,11 +2,16 @@
 
 from __future__ import annotations
 
-__all__ = ["ConvergenceError", "ModelError"]
+__all__ = ["ConvergenceError", "ModelError", "SingularMatrixError"]
 
 
 class ModelError(ValueError):
     """The finite-element model is inconsistent (bad shapes, singular supports, ...)."""
+
+
+class SingularMatrixError(ModelError):
+    """A stiffness matrix is singular to working precision (a mechanism, missing supports,
+    or a tangent that has lost definiteness at a limit point on a nonlinear path)."""
 
 
 class ConvergenceError(RuntimeError):

@@ -15,7 +15,10 @@ from flexure.fem._lazy import lazy_exports
 #: Module -> the names it exports here (imported on first use).
 _EXPORTS = {
     "flexure.fem._continuum._common": ("IsotropicMaterial", "RigidRotation", "rotation_matrix"),
-    "flexure.fem._continuum._convergence": ("RichardsonResult", "convergence_study", "richardson"),
+    "flexure.fem._continuum._convergence": (
+        "DiscretisationUncertainty", "RichardsonResult", "convergence_study",
+        "discretisation_uncertainty", "richardson",
+    ),
     "flexure.fem._continuum._io": ("write_mesh_fields", "write_plate_result", "write_solid_result"),
     "flexure.fem._continuum._plate": ("PlateOptions", "PlateResult", "as_mesh_tri", "solve_plate"),
     "flexure.fem._continuum._solid": (
@@ -31,7 +34,13 @@ _EXPORTS = {
 
 if TYPE_CHECKING:
     from flexure.fem._continuum._common import IsotropicMaterial, RigidRotation, rotation_matrix
-    from flexure.fem._continuum._convergence import RichardsonResult, convergence_study, richardson
+    from flexure.fem._continuum._convergence import (
+        DiscretisationUncertainty,
+        RichardsonResult,
+        convergence_study,
+        discretisation_uncertainty,
+        richardson,
+    )
     from flexure.fem._continuum._io import write_mesh_fields, write_plate_result, write_solid_result
     from flexure.fem._continuum._plate import PlateOptions, PlateResult, as_mesh_tri, solve_plate
     from flexure.fem._continuum._solid import (

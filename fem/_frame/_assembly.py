@@ -16,7 +16,7 @@ import numpy as np
 import scipy.sparse as sp
 from numpy.typing import NDArray
 
-from flexure.fem._errors import ModelError
+from flexure.fem._errors import ModelError, SingularMatrixError
 from flexure.fem._frame._model import FrameLoadCase, FrameModel
 from flexure.fem._frame._rotations import skew
 
@@ -266,12 +266,13 @@ class FreeSolver:
         # matrix (mechanism, unsupported rigid-body motion), O(1) otherwise.
         ratio = np.abs(lub[2 * bw]) / np.maximum(diag, np.finfo(float).tiny)
         if info != 0 or not np.all(np.isfinite(lub[2 * bw])) or np.min(ratio) < 1e-12:
-            raise ModelError("singular stiffness (insufficient supports or a mechanism?)")
+            raise SingularMatrixError("singular stiffness (insufficient supports or a mechanism?)")
 
         def solve(rhs: _F) -> _F:
             x, inf = dgbtrs(lub, bw, bw, rhs[perm], piv)
             if inf != 0 or not np.all(np.isfinite(x)):
-                raise ModelError("singular stiffness (insufficient supports or a mechanism?)")
+                raise SingularMatrixError(
+                    "singular stiffness (insufficient supports or a mechanism?)")
             res = np.empty(self.n)
             res[perm] = x
             return res
@@ -312,6 +313,6 @@ def factorize(mat: sp.csc_matrix) -> Any:
             options={"SymmetricMode": True},
         )
     except RuntimeError as exc:  # "Factor is exactly singular"
-        raise ModelError(
+        raise SingularMatrixError(
             f"singular stiffness (insufficient supports or a mechanism?): {exc}"
         ) from exc

@@ -32,7 +32,7 @@ from typing import Any, Literal
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from flexure.fem._errors import ConvergenceError, ModelError
+from flexure.fem._errors import ConvergenceError, ModelError, SingularMatrixError
 from flexure.fem._frame._assembly import System, factorize
 from flexure.fem._frame._corotational import LocalState, corotational
 from flexure.fem._frame._model import FrameLoadCase, FrameModel
@@ -465,7 +465,7 @@ def _increment(
         try:
             lu = cache.get("lu") or s.solver.factor(data)  # reuse the converged LU
             delta[free] = lu(rhs)
-        except ModelError as exc:
+        except SingularMatrixError as exc:
             raise _NotConverged(f"singular tangent: {exc}", 0) from None
     ev.apply(x, rot, delta, lam1)
     if opt.predictor == "tangent" and s.free_idx.size:
@@ -489,7 +489,7 @@ def _increment(
             try:
                 lu = s.solver.factor(data)
                 corr = lu(-rf)
-            except ModelError as exc:
+            except SingularMatrixError as exc:
                 raise _NotConverged(f"singular tangent: {exc}", it) from None
             dmax = float(np.max(np.abs(corr * scf)))
         else:

@@ -273,3 +273,34 @@ def test_prescribed_rigid_rotation_is_predicted_exactly() -> None:
     assert np.allclose(res.final.positions, exact, rtol=0, atol=1e-13 * L)
     assert np.allclose(res.final.rotations, rotvec_to_matrix(theta), rtol=0, atol=1e-13)
     assert res.iterations[0] <= 2 and res.final.strain_energy < 1e-20
+
+
+def test_only_a_singular_tangent_is_a_step_cut(monkeypatch: pytest.MonkeyPatch) -> None:
+    # Newton halves the step on a singular tangent (a limit point on the path) and on
+    # non-convergence, and nothing else: any other model error during the path reaches
+    # the caller as it is, not as a step cut ending in ConvergenceError (issue 11).
+    from flexure.fem import ModelError, SingularMatrixError
+    from flexure.fem._frame import _assembly
+
+    model = cantilever(8)
+    m_full = 2 * np.pi * E * SEC.Iy / L
+    lc = FrameLoadCase.create(9, clamped=[0], forces={8: [0, 0, 0, 0, -m_full, 0]})
+    calls = {"n": 0}
+    cls = _assembly.FreeSolver
+    real = cls.factor
+
+    def failing(self: object, data: np.ndarray, error: type[ModelError]) -> object:
+        calls["n"] += 1
+        if calls["n"] == 3:
+            raise error("injected")
+        return real(self, data)  # type: ignore[arg-type]
+
+    monkeypatch.setattr(cls, "factor", lambda self, data: failing(self, data, ModelError))
+    with pytest.raises(ModelError, match="injected"):
+        solve_frame_nonlinear(model, lc, [0.0, 0.25])
+    assert calls["n"] == 3  # the patch ran
+    calls["n"] = 0
+    monkeypatch.setattr(cls, "factor",
+                        lambda self, data: failing(self, data, SingularMatrixError))
+    res = solve_frame_nonlinear(model, lc, [0.0, 0.25])  # cut, then converged
+    assert res.steps[1].substeps > 1 and calls["n"] > 3
