@@ -107,8 +107,12 @@ def _synthesize_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--tolerance", type=float, default=0.01,
                    help="relative stiffness tolerance (0.01)")
     p.add_argument("--verify", default="auto", choices=("auto", "beam", "none"),
-                   help="auto: calibrate the best combinations to the plate model and "
-                        "verify with it; beam: verify with the fine beam model; none")
+                   help="auto: calibrate the best combinations to the plate model, "
+                        "verify with it and run the report's checks (only these accept a "
+                        "design); beam: verify with the fine beam model; none (beam, none: "
+                        "the search's best is written, marked not verified)")
+    p.add_argument("--max-drift", default="50um",
+                   help="largest axis drift along the stroke accepted (50um)")
     p.add_argument("--template", metavar="DESIGN",
                    help="design file whose other fields (gap, pads, holes, fillet, "
                         "material) the search keeps, for the families of its type")
@@ -310,6 +314,7 @@ def _synthesize(args: argparse.Namespace) -> int:
                         for r in args.fillets.split(",") if r.strip())
     if args.calibrate < 0:
         raise DesignError(f"--calibrate {args.calibrate}: must be >= 0", field="calibrate")
+    max_drift = parse_quantity(args.max_drift, "length", field="--max-drift")
     with progress_for(args) as progress:
         result = synthesize(k, angle=angle, max_stress=max_stress, safety=args.safety,
                             strength=args.strength, stiffness=args.measure,
@@ -319,14 +324,16 @@ def _synthesize(args: argparse.Namespace) -> int:
                             tolerance=args.tolerance, verify=args.verify, jobs=args.jobs,
                             templates=templates, fillet_radii=fillets,
                             calibration=CalibrationOptions(combinations=args.calibrate),
-                            progress=progress)
+                            max_drift=max_drift, progress=progress)
     written: list[Path] = []
     if args.out:
         Path(args.out).mkdir(parents=True, exist_ok=True)
-    if args.out and result.accepted:
+    unchecked = not result.accepted and args.verify != "auto" and bool(result.feasible)
+    if args.out and (result.accepted or unchecked):
         out = Path(args.out)
-        written = result.export(out, formats=["dxf"])
-        written.append(flexure.save_design(result.best.design, out / "pivot.toml"))
+        chosen = result.best if result.accepted else result.best_feasible
+        written = result.export(out, formats=["dxf"], candidate=chosen)
+        written.append(flexure.save_design(chosen.design, out / "pivot.toml"))
     if args.out:
         written.append(atomic_write_text(Path(args.out) / "synthesis.json",
                                          dump_json(result.as_dict())))
@@ -336,6 +343,12 @@ def _synthesize(args: argparse.Namespace) -> int:
         _print_synthesis(result, args.n_best)
         for path in written:
             print(f"wrote {path}")
+    if unchecked:
+        if not args.json:
+            print(f"not verified (--verify {args.verify}): the search's best design, not "
+                  "checked against its fillet stress band and drift; run flexure report "
+                  "on it before cutting")
+        return 0
     if not result.accepted:
         try:
             result.best  # noqa: B018 - raises with the explanation
@@ -361,8 +374,12 @@ def _print_synthesis(result: SynthesisResult, n_best: int) -> None:
         ver = ("-" if v is None else
                f"{v.model}: k_t {v.stiffness_error:+.3%}, margin {v.stress_margin:+.2%}"
                + (f" ({v.note})" if v.note else ""))
+        if c.acceptance is not None:
+            ver += f"; {c.acceptance.summary()}"
         flag = "" if c.accepted else " (misses targets)" if not c.feasible \
-            else " (fails its verification)"
+            else " (fails its verification)" if v is not None and not v.feasible \
+            else " (fails the acceptance checks)" if c.acceptance is not None \
+            else " (not verified)"
         conn = getattr(d, "connector_length", math.nan)
         print(f"{i + 1:4d}  {c.family:16s} {c.n_beams:3d} {c.n_branches:2d} "
               f"{length * 1e3:8.4f} {width * 1e6:7.2f} {conn * 1e6:6.1f} "

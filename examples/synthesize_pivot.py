@@ -31,13 +31,16 @@ def main(out: Path, quick: bool = False) -> None:
         print(f"{i + 1}. {c.family} n_beams={c.n_beams} n_branches={c.n_branches}: "
               f"k_t {c.stiffness * 1e6:.4g} uN*m/rad, peak {c.peak_von_mises / 1e6:.4g} MPa, "
               f"footprint {c.footprint[0] * 1e3:.3g} x {c.footprint[1] * 1e3:.3g} mm"
-              f"{'' if c.accepted else ' (misses the targets)'}{check}")
-    best = result.best
+              f"{'' if c.accepted else ' (not accepted)'}{check}")
+    # Only verify="auto" (the default) runs the report's checks and accepts a design;
+    # the quick run's beam verification gives the search's best, not checked at the
+    # fillets.
+    best = result.best if not quick else result.best_feasible
     paper = flexure.summarize(flexure.bhushan_tomlin()).footprint
     print(f"best footprint {best.area * 1e6:.3g} mm^2 vs the paper's pivot "
           f"{paper[0] * paper[1] * 1e6:.3g} mm^2 (0.45 GPa in the beam model, 0.78 GPa at "
           "its fillets in the plate model)")
-    for path in result.export(out, formats=["dxf"]):
+    for path in result.export(out, formats=["dxf"], candidate=best):
         print(f"wrote {path}")
     print(f"wrote {flexure.save_design(best.design, out / 'pivot.toml')}")
 

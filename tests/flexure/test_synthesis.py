@@ -25,7 +25,10 @@ def test_recovers_the_paper_stiffness_under_the_paper_stress_limit(paper, tmp_pa
     target = paper.stiffness_secant  # 20.13 uN*m/rad at 60 deg
     result = synthesize(target, max_stress=0.8e9, families=("serpentine",), max_beams=10,
                         n_best=1, n_candidates=1, verify="beam")
-    best = result.best
+    best = result.best_feasible
+    # Beam verification is not the report's checks (no fillet stress band): feasible,
+    # never accepted (issue 11, item 4).
+    assert not best.accepted and best.acceptance is None
     # The brief's bar is 2 %; the search itself holds the default 1 % tolerance.
     assert abs(best.stiffness / target - 1) <= 0.01
     assert best.peak_von_mises <= 0.8e9
@@ -38,7 +41,7 @@ def test_recovers_the_paper_stiffness_under_the_paper_stress_limit(paper, tmp_pa
     # that meets them cannot be larger than it.
     fw, fh = flexure.summarize(flexure.bhushan_tomlin()).footprint
     assert best.area <= fw * fh
-    written = result.export(tmp_path)
+    written = result.export(tmp_path, candidate=best)
     assert [p.name for p in written] == ["pivot.dxf"] and written[0].stat().st_size > 0
 
 
@@ -50,7 +53,7 @@ def test_paper_stress_limit_with_eight_beams(paper) -> None:
     # shrink until their own bending stress reaches the same value.)
     result = synthesize(paper.stiffness_secant, max_stress=paper.peak_von_mises,
                         families=("serpentine",), beams=(8,), n_best=1, verify="none")
-    best = result.best
+    best = result.best_feasible
     d = best.design
     assert isinstance(d, flexure.SerpentinePivot) and d.n_beams == 8
     assert abs(best.stiffness_error) <= 0.01 and best.peak_von_mises <= paper.peak_von_mises
@@ -62,7 +65,7 @@ def test_paper_stress_limit_with_eight_beams(paper) -> None:
 
 def test_torsion_bar_family() -> None:
     result = synthesize(20e-6, max_stress=0.8e9, families=("leaf-along",), verify="none")
-    best = result.best
+    best = result.best_feasible
     assert best.family == "leaf-along" and best.feasible
     # Closed form for a thin torsion bar (tau = G t theta / L, von Mises sqrt(3) tau):
     # L ~ sqrt(3) G t theta / sigma = 6.4 mm; the FE value lies within 20 %.
@@ -163,6 +166,45 @@ def test_plate_verified_design_after_calibration() -> None:
     d = result.as_dict()
     assert d["calibration"] == {"stiffness_factor": kf, "stress_factor": sf}
     assert d["best"] == 0 and d["candidates"][0]["accepted"] is True
+    # Accepted means the report's own checks pass (issue 11, item 4): its governing
+    # stress band (the plate's fillet refinement study) is below the limit, and the
+    # report's nonlinear beam network gives the secant k_t at 60 deg within the
+    # tolerance plus the plate / beam difference on the paper's pivot (0.6 %,
+    # test_cross_model.py) and an axis drift within the default 50 um.
+    from flexure.models._stress import judge_below
+
+    rep = flexure.report(best.design, with_resonance=False)
+    assert rep.stress is not None and judge_below(rep.stress, limit) == "below"
+    assert abs(rep.analysis.stiffness_secant / target - 1) <= result.target.tolerance + 0.01
+    assert rep.analysis.axis_drift is not None and rep.analysis.axis_drift <= 50e-6
+    acc = best.acceptance
+    assert acc is not None and acc.passed
+    assert {c.name for c in acc.checks} == {"manufacturable", "stiffness", "fillet stress",
+                                           "axis drift"}
+
+
+def test_acceptance_rejects_a_leaf_the_linear_plate_passes() -> None:
+    # Issue 11's case: `synthesize --families leaf-across` offered this leaf (k_t on
+    # target in the linear plate), which `flexure report` then found at 3.3x the torque
+    # at 60 deg, 1.4 GPa and 6 mm of axis drift.  A leaf across the axis bends and
+    # stretches: the report's nonlinear beam network (a model that took no part in
+    # the acceptance's plate study) reads its secant k_t far off the target, and the
+    # acceptance checks must reject it on stiffness, stress and drift.
+    from flexure.studies.synthesis._acceptance import accept_design
+    from flexure.studies.synthesis._results import SynthesisTarget
+
+    leaf = flexure.LeafPivot(length=8.3501e-3, width=189.2e-6, orientation="across")
+    target = SynthesisTarget(20e-6, "secant", math.radians(60), 0.552e9, "fatigue", 38e-6,
+                             leaf.material, None, 0.01)
+    linear_plate = flexure.analyze(leaf, flexure.PlateModelOptions(), CHEAP)
+    assert abs(linear_plate.stiffness_linear / 20e-6 - 1) < 0.05  # what fooled the old check
+    beam = flexure.analyze(leaf, options=flexure.AnalysisOptions(n_modes=0))
+    assert beam.stiffness_secant > 2 * 20e-6  # strongly stiffening at 60 deg
+    acc = accept_design(leaf, target)
+    failed = {c.name for c in acc.failed}
+    assert not acc.passed and failed == {"stiffness", "fillet stress", "axis drift"}
+    stiff = next(c for c in acc.checks if c.name == "stiffness")
+    assert stiff.value == pytest.approx(beam.stiffness_secant, rel=0.05)
 
 
 def test_verification_failure_is_not_a_design() -> None:
@@ -185,7 +227,7 @@ def test_fillet_variants_share_the_search_and_skip_invalid_radii() -> None:
 
     result = synthesize(20e-6, max_stress=0.8e9, families=("serpentine",), beams=(8,),
                         n_best=1, verify="none")
-    c = result.best
+    c = result.best_feasible
     # A stand-in outcome of that design (problem fields are what _with_fillet uses).
     from flexure.studies.synthesis._families import family
     from flexure.studies.synthesis._synthesis import _screen

@@ -32,6 +32,7 @@ from flexure.design._pivots import PivotDesign, SerpentinePivot
 from flexure.design._summary import outline
 from flexure.models._dispatch import analyze
 from flexure.models._options import AnalysisOptions, BeamModelOptions
+from flexure.models._results import PivotAnalysis
 from flexure.studies.synthesis._results import SynthesisTarget, Verification
 from flexure.studies.synthesis._search import ComboProblem, SearchOutcome, evaluate, search_combo
 
@@ -90,18 +91,51 @@ def verify_design(design: PivotDesign, target: SynthesisTarget, plate: bool) -> 
 
     opts = AnalysisOptions(max_rotation=target.angle, n_steps=24, drift=not plate, n_modes=0)
     model: Any = PlateModelOptions() if plate else VERIFY_MODEL
-    label = "plate (PlateModelOptions defaults)" if plate else \
-        "beam, 16 elements per beam, 24 steps"
+    label = ("plate (PlateModelOptions defaults, linear; x the beam network's nonlinear "
+             "ratios)") if plate else "beam, 16 elements per beam, 24 steps"
     try:
         a = analyze(design, model, opts)
+        k_ratio = s_ratio = 1.0
+        if plate:  # the linear plate, scaled by the nonlinear beam network's ratios
+            b = analyze(design, BeamModelOptions(elements_per_beam=4),
+                        AnalysisOptions(max_rotation=target.angle, n_steps=8, drift=False,
+                                        n_modes=0))
+            k_ratio, s_ratio = nonlinear_ratios(b, target)
     except (FlexureError, fem.ConvergenceError, fem.ModelError) as exc:
         return Verification(label, math.nan, math.nan, math.nan, math.nan, False,
                             note=f"verification failed: {exc}")
-    k = a.stiffness_secant if target.measure == "secant" else a.stiffness_linear
+    k = (a.stiffness_secant if target.measure == "secant" else a.stiffness_linear) * k_ratio
+    peak = a.peak_von_mises * s_ratio
     err = k / target.stiffness - 1
-    margin = target.allowable_stress / a.peak_von_mises - 1
-    return Verification(label, k, a.peak_von_mises, err, margin,
+    margin = target.allowable_stress / peak - 1
+    return Verification(label, k, peak, err, margin,
                         abs(err) <= target.tolerance and margin >= 0, a)
+
+
+def nonlinear_ratios(beam: PivotAnalysis, target: SynthesisTarget) -> tuple[float, float]:
+    """(k_t, stress) ratios, nonlinear / linear, of a beam-network analysis to the
+    target angle: the targeted k_t measure over the small-angle k_t, and the peak von
+    Mises along the stroke over the linear one at the angle, at least 1 (a linear
+    fillet stress is scaled by it, never reduced)."""
+    k = beam.stiffness_secant if target.measure == "secant" else beam.stiffness_linear
+    linear_peak = float(beam.details.get("stress_per_rad_linear_Pa", math.nan)) * target.angle
+    s = beam.peak_von_mises / linear_peak if linear_peak > 0 else math.nan
+    if not math.isfinite(s):
+        raise FlexureError("the beam network gave no linear stress to scale by")
+    return k / beam.stiffness_linear, max(1.0, s)
+
+
+def band_factor(design: PivotDesign, target: SynthesisTarget) -> float:
+    """Upper bound of the plate's fillet study over its default-mesh level (>= 1), the
+    margin the calibration keeps below the limit; 1 if the study cannot run."""
+    from flexure.models._stress import fillet_stress_study
+
+    try:
+        st = fillet_stress_study(design, AnalysisOptions(max_rotation=target.angle,
+                                                         drift=False, n_modes=0))
+    except (FlexureError, fem.ConvergenceError, fem.ModelError, ValueError):
+        return 1.0
+    return max(1.0, st.upper / st.levels[1].peak_von_mises)
 
 
 def key_of(o: SearchOutcome) -> Key:
@@ -320,6 +354,12 @@ def _calibrate_one(o: SearchOutcome, extra: tuple[SynthesisTarget, CalibrationOp
                    ) -> Polished:
     """Verify ``o`` with the plate model; polish it if it misses."""
     target, opts = extra
+    if o.design is not None:
+        # Aim at the fillet study's upper bound: its ratio to the single plate level
+        # the calibration sees, measured once at the start (it changes little nearby);
+        # the acceptance checks (._acceptance) judge the band of the final design.
+        target = replace(target, allowable_stress=target.allowable_stress
+                         / band_factor(o.design, target))
     v = verify_design(o.design, target, plate=True) if o.design is not None else None
     if v is None or v.feasible:
         assert v is not None

@@ -14,6 +14,7 @@ from flexure.design._file import design_to_dict
 from flexure.design._materials import Material
 from flexure.design._pivots import PivotDesign
 from flexure.models._results import PivotAnalysis
+from flexure.studies.synthesis._checks import Acceptance
 
 __all__ = ["SynthesisCandidate", "SynthesisResult", "SynthesisTarget", "Verification"]
 
@@ -109,6 +110,9 @@ class SynthesisCandidate:
         Optimiser message.
     verification : Verification or None
         The finer model's check (plate or fine beam), if run.
+    acceptance : Acceptance or None
+        Every check the report would make (``verify="auto"`` only; see
+        :func:`flexure.studies.synthesis._acceptance.accept_design`).
     calibration : (float, float)
         (stiffness, stress) factors the search of this design aimed with:
         plate / beam-model ratios at the combination's previous design ((1, 1):
@@ -134,11 +138,15 @@ class SynthesisCandidate:
     message: str
     verification: Verification | None = None
     calibration: tuple[float, float] = (1.0, 1.0)
+    acceptance: Acceptance | None = None
 
     @property
     def accepted(self) -> bool:
-        """Feasible in the search model and, if verified, in the verification too."""
-        return self.feasible and (self.verification is None or self.verification.feasible)
+        """Feasible in the search model, in its verification if verified, and passes
+        every check of its :attr:`acceptance` (which must have run: a candidate of
+        ``verify="beam"`` or ``"none"`` is never accepted, only feasible)."""
+        return (self.feasible and (self.verification is None or self.verification.feasible)
+                and self.acceptance is not None and self.acceptance.passed)
 
     def as_dict(self) -> dict[str, Any]:
         """JSON-ready dict, unit-carrying keys."""
@@ -162,6 +170,7 @@ class SynthesisCandidate:
                 "model": v.model, "stiffness_Nm_per_rad": v.stiffness,
                 "peak_von_mises_Pa": v.peak_von_mises, "stiffness_error": v.stiffness_error,
                 "stress_margin": v.stress_margin, "feasible": v.feasible, "note": v.note},
+            "acceptance": None if self.acceptance is None else self.acceptance.as_dict(),
         }
 
 
@@ -205,18 +214,44 @@ class SynthesisResult:
         return tuple(c for c in self.candidates if c.accepted)
 
     @property
+    def best_feasible(self) -> SynthesisCandidate:
+        """The best candidate feasible in the search model, accepted or not (the
+        result of ``verify="none"`` or ``"beam"``: not checked against the fillet stress
+        band, so not a design to cut without ``flexure report``).
+
+        Raises
+        ------
+        DesignError
+            No candidate meets the targets in the search model.
+        """
+        if self.feasible:
+            return self.feasible[0]
+        return self.best  # raises, with what came closest
+
+    @property
     def best(self) -> SynthesisCandidate:
         """The best accepted candidate.
 
         Raises
         ------
         DesignError
-            No candidate meets the targets, or none that does passes its
-            verification (the message says what came closest).
+            No candidate meets the targets, none that does passes its verification
+            and acceptance checks, or none was checked (the message says which).
         """
         if self.accepted:
             return self.accepted[0]
         closest = self.candidates[0] if self.candidates else None
+        acc = None if closest is None else closest.acceptance
+        if closest is not None and closest.feasible and acc is not None:
+            raise DesignError(
+                f"no design passes the acceptance checks; closest: {closest.family} "
+                f"n_beams={closest.n_beams}: {acc.summary()}", field="target")
+        if closest is not None and closest.feasible and acc is None and (
+                closest.verification is None or closest.verification.feasible):
+            raise DesignError(
+                "no design was checked against the fillet stress band and drift (verify="
+                "'auto' does; the search's best is SynthesisResult.best_feasible)",
+                field="verify")
         if closest is not None and closest.verification is not None \
                 and math.isfinite(closest.verification.stiffness):
             v = closest.verification
@@ -235,11 +270,14 @@ class SynthesisResult:
                           field="target")
 
     def export(self, out_dir: str | os.PathLike[str], formats: Sequence[str] = ("dxf",),
-               name: str = "pivot") -> list[Path]:
-        """Write the best design's files with :func:`flexure.export` (DXF by default)."""
+               name: str = "pivot", candidate: SynthesisCandidate | None = None
+               ) -> list[Path]:
+        """Write the best accepted design's files with :func:`flexure.export` (DXF by
+        default), or ``candidate``'s (e.g. :attr:`best_feasible` of an unverified run)."""
         from flexure.io._export import export
 
-        return export(self.best.design, out_dir, formats=formats, name=name)
+        chosen = self.best if candidate is None else candidate
+        return export(chosen.design, out_dir, formats=formats, name=name)
 
     def as_dict(self) -> dict[str, Any]:
         """JSON-ready dict of the target and the candidates."""

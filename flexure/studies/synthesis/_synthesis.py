@@ -23,8 +23,12 @@ The search, for each design family (:data:`flexure.studies.synthesis._families.F
    optionally over several fillet radii);
 4. ranking (footprint area, then stress margin; or margin first) and
    verification of the best ``n_best`` with the plate model (``"auto"``) or
-   the beam model with 16 elements per beam (``"beam"``); a candidate is
-   *accepted* when it also passes its verification.
+   the beam model with 16 elements per beam (``"beam"``); with ``"auto"``, a
+   candidate is *accepted* when it also passes every check the report would make
+   (:mod:`flexure.studies.synthesis._acceptance`: k_t at the target angle with the
+   nonlinear beam ratio, the fillet stress band's upper bound, the axis drift,
+   manufacturability).  ``"beam"`` and ``"none"`` give feasible candidates only
+   (:attr:`SynthesisResult.best_feasible`), never accepted ones.
 
 The stiffness targeted is the **secant** stiffness T(angle) / angle by
 default (what the stroke sees at full amplitude), or the small-angle
@@ -48,6 +52,7 @@ from flexure.design._pivots import MIN_FILLET, PivotDesign
 from flexure.models._options import AnalysisOptions, BeamModelOptions
 from flexure.studies._workers import ignore_interrupt, stop_workers
 from flexure.studies.sweeps._point import _layout_geometry
+from flexure.studies.synthesis._acceptance import DEFAULT_MAX_DRIFT, accept_design
 from flexure.studies.synthesis._calibration import (
     CalibrationOptions,
     Key,
@@ -55,6 +60,7 @@ from flexure.studies.synthesis._calibration import (
     key_of,
     verify_design,
 )
+from flexure.studies.synthesis._checks import Acceptance
 from flexure.studies.synthesis._families import FAMILIES, Family, family
 from flexure.studies.synthesis._results import (
     SynthesisCandidate,
@@ -274,6 +280,7 @@ def synthesize(target_stiffness: float, *, angle: float = math.radians(60.0),
                templates: Mapping[str, PivotDesign] | None = None, verify: str = "auto",
                fillet_radii: Sequence[float] | None = None,
                calibration: CalibrationOptions = DEFAULT_CALIBRATION,
+               max_drift: float = DEFAULT_MAX_DRIFT,
                jobs: int = 1, progress: Progress | None = None,
                ) -> SynthesisResult:
     """Search design families for pivots with a target stiffness that meet a stress limit.
@@ -338,6 +345,9 @@ def synthesize(target_stiffness: float, *, angle: float = math.radians(60.0),
         (and 1 um): a sharp corner has no peak stress to verify.
     calibration : CalibrationOptions
         Combinations, aims and budgets of the calibration to the plate model.
+    max_drift : float, m
+        Largest axis drift of the nonlinear beam network along the stroke that the
+        acceptance checks allow (default 50 um).
     jobs : int
         Worker processes for the FE searches.
     progress : Progress, optional
@@ -382,6 +392,8 @@ def synthesize(target_stiffness: float, *, angle: float = math.radians(60.0),
         if not fillet_radii or not all(math.isfinite(r) and r >= 0 for r in fillet_radii):
             raise DesignError(f"fillet_radii = {fillet_radii!r} must be lengths >= 0 m",
                               field="fillet_radii")
+    if not (math.isfinite(max_drift) and max_drift > 0):
+        raise DesignError(f"max_drift = {max_drift!r} must be > 0 m", field="max_drift")
     if not 0 < tolerance < 0.5:
         raise DesignError(f"tolerance = {tolerance!r} must be in (0, 0.5)", field="tolerance")
     if footprint is not None:
@@ -453,7 +465,7 @@ def synthesize(target_stiffness: float, *, angle: float = math.radians(60.0),
         latest, factors, verified = done.outcomes, done.factors, done.verifications
         n_evaluations += done.evaluations
     ranked = _rank_and_verify(latest, factors, verified, target, rank_by, verify, n_best,
-                              jobs, _stage(progress, "verification"))
+                              jobs, _stage(progress, "verification"), max_drift)
     best = next((c for c in ranked if c.accepted), None)
     return SynthesisResult(target, tuple(ranked), tuple(screened), n_evaluations, rank_by,
                            (1.0, 1.0) if best is None else best.calibration)
@@ -466,11 +478,18 @@ def _key(c: SynthesisCandidate) -> Key:
 def _ranked(cands: Sequence[SynthesisCandidate], rank_by: str) -> list[SynthesisCandidate]:
     """Accepted candidates ranked (footprint or margin first), then the rest, closest
     to the targets first."""
-    good = [c for c in cands if c.accepted]
-    if rank_by == "footprint":
-        good.sort(key=lambda c: (round(c.area / 1e-9, 3), -c.stress_margin))
-    else:
-        good.sort(key=lambda c: (-round(c.stress_margin, 4), c.area))
+    def order(c: SynthesisCandidate) -> tuple[float, float]:
+        if rank_by == "footprint":
+            return (round(c.area / 1e-9, 3), -c.stress_margin)
+        return (-round(c.stress_margin, 4), c.area)
+
+    def pending(c: SynthesisCandidate) -> bool:
+        """Feasible, not yet rejected by a check, acceptance not (yet) run."""
+        v = c.verification
+        return c.feasible and c.acceptance is None and (v is None or v.feasible)
+
+    good = sorted((c for c in cands if c.accepted), key=order)
+    good += sorted((c for c in cands if pending(c)), key=order)
 
     def miss(c: SynthesisCandidate) -> float:
         v = c.verification
@@ -481,7 +500,7 @@ def _ranked(cands: Sequence[SynthesisCandidate], rank_by: str) -> list[Synthesis
     # The rest by how far they miss, in their verification where they have one (a
     # calibrated design that misses by a few per cent in the plate model is closer
     # than a search-model optimum the plate model finds 40 % over the stress limit).
-    rest = sorted((c for c in cands if not c.accepted), key=miss)
+    rest = sorted((c for c in cands if not c.accepted and not pending(c)), key=miss)
     return good + rest
 
 
@@ -489,28 +508,42 @@ def _rank_and_verify(outcomes: Mapping[Key, SearchOutcome],
                      factors: Mapping[Key, tuple[float, float]],
                      verified: Mapping[Key, Verification], target: SynthesisTarget,
                      rank_by: str, verify: str, n_best: int, jobs: int,
-                     progress: Callable[[int, int], None] | None = None
-                     ) -> list[SynthesisCandidate]:
+                     progress: Callable[[int, int], None] | None = None,
+                     max_drift: float = DEFAULT_MAX_DRIFT) -> list[SynthesisCandidate]:
     """Candidates of all outcomes, the best ``n_best`` verified (plate for "auto",
     fine beam for "beam"), ranked by :func:`_ranked`."""
     cands = [_candidate(o, target, factors.get(k, (1.0, 1.0)), verified.get(k))
              for k, o in outcomes.items()]
     if verify == "none":
         return _ranked(cands, rank_by)
-    # Verify the top until n_best accepted ones are reported or n_best + 3 are checked.
+    # Verify (and with "auto" run the acceptance checks on) the top until n_best
+    # accepted ones are reported or n_best + 3 are checked.
+    auto = verify == "auto"
     checked = 0
     while True:
         ranked = _ranked(cands, rank_by)
-        todo = [c for c in ranked[:n_best] if c.feasible and c.verification is None]
+        todo = [c for c in ranked[:n_best] if c.feasible and (
+            c.verification is None
+            or (auto and c.verification.feasible and c.acceptance is None))]
         if not todo or checked >= n_best + 3:
             return ranked
-        found = _map(_verify_candidate, [c.design for c in todo], jobs, progress,
-                     (target, verify == "auto"))
+        found = _map(_check_candidate, [(c.design, c.verification) for c in todo], jobs,
+                     progress, (target, auto, max_drift))
         checked += len(todo)
-        by_id = {id(c): replace(c, verification=v) for c, v in zip(todo, found, strict=True)}
+        by_id = {id(c): replace(c, verification=v, acceptance=a)
+                 for c, (v, a) in zip(todo, found, strict=True)}
         cands = [by_id.get(id(c), c) for c in cands]
 
 
-def _verify_candidate(design: PivotDesign, extra: tuple[SynthesisTarget, bool]
-                      ) -> Verification:
-    return verify_design(design, extra[0], plate=extra[1])
+def _check_candidate(item: tuple[PivotDesign, Verification | None],
+                     extra: tuple[SynthesisTarget, bool, float]
+                     ) -> tuple[Verification, Acceptance | None]:
+    """The verification (if not yet run) and, for ``verify="auto"`` and a feasible
+    verification, the acceptance checks of one design."""
+    design, v = item
+    target, auto, max_drift = extra
+    if v is None:
+        v = verify_design(design, target, plate=auto)
+    acc = accept_design(design, target, max_drift=max_drift) if auto and v.feasible \
+        else None
+    return v, acc

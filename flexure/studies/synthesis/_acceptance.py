@@ -1,0 +1,134 @@
+"""Acceptance of a synthesised candidate: every check the report would make on it.
+
+The search and its calibration aim with the beam network and the linear plate; a
+candidate is *accepted* only when the checks of :func:`accept_design` pass
+(issue 11, item 4):
+
+* **stiffness at the target angle** -- the linear plate's k_t (its finest fillet
+  level) times the nonlinear/linear ratio of the beam network's k_t at the target
+  angle (secant T(angle) / angle, which is also the torque check, or the small-angle
+  one), within the tolerance.  The plate sees the junctions' compliance, the beam
+  network the geometric nonlinearity; a strongly stiffening family (leaves across
+  the axis) fails here even when its linear plate k_t is on target;
+* **fillet stress with its upper bound** -- the plate's fillet refinement study
+  (:func:`flexure.models.fillet_stress_study`: r/2, r/4, r/8, observed order and
+  Roache's band), its upper bound scaled by the beam network's nonlinear / linear
+  peak-stress ratio at the target angle (at least 1: the fillets are resolved only
+  linearly), at or below the allowable stress;
+* **axis drift** of the nonlinear beam network along the stroke, at most
+  ``max_drift``;
+* **manufacturable** -- the outline builds, and the fillets are at least the laser
+  spot's radius ``min_feature / 2`` (sharp corners have no finite stress).
+"""
+
+from __future__ import annotations
+
+import math
+
+from flexure import fem
+from flexure._errors import FlexureError
+from flexure.design._pivots import MIN_FILLET, PivotDesign
+from flexure.design._summary import outline
+from flexure.models._dispatch import analyze
+from flexure.models._options import AnalysisOptions, BeamModelOptions
+from flexure.models._stress import fillet_stress_study
+from flexure.studies.synthesis._calibration import nonlinear_ratios
+from flexure.studies.synthesis._checks import Acceptance, AcceptanceCheck
+from flexure.studies.synthesis._results import SynthesisTarget
+
+__all__ = ["DEFAULT_MAX_DRIFT", "accept_design"]
+
+#: Largest axis drift along the stroke accepted by default, m (a few per cent of the
+#: paper's 2.5 mm arm; the paper's pivot drifts ~4 um at 60 deg).
+DEFAULT_MAX_DRIFT = 50e-6
+#: The nonlinear beam network of the acceptance (the report's default model, finer).
+ACCEPT_BEAM = BeamModelOptions(elements_per_beam=16)
+_ERRORS = (FlexureError, fem.ConvergenceError, fem.ModelError)
+
+
+def _manufacturable(design: PivotDesign) -> AcceptanceCheck:
+    smallest = max(design.min_feature / 2, MIN_FILLET)
+    limit = f"outline builds, fillets >= {smallest * 1e6:.3g} um (laser spot radius)"
+    try:
+        outline(design)
+    except FlexureError as exc:
+        return AcceptanceCheck("manufacturable", False, None, f"{limit}: {exc}", "outline")
+    ok = design.fillet_radius >= smallest * (1 - 1e-12)
+    return AcceptanceCheck("manufacturable", ok, None,
+                           limit if ok else f"{limit}: fillet_radius = "
+                           f"{design.fillet_radius * 1e6:.3g} um", "outline")
+
+
+def accept_design(design: PivotDesign, target: SynthesisTarget, *,
+                  max_drift: float = DEFAULT_MAX_DRIFT) -> Acceptance:
+    """Run every check the report would make on ``design`` against ``target``.
+
+    Parameters
+    ----------
+    design : PivotDesign
+    target : SynthesisTarget
+    max_drift : float, m
+        Largest axis drift along the stroke accepted.
+
+    Returns
+    -------
+    Acceptance
+        A check that could not be computed (an analysis that failed) is a failed
+        check whose ``limit`` gives the reason; nothing is passed on a missing figure.
+    """
+    checks = [_manufacturable(design)]
+    if not checks[0].passed:
+        return Acceptance(tuple(checks))
+    angle = target.angle
+    beam_label = (f"beam network (nonlinear, {ACCEPT_BEAM.elements_per_beam} elements "
+                  "per beam, 24 steps)")
+    try:
+        beam = analyze(design, ACCEPT_BEAM, AnalysisOptions(
+            max_rotation=angle, n_steps=24, drift=True, n_modes=0))
+    except _ERRORS as exc:
+        checks.append(AcceptanceCheck("stiffness", False, None,
+                                      f"nonlinear beam network failed: {exc}", beam_label))
+        return Acceptance(tuple(checks))
+    try:
+        st = fillet_stress_study(design, AnalysisOptions(max_rotation=angle, drift=False,
+                                                         n_modes=0))
+    except (*_ERRORS, ValueError) as exc:
+        checks.append(AcceptanceCheck("fillet stress", False, None,
+                                      f"fillet stress study failed: {exc}", "plate"))
+        return Acceptance(tuple(checks))
+    plate = st.finest
+    assert plate is not None
+    try:
+        k_ratio, scale = nonlinear_ratios(beam, target)
+    except FlexureError as exc:
+        checks.append(AcceptanceCheck("stiffness", False, None, str(exc), beam_label))
+        return Acceptance(tuple(checks), stress=st)
+    k = plate.stiffness_linear * k_ratio
+    err = k / target.stiffness - 1
+    fine = st.levels[-1].mesh_size
+    k_source = (f"linear plate (fillet elements {fine * 1e6:.3g} um) x {beam_label} "
+                f"{target.measure}/linear ratio {k_ratio:.4g}")
+    checks.append(AcceptanceCheck(
+        "stiffness", abs(err) <= target.tolerance, k,
+        f"{target.measure} k_t {k * 1e6:.5g} uN*m/rad, {err:+.2%} of the target "
+        f"(tolerance {target.tolerance:.2%})", k_source))
+    upper = st.upper * scale
+    checks.append(AcceptanceCheck(
+        "fillet stress", bool(upper <= target.allowable_stress), upper,
+        f"upper bound {upper / 1e6:.4g} MPa vs allowable {target.allowable_stress / 1e6:.4g}"
+        f" MPa", f"plate fillet study ({len(st.levels)} levels, band "
+        f"{st.lower / 1e6:.4g}-{st.upper / 1e6:.4g} MPa) x beam-network nonlinear/linear "
+        f"stress ratio {scale:.4g} (at least 1)"))
+    drift = beam.axis_drift
+    if drift is None or not math.isfinite(drift):
+        reason = beam.not_computed.get("axis_drift", "not computed")
+        checks.append(AcceptanceCheck("axis drift", False, None,
+                                      f"not computed: {reason}", beam_label))
+        drift = math.nan
+    else:
+        checks.append(AcceptanceCheck(
+            "axis drift", drift <= max_drift, drift,
+            f"{drift * 1e6:.4g} um vs at most {max_drift * 1e6:.4g} um", beam_label))
+    torque = plate.stiffness_linear * beam.stiffness_secant / beam.stiffness_linear * angle
+    return Acceptance(tuple(checks), stiffness=k, torque=torque, stress_upper=upper,
+                      stress_ratio=scale, stress=st, axis_drift=drift)
