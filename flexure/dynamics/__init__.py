@@ -19,6 +19,9 @@ _EXPORTS = {
     "flexure.dynamics._curve": (
         "Spring", "TorqueCurve", "backbone_frequency", "equivalent_stiffness"
     ),
+    "flexure.dynamics._loads": (
+        "MOUNTINGS", "OperatingLoads", "mounting_directions", "operating_loads", "pad_loads"
+    ),
     "flexure.dynamics._options": ("IntegrationOptions",),
     "flexure.dynamics._pitch": ("PitchParameters",),
     "flexure.dynamics._pitch_magnitudes": ("PitchMagnitudes", "pitch_magnitudes"),
@@ -45,6 +48,13 @@ if TYPE_CHECKING:
         TorqueCurve,
         backbone_frequency,
         equivalent_stiffness,
+    )
+    from flexure.dynamics._loads import (
+        MOUNTINGS,
+        OperatingLoads,
+        mounting_directions,
+        operating_loads,
+        pad_loads,
     )
     from flexure.dynamics._options import IntegrationOptions
     from flexure.dynamics._pitch import PitchParameters

@@ -17,6 +17,9 @@ _EXPORTS = {
     "flexure.models._convergence": ("MeshConvergence", "convergence"),
     "flexure.models._dispatch": ("analyze",),
     "flexure.models._fields": ("write_pivot_fields",),
+    "flexure.models._operating": (
+        "OperatingCheckOptions", "OperatingResponse", "operating_response"
+    ),
     "flexure.models._options": (
         "AnalysisOptions", "BeamModelOptions", "ContinuumModelOptions", "ModelOptions",
         "PlateModelOptions", "SolidModelOptions"
@@ -30,6 +33,11 @@ if TYPE_CHECKING:
     from flexure.models._convergence import MeshConvergence, convergence
     from flexure.models._dispatch import analyze
     from flexure.models._fields import write_pivot_fields
+    from flexure.models._operating import (
+        OperatingCheckOptions,
+        OperatingResponse,
+        operating_response,
+    )
     from flexure.models._options import (
         AnalysisOptions,
         BeamModelOptions,
