@@ -116,6 +116,8 @@ class OperatingResponse:
         Moment about the axis that holds the rotation under the loads.
     peak_von_mises : (k,) float, Pa
         Largest von Mises stress in the network at each phase.
+    unloaded_peak_von_mises : (k,) float, Pa, or None
+        The same with zero loads (the rotation alone).
     peak_location : (3,) float, m
         Undeformed position of the overall peak.
     torsional_stiffness : (k,) float, N·m/rad
@@ -140,6 +142,7 @@ class OperatingResponse:
     angle_error: _F
     axis_torque: _F
     peak_von_mises: _F
+    unloaded_peak_von_mises: _F | None
     peak_location: _F
     torsional_stiffness: _F
     torsional_stiffness_fixed: _F
@@ -256,7 +259,7 @@ def operating_response(design: PivotDesign, angle: ArrayLike, force: ArrayLike,
                           field="design")
     m, out = bm.model, bm.output_node
     x_ref = m.nodes[out]
-    disp, free_disp, rotv, err, torque, peaks = [], [], [], [], [], []
+    disp, free_disp, rotv, err, torque, peaks, free_peaks = [], [], [], [], [], [], []
     k_free, k_fixed, pad = [], [], []
     worst: tuple[float, NDArray[np.float64]] = (-1.0, np.zeros(3))
     total = idx.size
@@ -282,6 +285,7 @@ def operating_response(design: PivotDesign, angle: ArrayLike, force: ArrayLike,
         if opt.unloaded:
             _, s0 = _phase(bm, theta, np.zeros(3), np.zeros(3), opt)
             free_disp.append(s0.positions[out] - x_ref)
+            free_peaks.append(float(fem.frame_stresses(m, s0, opt.stress_stations).peak_value))
         notify(progress, "operating loads", j + 1, total)
     return OperatingResponse(
         model="beam",
@@ -291,7 +295,9 @@ def operating_response(design: PivotDesign, angle: ArrayLike, force: ArrayLike,
         force=f_all[idx], moment=m_all[idx], pad_displacement=np.array(disp),
         unloaded_displacement=np.array(free_disp) if opt.unloaded else None,
         pad_rotation=np.array(rotv), angle_error=np.array(err), axis_torque=np.array(torque),
-        peak_von_mises=np.array(peaks), peak_location=worst[1],
+        peak_von_mises=np.array(peaks),
+        unloaded_peak_von_mises=np.array(free_peaks) if opt.unloaded else None,
+        peak_location=worst[1],
         torsional_stiffness=np.array(k_free), torsional_stiffness_fixed=np.array(k_fixed),
         pad_stiffness=np.array(pad),
     )
