@@ -174,6 +174,12 @@ class OperatingLoads:
                   else np.linalg.norm(self.moment[:, 1:], axis=1))
         return int(np.argmax(values))
 
+    def worst_load(self, by: str = "force") -> tuple[_F, _F, float]:
+        """(force (3,) N, moment (3,) N·m, angle rad) at :meth:`worst_phase` -- plain arrays
+        for a buckling check of the pivot under the worst phase."""
+        i = self.worst_phase(by)
+        return self.force[i].copy(), self.moment[i].copy(), float(self.angle[i])
+
 
 def _vector(name: str, value: ArrayLike) -> _F:
     v = np.asarray(value, dtype=float)

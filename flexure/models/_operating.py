@@ -176,6 +176,12 @@ class OperatingResponse:
         """Position (in these arrays) of the phase with the peak stress."""
         return int(np.argmax(self.peak_von_mises))
 
+    def worst_load(self) -> tuple[_F, _F, float]:
+        """(force (3,) N, moment (3,) N·m, angle rad) at the peak-stress phase -- plain
+        arrays for a buckling check of the pivot under the worst phase."""
+        i = self.worst_phase
+        return self.force[i].copy(), self.moment[i].copy(), float(self.angle[i])
+
 
 def _history(angle: ArrayLike, force: ArrayLike, moment: ArrayLike,
              time: ArrayLike | None) -> tuple[_F, _F, _F, _F | None]:

@@ -96,6 +96,9 @@ def test_peaks_and_worst_phase(paper_stroke):
     np.testing.assert_array_equal(loads.peak_force, np.max(np.abs(loads.force), axis=0))
     i = loads.worst_phase()
     assert np.linalg.norm(loads.force[i]) == loads.peak_force_magnitude
+    force, moment, angle = loads.worst_load()
+    np.testing.assert_array_equal(force, loads.force[i])
+    assert angle == loads.angle[i] and moment.shape == (3,)
     # The paper's magnitudes (§II-A): inertial force m_r ω² L ≈ 8 mN dominates the wing's.
     assert 5e-3 < loads.peak_force_magnitude < 15e-3
 

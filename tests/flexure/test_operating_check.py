@@ -109,6 +109,8 @@ def test_phase_selection_and_validation(paper_pivot):
     np.testing.assert_array_equal(res.index, [0, 2, 4, 6])
     assert res.unloaded_displacement is not None
     np.testing.assert_allclose(res.pad_displacement, res.unloaded_displacement, atol=1e-18)
+    # Unloaded: the stress grows with |theta|, so the worst phase is the largest rotation.
+    assert abs(res.worst_load()[2]) == pytest.approx(np.max(np.abs(res.angle)))
     with pytest.raises(DesignError) as exc:
         OperatingCheckOptions(max_step=0.0)
     assert exc.value.field == "max_step"
