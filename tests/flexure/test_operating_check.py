@@ -33,6 +33,11 @@ def paper_pivot():
     return preset("bhushan-tomlin")
 
 
+@pytest.fixture(scope="module")
+def paper_analysis(paper_pivot):
+    return analyze(paper_pivot)
+
+
 def test_zero_load_reproduces_pure_torque_path(paper_pivot):
     """Rotation prescribed, no parasitic load = the torque-only path of the same network:
     same torque to 1e-7 and same axis drift to 1e-6 (measured 9e-10 and 1e-9)."""
@@ -51,10 +56,10 @@ def test_zero_load_reproduces_pure_torque_path(paper_pivot):
     assert abs(res.angle_error[0]) < 1e-12
 
 
-def test_zero_load_stiffness_is_the_analysis_stiffness(paper_pivot):
+def test_zero_load_stiffness_is_the_analysis_stiffness(paper_pivot, paper_analysis):
     """At theta = 0 and no load the condensed tangent is the linear one of analyze_beam:
     fixed-axis k_t and pure-torque k_t to 1e-8."""
-    a = analyze(paper_pivot)
+    a = paper_analysis
     zero = np.zeros((1, 3))
     res = operating_response(paper_pivot, [0.0], zero, zero, options=NO_UNLOADED)
     assert res.torsional_stiffness_fixed[0] == pytest.approx(a.stiffness_linear, rel=1e-8)
@@ -62,11 +67,42 @@ def test_zero_load_stiffness_is_the_analysis_stiffness(paper_pivot):
     np.testing.assert_allclose(res.pad_displacement, 0.0, atol=1e-15)
 
 
-def test_small_load_wander_is_the_linear_compliance(paper_pivot):
+def test_zero_load_torque_curve_is_the_fixed_axis_curve(paper_pivot, paper_analysis):
+    """The analysis' torque curve (pad fully guided, axis fixed) against the free pad at the
+    same angles: freeing the five other DOFs can only lower the torque, and by less than the
+    linear gap 1 - k_pure/k_lin (8e-5) times 2.5 (measured <= 7.9e-5)."""
+    a = paper_analysis
+    zero = np.zeros((a.curve.angles.size, 3))
+    res = operating_response(paper_pivot, a.curve.angles, zero, zero, options=NO_UNLOADED)
+    gap = 1.0 - a.stiffness_pure_torque / a.stiffness_linear
+    rel = (a.curve.torques[1:] - res.axis_torque[1:]) / a.curve.torques[1:]
+    assert np.all(rel > 0.0)
+    assert np.all(rel < 2.5 * gap)
+
+
+def test_load_increment_at_30_deg_is_the_tangent_compliance(paper_pivot, paper_analysis):
+    """At 30 deg, a small load moves the pad (against the unloaded state) by the analysis'
+    tangent pad compliance there, to 2e-3 (measured 3.2e-4: the analysis' state has the
+    axis held, ours lets it drift by ~1 um)."""
+    a = paper_analysis
+    i = int(np.argmin(np.abs(a.curve.angles - math.radians(30.0))))
+    force = np.array([2e-5, -3e-5, 1e-5])
+    moment = np.array([0.0, 1e-8, -2e-8])
+    res = operating_response(paper_pivot, [a.curve.angles[i]], force[None], moment[None],
+                             options=OperatingCheckOptions(phases=None, unloaded=True))
+    assert res.unloaded_displacement is not None
+    k = a.curve.pad_stiffness[i]
+    free = [0, 1, 2, 4, 5]
+    u = np.linalg.solve(k[np.ix_(free, free)], np.concatenate([force, moment[1:]]))
+    du = res.pad_displacement[0] - res.unloaded_displacement[0]
+    assert np.linalg.norm(du - u[:3]) <= 2e-3 * np.linalg.norm(u[:3])
+
+
+def test_small_load_wander_is_the_linear_compliance(paper_pivot, paper_analysis):
     """Small pad loads at theta = 0: the five free pad DOFs move by K_ff^-1 f, K the
     analysis' linear condensed pad stiffness, to 1e-3 of |u| (measured 3e-5: geometric
     nonlinearity of loads moving the pad ~0.2 um)."""
-    a = analyze(paper_pivot)
+    a = paper_analysis
     k0 = a.pad_stiffness  # axes (axis = x, in-plane normal = y, sheet normal = z)
     force = np.array([2e-5, -3e-5, 1e-5])
     moment = np.array([0.0, 1e-8, -2e-8])
