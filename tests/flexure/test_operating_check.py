@@ -56,6 +56,26 @@ def test_zero_load_reproduces_pure_torque_path(paper_pivot):
     assert abs(res.angle_error[0]) < 1e-12
 
 
+def test_loaded_state_is_the_load_controlled_state(paper_pivot):
+    """Operating-size loads (5 mN each way, pad moved ~90 um) at 40 deg: applying the
+    moment that held the rotation as a load instead (pure load control, all six pad DOFs
+    free) reaches the same state: angle to 1e-9 rad, pad position to 1e-8 of the wander
+    (measured 6e-12 rad and 3e-12)."""
+    theta = math.radians(40.0)
+    force = np.array([0.0, 5e-3, -5e-3])
+    res = operating_response(paper_pivot, [theta], force[None], np.zeros((1, 3)),
+                             options=NO_UNLOADED)
+    bm = build_beam_model(paper_pivot)
+    m, out = bm.model, bm.output_node
+    path = fem.solve_frame_nonlinear(
+        m, bm.clamped_loads(forces={out: [*force, res.axis_torque[0], 0.0, 0.0]}), n_steps=8)
+    r = path.final.rotations[out]
+    assert abs(math.atan2(r[2, 1], r[1, 1]) - theta) < 1e-9
+    u = path.final.positions[out] - m.nodes[out]
+    assert np.linalg.norm(u) > 50e-6  # a large wander, far beyond the linear range
+    assert np.linalg.norm(res.pad_displacement[0] - u) <= 1e-8 * np.linalg.norm(u)
+
+
 def test_zero_load_stiffness_is_the_analysis_stiffness(paper_pivot, paper_analysis):
     """At theta = 0 and no load the condensed tangent is the linear one of analyze_beam:
     fixed-axis k_t and pure-torque k_t to 1e-8."""
