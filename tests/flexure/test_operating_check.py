@@ -72,7 +72,7 @@ def test_loaded_state_is_the_load_controlled_state(paper_pivot):
     r = path.final.rotations[out]
     assert abs(math.atan2(r[2, 1], r[1, 1]) - theta) < 1e-9
     u = path.final.positions[out] - m.nodes[out]
-    assert np.linalg.norm(u) > 50e-6  # a large wander, far beyond the linear range
+    assert np.linalg.norm(u) > 50e-6  # large: 2.5 % off the linear tangent compliance there
     assert np.linalg.norm(res.pad_displacement[0] - u) <= 1e-8 * np.linalg.norm(u)
 
 
