@@ -178,7 +178,11 @@ class OperatingResponse:
 
     def worst_load(self) -> tuple[_F, _F, float]:
         """(force (3,) N, moment (3,) N·m, angle rad) at the peak-stress phase -- plain
-        arrays for a buckling check of the pivot under the worst phase."""
+        arrays for a buckling check of the pivot under the worst phase.
+
+        ``moment[0]`` is the given M_x (eq. 1's T(θ)); a check that prescribes the
+        angle drops it, one that applies it may prefer :attr:`axis_torque` there.
+        """
         i = self.worst_phase
         return self.force[i].copy(), self.moment[i].copy(), float(self.angle[i])
 
