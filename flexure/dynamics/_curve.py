@@ -62,6 +62,8 @@ class TorqueCurve:
     interpolation: str = field(init=False, default="")
     _knots: tuple[float, ...] = field(init=False, repr=False)
     _coef: tuple[tuple[float, ...], ...] = field(init=False, repr=False)
+    _knot_array: NDArray[np.float64] = field(init=False, repr=False)
+    _coef_array: NDArray[np.float64] = field(init=False, repr=False)
 
     def __post_init__(self) -> None:
         a = np.array(self.angles, dtype=float).ravel()
@@ -110,6 +112,12 @@ class TorqueCurve:
         object.__setattr__(self, "interpolation", name)
         object.__setattr__(self, "_knots", tuple(float(v) for v in pp.x))
         object.__setattr__(self, "_coef", coef)
+        knot_array = np.array(self._knots)
+        coef_array = np.array(coef).T.copy()  # (order + 1, pieces), highest power first
+        knot_array.setflags(write=False)
+        coef_array.setflags(write=False)
+        object.__setattr__(self, "_knot_array", knot_array)
+        object.__setattr__(self, "_coef_array", coef_array)
 
     # -- construction helpers -------------------------------------------------
     @classmethod
@@ -170,17 +178,46 @@ class TorqueCurve:
             value = value * dx + c
         return value, slope
 
+    def torque_and_slope_array(self, theta: NDArray[np.float64]
+                               ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+        """Vectorised :meth:`torque_and_slope`: ``(T in N·m, dT/dθ in N·m/rad)`` at angles θ.
+
+        ``theta`` is any-shaped, in rad; both outputs have its shape.  The same
+        piecewise polynomial, odd extension and end rule as the scalar method
+        (same Horner arithmetic, so the values agree to rounding).
+        """
+        th = np.asarray(theta, dtype=float)
+        x = np.abs(th)
+        knots, coef = self._knot_array, self._coef_array
+        hi = knots[-1]
+        beyond = x > hi
+        if np.any(beyond) and not self.extrapolate:
+            worst = float(np.max(x))
+            raise DesignError(
+                f"torque curve: angle {math.degrees(worst):.6g} deg is outside the tabulated "
+                f"range ±{math.degrees(hi):.6g} deg; extend the finite-element analysis or "
+                "use TorqueCurve(..., extrapolate=True)",
+                field="stiffness",
+            )
+        xin = np.minimum(x, hi)
+        i = np.clip(np.searchsorted(knots, xin, side="right") - 1, 0, coef.shape[1] - 1)
+        dx = xin - knots[i]
+        value = np.zeros_like(xin)
+        slope = np.zeros_like(xin)
+        for row in coef:  # Horner for the value and its derivative
+            slope = slope * dx + value
+            value = value * dx + row[i]
+        if np.any(beyond):
+            value = np.where(beyond, value + slope * (x - hi), value)
+        return np.copysign(value, th) * (th != 0.0), slope
+
     def torque(self, theta: NDArray[np.float64] | float) -> NDArray[np.float64]:
         """Restoring torque in N·m at angles θ (rad), any shape."""
-        th = np.asarray(theta, dtype=float)
-        out = [self.torque_and_slope(float(v))[0] for v in th.ravel()]
-        return np.array(out).reshape(th.shape)
+        return self.torque_and_slope_array(np.asarray(theta, dtype=float))[0]
 
     def slope(self, theta: NDArray[np.float64] | float) -> NDArray[np.float64]:
         """Tangent stiffness dT/dθ in N·m/rad at angles θ (rad), any shape."""
-        th = np.asarray(theta, dtype=float)
-        out = [self.torque_and_slope(float(v))[1] for v in th.ravel()]
-        return np.array(out).reshape(th.shape)
+        return self.torque_and_slope_array(np.asarray(theta, dtype=float))[1]
 
 
 def _monotone_interpolant(x: NDArray[np.float64], y: NDArray[np.float64]) -> tuple[PPoly, str]:

@@ -20,6 +20,9 @@ __all__ = ["MAX_FREQUENCY", "IntegrationOptions", "check_frequency"]
 #: enough that ω² of the steady-state solves stays a finite float.
 MAX_FREQUENCY = 1.0e6
 
+#: Steady-state solvers of :class:`IntegrationOptions`.
+SOLVERS = ("harmonic_balance", "shooting")
+
 
 def check_frequency(value: float, field: str) -> float:
     """Return ``float(value)`` or raise DesignError unless it is in (0, MAX_FREQUENCY] Hz."""
@@ -63,9 +66,16 @@ class IntegrationOptions:
         this (rad).  It is also the residual bound reported with every
         steady state.
     max_newton : int
-        Maximum Newton iterations of one shooting solve.
+        Maximum Newton iterations of one shooting (or harmonic-balance) solve.
     samples : int
         Points per period at which a steady-state orbit is sampled for output.
+    solver : str
+        How steady states are found.  ``"harmonic_balance"`` (default):
+        Fourier collocation with Newton, monodromy by Gauss–Legendre
+        collocation (``flexure.dynamics._harmonic``); it falls back to shooting
+        where it does not resolve the orbit.  ``"shooting"``: Newton on the
+        ``solve_ivp`` period map with the variational equations (the reference;
+        frequency-response continuation always shoots).
     """
 
     rtol: float = 1e-11
@@ -74,6 +84,7 @@ class IntegrationOptions:
     newton_tol: float = 1e-10
     max_newton: int = 25
     samples: int = 256
+    solver: str = "harmonic_balance"
 
     def __post_init__(self) -> None:
         for name in ("rtol", "atol", "newton_tol"):
@@ -89,6 +100,9 @@ class IntegrationOptions:
         if not (isinstance(self.max_newton, int) and 1 <= self.max_newton <= 1000):
             raise DesignError(f"max_newton: {self.max_newton!r} is out of range (1..1000)",
                               field="max_newton")
+        if self.solver not in SOLVERS:
+            raise DesignError(f"solver: {self.solver!r} is not one of {', '.join(SOLVERS)}",
+                              field="solver")
         if not (isinstance(self.samples, int) and 16 <= self.samples <= 100_000):
             raise DesignError(f"samples: {self.samples!r} is out of range (16..100000)",
                               field="samples")

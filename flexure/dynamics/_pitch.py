@@ -14,6 +14,9 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, replace
 
+import numpy as np
+from numpy.typing import NDArray
+
 from flexure.dynamics._curve import Spring, TorqueCurve, check_spring, small_angle_stiffness
 from flexure.dynamics._options import check_frequency, check_positive
 
@@ -147,6 +150,34 @@ class PitchOscillator:
         a_v = -self.c * inv
         a_om = (self.aero * cs + self.centri * sc * 2.0 * rate2 / omega) * inv
         return acc, a_th, a_v, a_om
+
+    def partials_array(self, tau: NDArray[np.float64], th: NDArray[np.float64],
+                       v: NDArray[np.float64], omega: float) -> tuple[NDArray[np.float64], ...]:
+        """Vectorised :meth:`partials`: φ̈, ∂φ̈/∂φ, ∂φ̈/∂φ̇ at arrays τ, φ (rad), φ̇ (rad/s).
+
+        All arrays share one shape (n,); returns three arrays of that shape (s⁻², s⁻², s⁻¹).
+        """
+        if isinstance(self.spring, TorqueCurve):
+            torque, slope = self.spring.torque_and_slope_array(th)
+        else:
+            torque, slope = self.spring * th, np.full_like(th, self.spring)
+        cs = np.cos(tau)
+        rate2 = (self.amp * omega * cs) ** 2
+        sc = np.sin(th) * np.cos(th)
+        inv = 1.0 / self.inertia
+        acc = (-torque - self.c * v + self.aero * omega * cs + self.centri * sc * rate2) * inv
+        a_th = (-slope + self.centri * np.cos(2.0 * th) * rate2) * inv
+        a_v = np.full_like(acc, -self.c * inv)
+        return acc, a_th, a_v
+
+    def powers_array(self, tau: NDArray[np.float64], th: NDArray[np.float64],
+                     v: NDArray[np.float64], omega: float
+                     ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+        """Vectorised :meth:`powers` (W) at arrays τ, φ (rad), φ̇ (rad/s) of one shape."""
+        cs = np.cos(tau)
+        torque = self.aero * omega * cs + self.centri * np.sin(th) * np.cos(th) \
+            * (self.amp * omega * cs) ** 2
+        return torque * v, self.c * v * v
 
     def powers(self, tau: float, th: float, v: float, omega: float) -> tuple[float, float]:
         """(power of the aerodynamic + centrifugal torques, power dissipated by c_s) in W."""

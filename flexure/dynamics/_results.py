@@ -39,7 +39,7 @@ class EnergyBalance:
 
 @dataclass(frozen=True, eq=False)
 class PeriodicSolution:
-    """Periodic steady state found by shooting (Newton on the period map).
+    """Periodic steady state found by harmonic balance or shooting (Newton either way).
 
     Attributes
     ----------
@@ -78,9 +78,14 @@ class PeriodicSolution:
     input_work, dissipated_work : float
         Work per period in J, see :class:`EnergyBalance`.
     rtol, atol : float
-        Integration tolerances used.
+        Integration tolerances of the shooting (used when ``solver`` is
+        ``"shooting"``).
     source : str
         Always ``"steady_state"``.
+    solver : str
+        ``"harmonic_balance"`` (Fourier collocation; ``residual`` is then the
+        last Newton correction or the spectral tail, whichever is larger) or
+        ``"shooting"`` (``residual`` from the period map).
     """
 
     model: str
@@ -105,6 +110,7 @@ class PeriodicSolution:
     rtol: float
     atol: float
     source: str = "steady_state"
+    solver: str = "shooting"
 
     @property
     def stable(self) -> bool:

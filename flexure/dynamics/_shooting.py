@@ -1,4 +1,8 @@
-"""Periodic steady states by shooting, Floquet stability, and transients from rest.
+"""Periodic steady states by shooting (or harmonic balance), Floquet stability, transients.
+
+:func:`steady_state` uses harmonic balance (:mod:`flexure.dynamics._harmonic`)
+by default and the shooting below as the reference (``IntegrationOptions(solver=
+"shooting")``) and as its fallback.
 
 The equations are integrated in the drive phase τ = ωt over one period
 τ ∈ [0, 2π] together with the variational equations Φ' = J Φ (monodromy),
@@ -20,6 +24,12 @@ from scipy.integrate import solve_ivp
 from scipy.optimize import brentq
 
 from flexure._errors import DesignError
+from flexure.dynamics._harmonic import (
+    FourierOrbit,
+    harmonic_balance,
+    harmonic_monodromy,
+    harmonic_works,
+)
 from flexure.dynamics._options import IntegrationOptions, check_positive
 from flexure.dynamics._pitch import PitchOscillator, PitchParameters
 from flexure.dynamics._results import Parameters, PeriodicSolution, TransientResult
@@ -46,6 +56,14 @@ class Oscillator(Protocol):
     def drive(self, tau: float) -> float: ...
 
     def linear_guess(self, omega: float) -> tuple[float, float]: ...
+
+    def partials_array(self, tau: NDArray[np.float64], th: NDArray[np.float64],
+                       v: NDArray[np.float64], omega: float
+                       ) -> tuple[NDArray[np.float64], ...]: ...
+
+    def powers_array(self, tau: NDArray[np.float64], th: NDArray[np.float64],
+                     v: NDArray[np.float64], omega: float
+                     ) -> tuple[NDArray[np.float64], NDArray[np.float64]]: ...
 
 
 def oscillator_for(params: Parameters) -> Oscillator:
@@ -172,16 +190,30 @@ def orbit_peak(sol: Any, n: int = 64) -> float:
 
 def build_solution(osc: Oscillator, params: Parameters, omega: float, x0: NDArray[np.float64],
                    pm: PeriodMap, iterations: int, options: IntegrationOptions) -> PeriodicSolution:
-    """Sample the converged orbit and assemble a :class:`PeriodicSolution`."""
+    """Sample the converged (shooting) orbit and assemble a :class:`PeriodicSolution`."""
+    return assemble_solution(osc, params, omega, x0, pm.sol, pm.monodromy,
+                             (pm.input_work, pm.dissipated_work),
+                             scaled_residual(pm.end - x0, omega), iterations, options, "shooting")
+
+
+def assemble_solution(osc: Oscillator, params: Parameters, omega: float,
+                      x0: NDArray[np.float64], sol: Any, monodromy: NDArray[np.float64],
+                      works: tuple[float, float], residual: float, iterations: int,
+                      options: IntegrationOptions, solver: str) -> PeriodicSolution:
+    """Sample a converged orbit (dense output ``sol`` on [0, 2π]) into a PeriodicSolution."""
     n = options.samples
     taus = np.arange(n) * (TWO_PI / n)
-    y = pm.sol(taus)
+    if isinstance(sol, FourierOrbit):  # by FFT
+        y = sol.grid(n, 1)
+        y[1] *= omega
+    else:
+        y = sol(taus)
     th, v = y[0].copy(), y[1].copy()
-    hi = _extreme(pm.sol, taus, th, int(np.argmax(th)))
-    lo = _extreme(pm.sol, taus, th, int(np.argmin(th)))
+    hi = _extreme(sol, taus, th, int(np.argmax(th)))
+    lo = _extreme(sol, taus, th, int(np.argmin(th)))
     coef = 2.0 * np.mean(th * np.exp(-1j * taus))
     phase = math.remainder(float(np.angle(coef)) + math.pi / 2.0, TWO_PI)
-    mult = np.linalg.eigvals(pm.monodromy).astype(complex)
+    mult = np.linalg.eigvals(monodromy).astype(complex)
     mmax = float(np.max(np.abs(mult)))
     stability = "unstable" if mmax > 1 + 1e-6 else "stable" if mmax < 1 - 1e-6 else "marginal"
     return PeriodicSolution(
@@ -190,15 +222,90 @@ def build_solution(osc: Oscillator, params: Parameters, omega: float, x0: NDArra
         time=np.asarray(taus / omega, dtype=np.float64), angle=th, rate=v,
         drive=np.array([osc.drive(t) for t in taus]), amplitude=max(hi, -lo),
         peak_to_peak=hi - lo, harmonic_amplitude=float(abs(coef)), harmonic_phase=phase,
-        residual=scaled_residual(pm.end - x0, omega), iterations=iterations,
-        monodromy=pm.monodromy, multipliers=mult, stability=stability,
-        input_work=pm.input_work, dissipated_work=pm.dissipated_work,
-        rtol=options.rtol, atol=options.atol)
+        residual=residual, iterations=iterations,
+        monodromy=np.array(monodromy, dtype=float), multipliers=mult, stability=stability,
+        input_work=works[0], dissipated_work=works[1],
+        rtol=options.rtol, atol=options.atol, solver=solver)
+
+
+@dataclass(frozen=True, eq=False)
+class Orbit:
+    """A converged periodic orbit from either solver, before it is sampled for output.
+
+    ``x0`` (θ rad, θ̇ rad/s at τ = 0), ``sol`` the dense output on [0, 2π]
+    (``sol(τ)`` → (θ, θ̇)), ``warm`` what to pass as the guess of a nearby solve.
+    """
+
+    x0: NDArray[np.float64]
+    sol: Any
+    iterations: int
+    residual: float
+    solver: str
+    period_map: PeriodMap | None = None
+    fourier: FourierOrbit | None = None
+
+    @property
+    def warm(self) -> FourierOrbit | NDArray[np.float64]:
+        """The best guess for a nearby solve: the Fourier orbit, else the start state."""
+        return self.fourier if self.fourier is not None else self.x0
+
+    def peak(self) -> float:
+        """max |θ| (rad) of the orbit."""
+        return orbit_peak(self.sol)
+
+
+Guess = FourierOrbit | NDArray[np.float64] | None
+
+
+def find_orbit(osc: Oscillator, omega: float, options: IntegrationOptions,
+               guess: Guess = None) -> Orbit:
+    """Periodic orbit at ω (rad/s) by ``options.solver``; raise ConvergenceError otherwise.
+
+    Harmonic balance starts from ``guess`` (a Fourier orbit, or the
+    one-harmonic orbit through a start state, default the linearised
+    solution) and falls back to shooting when it fails (Newton or resolution);
+    shooting starts from the guess's state at τ = 0.
+    """
+    if guess is None:
+        state = initial_guess(osc, omega)
+    elif isinstance(guess, FourierOrbit):
+        state = guess(0.0)
+    else:
+        state = np.asarray(guess, dtype=float)
+    if options.solver == "harmonic_balance":
+        start = guess if isinstance(guess, FourierOrbit) else FourierOrbit.from_state(state, omega)
+        try:
+            hb = harmonic_balance(osc, omega, options, start)
+        except ConvergenceError:
+            pass  # the reference path below decides
+        else:
+            orbit = hb.orbit
+            return Orbit(x0=orbit(0.0), sol=orbit, iterations=hb.iterations,
+                         residual=hb.residual, solver="harmonic_balance", fourier=orbit)
+    x0, pm, it = shoot(osc, omega, options, state)
+    return Orbit(x0=x0, sol=pm.sol, iterations=it, residual=scaled_residual(pm.end - x0, omega),
+                 solver="shooting", period_map=pm)
+
+
+def orbit_solution(osc: Oscillator, params: Parameters, omega: float, orbit: Orbit,
+                   options: IntegrationOptions) -> PeriodicSolution:
+    """The :class:`PeriodicSolution` of a converged orbit (monodromy and works computed here)."""
+    if orbit.period_map is not None:
+        return build_solution(osc, params, omega, orbit.x0, orbit.period_map, orbit.iterations,
+                              options)
+    assert orbit.fourier is not None
+    monodromy = harmonic_monodromy(osc, orbit.fourier)
+    works = harmonic_works(osc, orbit.fourier)
+    return assemble_solution(osc, params, omega, orbit.x0, orbit.sol, monodromy, works,
+                             orbit.residual, orbit.iterations, options, orbit.solver)
 
 
 def steady_state(params: Parameters, options: IntegrationOptions | None = None,
                  initial_state: NDArray[np.float64] | None = None) -> PeriodicSolution:
-    """Periodic steady state of eq. (1) or eq. (4) at the drive frequency, by shooting.
+    """Periodic steady state of eq. (1) or eq. (4) at the drive frequency.
+
+    By harmonic balance (default) or shooting, as ``options.solver`` says;
+    harmonic balance falls back to shooting where it does not converge.
 
     Parameters
     ----------
@@ -207,13 +314,14 @@ def steady_state(params: Parameters, options: IntegrationOptions | None = None,
     options : IntegrationOptions, optional
         Integration and Newton tolerances.
     initial_state : ndarray, shape (2,), optional
-        Guess of (θ rad, θ̇ rad/s) at t = 0; default the linearised solution.
+        Guess of (θ rad, θ̇ rad/s) at t = 0; default the linearised solution
+        (harmonic balance starts from the one-harmonic orbit through it).
 
     Returns
     -------
     PeriodicSolution
-        Converged orbit (``source == "steady_state"``) with its residual and
-        Floquet multipliers.
+        Converged orbit (``source == "steady_state"``, ``solver`` naming the
+        method used) with its residual and Floquet multipliers.
 
     Raises
     ------
@@ -224,8 +332,8 @@ def steady_state(params: Parameters, options: IntegrationOptions | None = None,
     resolved = params.resolved()
     osc = oscillator_for(resolved)
     omega = TWO_PI * resolved.drive_frequency
-    x0, pm, it = shoot(osc, omega, opts, initial_state)
-    return build_solution(osc, resolved, omega, x0, pm, it, opts)
+    orbit = find_orbit(osc, omega, opts, initial_state)
+    return orbit_solution(osc, resolved, omega, orbit, opts)
 
 
 def transient(params: Parameters, periods: int = 40, options: IntegrationOptions | None = None,

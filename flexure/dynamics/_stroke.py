@@ -15,6 +15,9 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, replace
 
+import numpy as np
+from numpy.typing import NDArray
+
 from flexure.dynamics._curve import Spring, TorqueCurve, check_spring, small_angle_stiffness
 from flexure.dynamics._options import check_frequency, check_positive
 
@@ -153,6 +156,31 @@ class StrokeOscillator:
         a_v = -self.c * inv
         a_om = (-self.bl * cs + 2.0 * self.ml * omega * sn) * ct * inv
         return acc, a_th, a_v, a_om
+
+    def partials_array(self, tau: NDArray[np.float64], th: NDArray[np.float64],
+                       v: NDArray[np.float64], omega: float) -> tuple[NDArray[np.float64], ...]:
+        """Vectorised :meth:`partials`: θ̈, ∂θ̈/∂θ, ∂θ̈/∂θ̇ at arrays τ, θ (rad), θ̇ (rad/s).
+
+        All arrays share one shape (n,); returns three arrays of that shape (s⁻², s⁻², s⁻¹).
+        """
+        if isinstance(self.spring, TorqueCurve):
+            torque, slope = self.spring.torque_and_slope_array(th)
+        else:
+            torque, slope = self.spring * th, np.full_like(th, self.spring)
+        ct, st = np.cos(th), np.sin(th)
+        drive = -self.bl * omega * np.cos(tau) + self.ml * omega * omega * np.sin(tau)
+        inv = 1.0 / self.inertia
+        acc = (-torque - self.c * v + drive * ct) * inv
+        a_th = (-slope - drive * st) * inv
+        a_v = np.full_like(acc, -self.c * inv)
+        return acc, a_th, a_v
+
+    def powers_array(self, tau: NDArray[np.float64], th: NDArray[np.float64],
+                     v: NDArray[np.float64], omega: float
+                     ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+        """Vectorised :meth:`powers` (W) at arrays τ, θ (rad), θ̇ (rad/s) of one shape."""
+        drive = -self.bl * omega * np.cos(tau) + self.ml * omega * omega * np.sin(tau)
+        return drive * np.cos(th) * v, self.c * v * v
 
     def powers(self, tau: float, th: float, v: float, omega: float) -> tuple[float, float]:
         """(input power of the base-excitation torques, power dissipated by b L_w² θ̇) in W."""
