@@ -160,7 +160,8 @@ class FourierOrbit:
             return self
         if n > self.points:
             return FourierOrbit(self.omega, self.grid(n, 0)[0])
-        return FourierOrbit(self.omega, self.derivatives(np.arange(n, dtype=np.float64) * (TWO_PI / n), 0)[0])
+        tau = np.arange(n, dtype=np.float64) * (TWO_PI / n)
+        return FourierOrbit(self.omega, self.derivatives(tau, 0)[0])
 
     @classmethod
     def from_state(cls, x0: NDArray[np.float64], omega: float,

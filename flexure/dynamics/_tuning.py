@@ -1,30 +1,38 @@
 """Tuning: the mass, arm or stiffness that gives a target steady-state amplitude,
 and retuning a built device from its measured resonant frequency.
 
-Tuning scans the parameter on a geometric grid outward from its current
-value (each steady state warm-started from its neighbour), brackets every
-crossing of the target amplitude and refines it with Brent's method on
-shooting solves.  b and the drive frequency are resolved first and held
-fixed (b is a property of the wing, not of the resonant mass).
+Tuning brackets the target amplitude from the harmonic-balance backbone
+estimate (the value whose backbone frequency at the target amplitude is the
+drive frequency, where the response peaks), the current value and the search
+bounds; if none reaches the target it maximises the amplitude over the range
+(Brent), stopping at the first orbit that reaches it -- so an unreachable
+target is reported after about a dozen steady states, not a scan.  Each
+crossing is refined with Brent's root finder on steady-state solves (warm
+started from the nearest solved orbit).  b and the drive frequency are
+resolved first and held fixed (b is a property of the wing, not of the
+resonant mass).
 """
 
 from __future__ import annotations
 
+import itertools
 import math
-from collections.abc import Callable
 from dataclasses import dataclass, replace
 
-import numpy as np
-from numpy.typing import NDArray
-from scipy.optimize import brentq
+from scipy.optimize import brentq, minimize_scalar
 
 from flexure._errors import DesignError
 from flexure._progress import Progress, notify, within
 from flexure.dynamics._continuation import resonant_frequency
-from flexure.dynamics._curve import TorqueCurve, scale_spring, small_angle_stiffness
+from flexure.dynamics._curve import (
+    TorqueCurve,
+    equivalent_stiffness,
+    scale_spring,
+    small_angle_stiffness,
+)
 from flexure.dynamics._options import IntegrationOptions, check_positive
 from flexure.dynamics._results import Parameters, PeriodicSolution
-from flexure.dynamics._shooting import build_solution, orbit_peak, oscillator_for, shoot
+from flexure.dynamics._shooting import Guess, Orbit, find_orbit, orbit_solution, oscillator_for
 from flexure.dynamics._stroke import StrokeParameters
 from flexure.fem import ConvergenceError
 
@@ -108,15 +116,14 @@ def tune_amplitude(params: Parameters, target_amplitude: float, parameter: str =
     bounds : (float, float), optional
         Search range of the parameter in SI; default 0.25× to 4× its value.
     points : int
-        Grid points of the bracketing scan.
+        Ignored (kept for compatibility: the search no longer scans a grid).
     choose : {"nearest", "smallest", "largest"}
         Which crossing to return when there are several (amplitude against
         mass rises and falls through resonance, so there are usually two):
         nearest to the current value (on a log scale), or the extreme ones.
     progress : Progress, optional
-        Stage ``"tuning the <parameter>"``, counting the steady states of the scan
-        (a second, cold-started scan when the first brackets nothing doubles the
-        total), then the refinement of the crossings.
+        Stage ``"tuning the <parameter>"``, counting the steady states solved
+        (total None: the search stops when it has its answer).
 
     Raises
     ------
@@ -144,115 +151,170 @@ def tune_amplitude(params: Parameters, target_amplitude: float, parameter: str =
     check_positive(lo, f"{parameter} lower bound", "(SI)")
     if not hi > lo:
         raise DesignError(f"bounds: upper {hi!r} must exceed lower {lo!r}", field="bounds")
-    grid = np.geomspace(lo, hi, max(int(points), 3))
-    # the scan only brackets: a warm-started Newton that needs > 12 iterations has lost
-    # the branch (near a fold or resonance), so give up on that grid point early
-    scan_opts = replace(opts, max_newton=min(opts.max_newton, 12))
-    start = int(np.argmin(np.abs(np.log(grid / original))))
-    found: list[float] = []
-    roots: list[tuple[float, NDArray[np.float64]]] = []
-    stage, total, done = f"tuning the {parameter}", grid.size, 0
-
-    def tick(advance: int = 1) -> None:  # a steady state solved (0: refining a crossing)
-        nonlocal done
-        done += advance
-        notify(progress, stage, done, total)
-
-    notify(progress, stage, 0, total)
-    for cold in (False, True):  # follow the branch; if that finds nothing, cold starts
-        if cold:
-            total += grid.size
-        amps, states = _scan(base, parameter, grid, omega, scan_opts, start, cold, tick)
-        found += [a for a in amps if a is not None]
-        roots = _crossings(base, parameter, grid, amps, states, target, omega, opts, tick)
-        if roots:
-            break
+    search = _Search(base, parameter, target, omega, opts, progress)
+    roots = search.run(math.log(lo), math.log(hi), _backbone_estimate(base, parameter, target,
+                                                                       omega), original)
     if not roots:
-        best = max(found) if found else float("nan")
+        best = search.best()
+        where = "" if best is None else f" (at {parameter} = {math.exp(best[0]):.6g})"
         raise DesignError(
             f"target_amplitude: {math.degrees(target):.6g} deg is not reached at "
             f"{f_drive:.6g} Hz for {parameter} in [{lo:.6g}, {hi:.6g}] (SI); the largest "
-            f"steady-state amplitude found is {math.degrees(best):.6g} deg",
-            field="target_amplitude")
+            f"steady-state amplitude found is "
+            f"{math.degrees(best[1]) if best else float('nan'):.6g} deg{where} after "
+            f"{search.solves} steady states", field="target_amplitude")
     roots.sort(key=lambda r: r[0])
     if choose == "smallest":
-        value, x_guess = roots[0]
+        value, warm = roots[0]
     elif choose == "largest":
-        value, x_guess = roots[-1]
+        value, warm = roots[-1]
     else:
-        value, x_guess = min(roots, key=lambda r: abs(math.log(r[0] / original)))
+        value, warm = min(roots, key=lambda r: abs(math.log(r[0] / original)))
     tuned = _with_value(base, parameter, value).resolved()
     osc = oscillator_for(tuned)
-    x0, pm, it = shoot(osc, omega, opts, x_guess)
-    sol = build_solution(osc, tuned, omega, x0, pm, it, opts)
+    sol = orbit_solution(osc, tuned, omega, find_orbit(osc, omega, opts, warm), opts)
     return AmplitudeTuning(parameter, value, original, target, f_drive, sol,
                            tuple(r[0] for r in roots))
 
 
-def _scan(base: Parameters, parameter: str, grid: NDArray[np.float64], omega: float,
-          opts: IntegrationOptions, start: int, cold: bool,
-          tick: Callable[[], None] | None = None
-          ) -> tuple[list[float | None], list[NDArray[np.float64] | None]]:
-    """Steady-state amplitude (rad) and start state at each grid value (None: no solve).
+def _backbone_estimate(base: Parameters, parameter: str, target: float,
+                       omega: float) -> float | None:
+    """log of the value whose backbone frequency at the target amplitude is the drive's.
 
-    Warm: natural continuation outward from ``grid[start]``, both ways from its
-    orbit.  Cold: every point from the linearised guess (finds other branches).
-    ``tick()`` after each grid point.
+    Harmonic-balance backbone ``k_eq(a) = I ω²`` (:func:`equivalent_stiffness`,
+    I = m L² + I_extra; the pitch model's centrifugal softening is left out):
+    near it the response to the drive peaks, so it is where the target is
+    first looked for.  None when no positive value satisfies it.
     """
-    amps: list[float | None] = [None] * grid.size
-    states: list[NDArray[np.float64] | None] = [None] * grid.size
-    for order in (range(start, grid.size), range(start - 1, -1, -1)):
-        warm: NDArray[np.float64] | None = states[start]
-        for i in order:
-            osc = oscillator_for(_with_value(base, parameter, float(grid[i])))
+    try:
+        k_eq = equivalent_stiffness(base.stiffness, target)
+    except DesignError:  # the target lies beyond a torque curve's table
+        k_eq = small_angle_stiffness(base.stiffness)
+    need = k_eq / omega**2 - base.extra_inertia  # m L² wanted
+    if parameter == "mass":
+        value = need / base.arm**2
+    elif parameter == "arm":
+        value = math.sqrt(need / base.mass) if need > 0.0 else -1.0
+    else:  # k_eq scales with the curve: k₀ · I ω² / k_eq
+        value = small_angle_stiffness(base.stiffness) * base.inertia * omega**2 / k_eq
+    return math.log(value) if value > 0.0 else None
+
+
+class _Reached(Exception):
+    """The peak search met an amplitude at or above the target (stops the maximisation)."""
+
+
+class _Search:
+    """Steady states along log(parameter), each warm-started from its nearest solved neighbour.
+
+    :meth:`run` evaluates the current value, the backbone estimate and the two
+    bounds; unless one of them already reaches the target it maximises the
+    amplitude (Brent's method from the best of them), stopping at the first
+    orbit that reaches it -- and when the maximum stays below, there is no
+    crossing in the range: that is the answer, after a dozen solves.  Every
+    sign change of amplitude − target between neighbouring solves is then
+    refined with Brent's root finder.
+    """
+
+    def __init__(self, base: Parameters, parameter: str, target: float, omega: float,
+                 opts: IntegrationOptions, progress: Progress | None) -> None:
+        self.base, self.parameter, self.target, self.omega = base, parameter, target, omega
+        # a warm-started Newton that needs > 12 iterations has lost the branch (near a fold
+        # or resonance): give up on that value early, it only brackets
+        self.opts = replace(opts, max_newton=min(opts.max_newton, 12))
+        self.progress = progress
+        self.stage = f"tuning the {parameter}"
+        self.solved: dict[float, tuple[float | None, Orbit | None]] = {}
+        self.solves = 0
+
+    def best(self) -> tuple[float, float] | None:
+        """(log value, amplitude rad) of the largest amplitude solved so far."""
+        found = [(u, a) for u, (a, _) in self.solved.items() if a is not None]
+        return max(found, key=lambda e: e[1]) if found else None
+
+    def amplitude(self, u: float, within: tuple[float, float] | None = None) -> float | None:
+        """Steady-state max |θ| (rad) at log value u, None if no orbit converges there."""
+        if u in self.solved:
+            return self.solved[u][0]
+        near = [(abs(v - u), o) for v, (_, o) in self.solved.items() if o is not None
+                and (within is None or within[0] <= v <= within[1])]
+        warm = min(near, key=lambda e: e[0])[1].warm if near else None
+        osc = oscillator_for(_with_value(self.base, self.parameter, math.exp(u)))
+        try:
+            orbit: Orbit | None = find_orbit(osc, self.omega, self.opts, warm)
+        except ConvergenceError:
+            orbit = None
+        self.solves += 1
+        notify(self.progress, self.stage, self.solves, None)
+        amp = None if orbit is None else orbit.peak()
+        self.solved[u] = (amp, orbit)
+        return amp
+
+    def _peak(self, ulo: float, uhi: float) -> None:
+        """Maximise the amplitude on [ulo, uhi]; raise _Reached as soon as it meets the target."""
+
+        def negative(u: float) -> float:
+            amp = self.amplitude(min(max(u, ulo), uhi))
+            if amp is not None and amp >= self.target:
+                raise _Reached
+            return -amp if amp is not None else 0.0
+
+        pts = sorted((u, a) for u, (a, _) in self.solved.items() if a is not None)
+        if not pts:
+            return
+        i = max(range(len(pts)), key=lambda j: pts[j][1])
+        if 0 < i < len(pts) - 1:  # interior best: a bracket (a, b, c) with f(b) below both
+            minimize_scalar(negative, bracket=(pts[i - 1][0], pts[i][0], pts[i + 1][0]),
+                            method="brent", options={"xtol": 1e-6})
+        else:  # best at a bound: the maximum lies between it and its neighbour
+            j = i + 1 if i == 0 else i - 1
+            if 0 <= j < len(pts):
+                a, b = sorted((pts[i][0], pts[j][0]))
+                minimize_scalar(negative, bounds=(a, b), method="bounded",
+                                options={"xatol": 1e-6 * max(1.0, abs(a))})
+
+    def run(self, ulo: float, uhi: float, estimate: float | None,
+            original: float) -> list[tuple[float, Guess]]:
+        """Every crossing of the target in [ulo, uhi]: (value SI, orbit to warm-start from)."""
+        starts = [math.log(original), ulo, uhi]
+        if estimate is not None:
+            starts.insert(1, estimate)
+        for u in starts:
+            self.amplitude(min(max(u, ulo), uhi))
+        if not any(a is not None and a >= self.target for a, _ in self.solved.values()):
             try:
-                x0, pm, _ = shoot(osc, omega, opts, None if cold else warm)
-            except ConvergenceError:
-                warm = None
+                self._peak(ulo, uhi)
+            except _Reached:
+                pass
+        pts = sorted((u, a) for u, (a, _) in self.solved.items() if a is not None)
+        roots: list[tuple[float, Guess]] = []
+        for (u0, a0), (u1, a1) in itertools.pairwise(pts):
+            if (a0 - self.target) * (a1 - self.target) > 0.0:
                 continue
-            finally:
-                if tick is not None:
-                    tick()
-            amps[i], states[i], warm = orbit_peak(pm.sol), x0, x0
-    return amps, states
+            root = self._crossing(u0, u1)
+            if root is not None:
+                roots.append(root)
+        return roots
 
+    def _crossing(self, u0: float, u1: float) -> tuple[float, Guess] | None:
+        """Refine the crossing bracketed by solves at u0 < u1 (None: a jump between branches)."""
 
-def _crossings(base: Parameters, parameter: str, grid: NDArray[np.float64],
-               amps: list[float | None], states: list[NDArray[np.float64] | None],
-               target: float, omega: float, opts: IntegrationOptions,
-               tick: Callable[[int], None] | None = None
-               ) -> list[tuple[float, NDArray[np.float64]]]:
-    """Refine every bracketed crossing of the target; drop jumps between branches.
-
-    ``tick(0)`` after each steady state of the refinement (the work is alive)."""
-    roots: list[tuple[float, NDArray[np.float64]]] = []
-    for i in range(grid.size - 1):
-        a0, a1 = amps[i], amps[i + 1]
-        if a0 is None or a1 is None or (a0 - target) * (a1 - target) > 0.0:
-            continue
-        ends = ((math.log(grid[i]), states[i]), (math.log(grid[i + 1]), states[i + 1]))
-        last: list[NDArray[np.float64] | None] = [None]
-
-        def mismatch(log_value: float, ends: tuple = ends, last: list = last) -> float:
-            # warm start from the nearer bracket end so that both ends stay on their branch
-            near = min(ends, key=lambda e: abs(e[0] - log_value))[1]
-            osc = oscillator_for(_with_value(base, parameter, math.exp(log_value)))
-            x0, pm, _ = shoot(osc, omega, opts, near)
-            last[0] = x0
-            if tick is not None:
-                tick(0)
-            return orbit_peak(pm.sol) - target
+        def mismatch(u: float) -> float:
+            amp = self.amplitude(u, (u0, u1))
+            if amp is None:
+                raise ConvergenceError("no orbit inside the bracket")
+            return amp - self.target
 
         try:
-            root = brentq(mismatch, ends[0][0], ends[1][0], xtol=1e-13, rtol=1e-13,
-                          maxiter=60)
+            root = brentq(mismatch, u0, u1, xtol=1e-13, rtol=1e-13, maxiter=60)
             # brentq also "converges" onto a jump between two branches: verify the crossing
-            ok = abs(mismatch(root)) <= max(100.0 * opts.newton_tol, 1e-9)
+            ok = abs(mismatch(root)) <= max(100.0 * self.opts.newton_tol, 1e-9)
         except (ValueError, ConvergenceError):
-            ok = False  # the two grid points lie on different branches: no clean crossing
-        if ok and last[0] is not None:
-            roots.append((math.exp(root), last[0]))
-    return roots
+            return None
+        orbit = self.solved[root][1]
+        if not ok or orbit is None:
+            return None
+        return math.exp(root), orbit.warm
 
 
 @dataclass(frozen=True)
