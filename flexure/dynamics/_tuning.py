@@ -208,8 +208,9 @@ class _Search:
     """Steady states along log(parameter), each warm-started from its nearest solved neighbour.
 
     :meth:`run` evaluates the current value, the backbone estimate and the two
-    bounds; unless one of them already reaches the target it maximises the
-    amplitude (Brent's method from the best of them), stopping at the first
+    bounds (where a bound has no orbit, up to four points halfway in); unless
+    one of them already reaches the target it maximises the amplitude
+    (Brent's method from the best of them), stopping at the first
     orbit that reaches it -- and when the maximum stays below, there is no
     crossing in the range: that is the answer, after a dozen solves.  Every
     sign change of amplitude − target between neighbouring solves is then
@@ -242,8 +243,8 @@ class _Search:
         osc = oscillator_for(_with_value(self.base, self.parameter, math.exp(u)))
         try:
             orbit: Orbit | None = find_orbit(osc, self.omega, self.opts, warm)
-        except ConvergenceError:
-            orbit = None
+        except (ConvergenceError, DesignError):  # no orbit here (or one beyond the spring's
+            orbit = None                         # table): this value brackets nothing
         self.solves += 1
         notify(self.progress, self.stage, self.solves, None)
         amp = None if orbit is None else orbit.peak()
@@ -281,6 +282,16 @@ class _Search:
             starts.insert(1, estimate)
         for u in starts:
             self.amplitude(min(max(u, ulo), uhi))
+        for bound in (ulo, uhi):  # no orbit at a bound: halve the way in from the solved side
+            bad = bound
+            for _ in range(4):
+                if self.solved[bad][0] is not None:
+                    break
+                inner = [v for v, (a, _) in self.solved.items() if a is not None]
+                if not inner:
+                    break
+                bad = 0.5 * (bad + min(inner, key=lambda v: abs(v - bad)))
+                self.amplitude(bad)
         if not any(a is not None and a >= self.target for a, _ in self.solved.values()):
             try:
                 self._peak(ulo, uhi)
