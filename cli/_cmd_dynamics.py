@@ -182,14 +182,14 @@ def _solution_json(sol: PeriodicSolution) -> dict[str, Any]:
         "floquet_multiplier_moduli": [float(abs(m)) for m in sol.multipliers],
         "stability": sol.stability, "input_work_J": bal.input_work,
         "dissipated_work_J": bal.dissipated_work, "energy_relative_error": bal.relative_error,
-        "rtol": sol.rtol, "atol": sol.atol,
+        "rtol": sol.rtol, "atol": sol.atol, "solver": sol.solver,
     }
 
 
 def _solution_text(sol: PeriodicSolution, name: str) -> list[str]:
     mult = ", ".join(f"{abs(m):.4g}" for m in sol.multipliers)
     return [
-        f"steady state ({sol.source}, shooting):",
+        f"steady state ({sol.source}, {sol.solver.replace('_', ' ')}):",
         f"  amplitude        ±{_deg(sol.amplitude):.4f} deg  (peak-to-peak "
         f"{_deg(sol.peak_to_peak):.4f} deg)",
         f"  first harmonic   {_deg(sol.harmonic_amplitude):.4f} deg, "

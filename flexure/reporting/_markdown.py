@@ -221,7 +221,8 @@ def markdown(rep: DesignReport, pictures: Sequence[str] = (), *,
                   "sin(wt); the pivot's "
                   "torque-angle curve is the spring; the amplitude is the periodic steady state "
                   "found by "
-                  f"shooting (residual {r.solution.residual:.2g} rad), not a transient.", "",
+                  f"{r.solution.solver.replace('_', ' ')} (residual {r.solution.residual:.2g} "
+                  "rad), not a transient.", "",
                   "| quantity | value |", "|---|---|",
                   f"| drive frequency | {_f(r.frequency)} Hz |",
                   f"| small-angle natural frequency | {_f(r.natural_frequency)} Hz |",
