@@ -40,8 +40,8 @@ from flexure._errors import DesignError
 from flexure.dynamics._options import IntegrationOptions
 from flexure.fem import ConvergenceError
 
-__all__ = ["FourierOrbit", "HarmonicBalance", "harmonic_balance", "harmonic_monodromy",
-           "harmonic_works"]
+__all__ = ["FourierOrbit", "HarmonicBalance", "UnresolvedOrbit", "harmonic_balance",
+           "harmonic_monodromy", "harmonic_works"]
 
 TWO_PI = 2.0 * math.pi
 #: Collocation points of the first and of the finest resolution.
@@ -62,6 +62,10 @@ class VectorOscillator(Protocol):
     def powers_array(self, tau: NDArray[np.float64], th: NDArray[np.float64],
                      v: NDArray[np.float64], omega: float
                      ) -> tuple[NDArray[np.float64], NDArray[np.float64]]: ...
+
+
+class UnresolvedOrbit(ConvergenceError):
+    """Newton converged but :data:`MAX_POINTS` points do not resolve the orbit (rough spring)."""
 
 
 @lru_cache(maxsize=8)
@@ -230,13 +234,14 @@ def harmonic_balance(osc: VectorOscillator, omega: float, options: IntegrationOp
     Raises
     ------
     fem.ConvergenceError
-        Newton failed, or the orbit is not resolved to ``options.newton_tol``
-        with :data:`MAX_POINTS` points (a rough spring, e.g. a kink in the
-        torque curve's second derivative).  No number is returned.
+        Newton failed; :class:`UnresolvedOrbit` (a subclass) if the orbit is not
+        resolved to ``options.newton_tol`` with :data:`MAX_POINTS` points (a
+        rough spring, e.g. a kink in the torque curve's second derivative where
+        a table is extrapolated).  No number is returned.
     """
     n = max(FIRST_POINTS, guess.points)
     orbit = FourierOrbit(omega, guess.resampled(n).samples)
-    total = 0
+    total, previous = 0, math.inf
     while True:
         try:
             orbit, it, step = _newton(osc, orbit, options)
@@ -247,8 +252,14 @@ def harmonic_balance(osc: VectorOscillator, omega: float, options: IntegrationOp
         tail = orbit.tail()
         if tail <= options.newton_tol:
             return HarmonicBalance(orbit, total, max(step, tail))
-        if orbit.points >= MAX_POINTS:
-            raise ConvergenceError(
+        # the tail's decay per doubling, extrapolated to MAX_POINTS: stop early if it
+        # will not get there (an algebraically decaying spectrum of a rough spring)
+        rate = previous / tail if tail > 0.0 else math.inf
+        doublings = math.log2(MAX_POINTS / orbit.points)
+        hopeless = rate <= 1.0 or tail / rate**doublings > options.newton_tol
+        previous = tail
+        if orbit.points >= MAX_POINTS or (math.isfinite(rate) and hopeless):
+            raise UnresolvedOrbit(
                 f"{osc.kind}: harmonic balance not resolved at {omega / TWO_PI:.6g} Hz with "
                 f"{orbit.points} points (harmonics above n/4 carry {tail:.3g} rad, tolerance "
                 f"{options.newton_tol:.3g} rad)")

@@ -26,6 +26,7 @@ from scipy.optimize import brentq
 from flexure._errors import DesignError
 from flexure.dynamics._harmonic import (
     FourierOrbit,
+    UnresolvedOrbit,
     harmonic_balance,
     harmonic_monodromy,
     harmonic_works,
@@ -258,13 +259,15 @@ Guess = FourierOrbit | NDArray[np.float64] | None
 
 
 def find_orbit(osc: Oscillator, omega: float, options: IntegrationOptions,
-               guess: Guess = None) -> Orbit:
+               guess: Guess = None, *, fallback: bool = True) -> Orbit:
     """Periodic orbit at ω (rad/s) by ``options.solver``; raise ConvergenceError otherwise.
 
     Harmonic balance starts from ``guess`` (a Fourier orbit, or the
     one-harmonic orbit through a start state, default the linearised
-    solution) and falls back to shooting when it fails (Newton or resolution);
-    shooting starts from the guess's state at τ = 0.
+    solution) and falls back to shooting when it fails -- with ``fallback``
+    False only when it failed to resolve the orbit, not when its Newton
+    diverged (a search probe: shooting from the same guess rarely does
+    better, at ~100× the cost).  Shooting starts from the guess's state at τ = 0.
     """
     if guess is None:
         state = initial_guess(osc, omega)
@@ -276,8 +279,11 @@ def find_orbit(osc: Oscillator, omega: float, options: IntegrationOptions,
         start = guess if isinstance(guess, FourierOrbit) else FourierOrbit.from_state(state, omega)
         try:
             hb = harmonic_balance(osc, omega, options, start)
-        except ConvergenceError:
+        except UnresolvedOrbit:
             pass  # the reference path below decides
+        except ConvergenceError:
+            if not fallback:
+                raise
         else:
             orbit = hb.orbit
             return Orbit(x0=orbit(0.0), sol=orbit, iterations=hb.iterations,

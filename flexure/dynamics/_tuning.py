@@ -242,7 +242,7 @@ class _Search:
         warm = min(near, key=lambda e: e[0])[1].warm if near else None
         osc = oscillator_for(_with_value(self.base, self.parameter, math.exp(u)))
         try:
-            orbit: Orbit | None = find_orbit(osc, self.omega, self.opts, warm)
+            orbit: Orbit | None = find_orbit(osc, self.omega, self.opts, warm, fallback=False)
         except (ConvergenceError, DesignError):  # no orbit here (or one beyond the spring's
             orbit = None                         # table): this value brackets nothing
         self.solves += 1
