@@ -179,3 +179,34 @@ def test_tuned_mass_agrees_with_the_shooting_reference() -> None:
                                           damping=p.damping_coefficient,
                                           frequency=p.natural_frequency), SHOOTING)
     assert abs(check.amplitude - target) <= 1e-8
+
+
+def test_rough_spring_falls_back_to_shooting_and_is_still_an_orbit() -> None:
+    # A table extrapolated past its end (0.6 rad) has a jump in T'' there: the orbit's
+    # harmonics decay only algebraically (~k^-4), 512 points do not resolve it to 1e-10
+    # rad, and the answer comes from the shooting -- still a periodic orbit of eq. (1):
+    # the paper's equation integrated independently (test's own RHS, DOP853 rtol 1e-12)
+    # over one period returns to the start within 1e-9 rad.
+    from tests.dynamics._reference import eq1_rhs, integrate
+
+    base = TorqueCurve.linear(20e-6, 0.6, n=5)
+    rough = TorqueCurve(base.angles, base.torques * np.array([1.0, 1.01, 1.03, 1.06, 1.1]),
+                        extrapolate=True)
+    p = StrokeParameters(stiffness=rough)
+    sol = steady_state(p)
+    assert sol.solver == "shooting"
+    assert sol.amplitude > 0.6  # the orbit does cross the end of the table
+    omega = 2 * math.pi * sol.frequency
+
+    def torque(theta: float) -> float:
+        return float(rough.torque(theta))
+
+    def f(t, y):
+        # eq. (1) with k_t = 0 (drive and damping) plus the curve's restoring torque
+        acc_lin = eq1_rhs(p.z_max, p.mass, p.arm, 0.0, p.wing_arm, p.damping_coefficient,
+                          omega)(t, y)[1]
+        return [y[1], acc_lin - torque(y[0]) / (p.mass * p.arm**2)]
+
+    end = integrate(f, sol.initial_state, 2 * math.pi / omega).y[:, -1]
+    assert abs(end[0] - sol.initial_state[0]) <= 1e-9
+    assert abs(end[1] - sol.initial_state[1]) / omega <= 1e-9
