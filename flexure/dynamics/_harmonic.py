@@ -117,7 +117,10 @@ class FourierOrbit:
         return c
 
     def tail(self) -> float:
-        """Σ of the harmonic amplitudes (rad) from n/4 up: a bound on what n/2 points would miss."""
+        """Σ of the harmonic amplitudes (rad) from n/4 up: what n/2 points would miss.
+
+        For a decaying spectrum this overestimates the truncation error at n points.
+        """
         c = self.coefficients()
         return float(np.sum(np.abs(c[self.points // 4:])))
 
