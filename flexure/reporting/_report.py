@@ -283,7 +283,10 @@ class DesignReport:
                 "target_amplitude_deg": (None if r.target_amplitude is None
                                          else math.degrees(r.target_amplitude)),
                 "torque_curve_extrapolated": r.extrapolated,
-                "shooting_residual_rad": float(r.solution.residual),
+                "solver": r.solution.solver,
+                # the periodic-orbit residual: of the period map (shooting) or the
+                # harmonic balance's own error estimate
+                "residual_rad": float(r.solution.residual),
                 "note": r.note,
             }
         c = a.curve

@@ -44,7 +44,7 @@ def test_json_schema(paper_report: flexure.DesignReport) -> None:
     assert set(data["material"]) >= {"name", "temper", "E_Pa", "nu", "yield_Pa", "fatigue_Pa"}
     assert len(data["peak_location_m"]) == 3
     assert set(data["resonance"]) >= {"frequency_Hz", "stroke_amplitude_deg",
-                                      "shooting_residual_rad", "resonant_mass_kg"}
+                                      "residual_rad", "solver", "resonant_mass_kg"}
     assert data["not_computed"] == {}
     assert data["peak_stress_mesh_dependent"] is False and data["peak_stress_note"] is None
     assert set(data["versions"]) >= {"flexure", "numpy", "scipy", "scikit-fem", "manifold3d"}
