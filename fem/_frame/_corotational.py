@@ -14,6 +14,7 @@ with ``w`` spatial spins; the tangent is the exact derivative of the internal fo
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import NamedTuple
 
 import numpy as np
 from numpy.typing import NDArray
@@ -57,6 +58,24 @@ class LocalState:
     frame: _F
     length: _F
     energy: _F
+
+
+class _Kinematics(NamedTuple):
+    d: _F
+    rr: _F
+    rrt: _F
+    r1: _F
+    length: _F
+    th: _F
+    p1l: _F
+    p2l: _F
+    ql: _F
+    inv_q2: _F
+    eta: _F
+    inv_l: _F
+    gt: _F
+    p: _F
+    ba: _F
 
 
 def local_response(d: _F, k7: _F, ea: _F, l0: _F, shallow: bool) -> tuple[_F, _F, _F]:
@@ -140,51 +159,13 @@ def local_state(x1: _F, x2: _F, rot: _F, frames0: _F, l0: _F) -> tuple[_F, _F, _
     return d, rr, length, p, th
 
 
-def corotational(
-    x1: _F,
-    x2: _F,
-    rot: _F,
-    frames0: _F,
-    l0: _F,
-    k7: _F,
-    ea: _F,
-    shallow: bool,
-    tangent: bool = True,
-) -> tuple[_F, _F | None, LocalState]:
-    """Global internal forces and consistent tangent of co-rotational beam elements.
+def _kinematics(x1: _F, x2: _F, rot: _F, frames0: _F, l0: _F) -> _Kinematics:
+    """Local deformations and the matrix ``B_a`` (``delta d_a = B_a delta (u1, w1, u2, w2)``).
 
-    Parameters
-    ----------
-    x1, x2 : (m, 3) float, m
-        Current end positions.
-    rot : (m, 2, 3, 3) float
-        Current nodal rotations (from the reference configuration) at both ends.
-    frames0 : (m, 3, 3) float
-        Initial element triads.
-    l0 : (m,) float, m
-    k7 : (m, 7, 7) float
-    ea : (m,) float, N
-    shallow : bool
-        Shallow-arch local axial strain.
-    tangent : bool
-        Compute the tangent as well.
-
-    Returns
-    -------
-    f : (m, 12) float
-        Internal forces/moments ``(f1, m1, f2, m2)`` in global axes, N and N m.
-    k : (m, 12, 12) float or None
-        ``d f / d (u1, w1, u2, w2)`` with spatial spins ``w``.
-    local : LocalState
+    Battini & Pacoste (2002), eq. 27-33; arguments as in :func:`corotational`.
     """
     m = x1.shape[0]
     d, rr, length, pn, th = local_state(x1, x2, rot, frames0, l0)
-    fl, kl, energy = local_response(d, k7, ea, l0, shallow)
-    mloc = fl[:, 1:7].reshape(m, 2, 3)
-    tinv, kh = ts_inv_kh(th, mloc if tangent else None)  # (m, 2, 3, 3)
-    fa = np.empty((m, 7))
-    fa[:, 0] = fl[:, 0]
-    fa[:, 1:7] = (mloc[:, :, None, :] @ tinv)[:, :, 0, :].reshape(m, 6)
     rrt = np.swapaxes(rr, 1, 2)
     r1 = rr[:, :, 0]
     # Local components of q, p1, p2 (Battini & Pacoste 2002, eq. 27-30).
@@ -218,6 +199,97 @@ def corotational(
     ba[:, 0, 6:9] = r1
     ba[:, 0, 9:12] = 0.0
     ba[:, 1:7] = pe
+    return _Kinematics(d, rr, rrt, r1, length, th, p1l, p2l, ql, inv_q2, eta, inv_l, gt, p, ba)
+
+
+def local_rates(x1: _F, x2: _F, rot: _F, frames0: _F, l0: _F, du: _F) -> _F:
+    """Local deformation increments ``delta d = B_l B_a delta u`` of a global increment.
+
+    Parameters
+    ----------
+    x1, x2, rot, frames0, l0
+        Current configuration, as in :func:`corotational`.
+    du : (m, 12) float
+        Element increments ``(du1, dw1, du2, dw2)`` in global axes (m, and rad of spatial
+        spin).
+
+    Returns
+    -------
+    (m, 7) float
+        Increments of ``(u, rx1, ry1, rz1, rx2, ry2, rz2)`` (m, rad): the directional
+        derivative of the local deformations of :func:`local_state`.
+    """
+    kin = _kinematics(x1, x2, rot, frames0, l0)
+    m = x1.shape[0]
+    tinv, _ = ts_inv_kh(kin.th, None)
+    dda = (kin.ba @ du[:, :, None])[..., 0]
+    out = dda.copy()
+    out[:, 1:7] = (tinv @ dda[:, 1:7].reshape(m, 2, 3, 1)).reshape(m, 6)
+    return out
+
+
+def corotational(
+    x1: _F,
+    x2: _F,
+    rot: _F,
+    frames0: _F,
+    l0: _F,
+    k7: _F,
+    ea: _F,
+    shallow: bool,
+    tangent: bool = True,
+    local_forces: _F | None = None,
+) -> tuple[_F, _F | None, LocalState]:
+    """Global internal forces and consistent tangent of co-rotational beam elements.
+
+    Parameters
+    ----------
+    x1, x2 : (m, 3) float, m
+        Current end positions.
+    rot : (m, 2, 3, 3) float
+        Current nodal rotations (from the reference configuration) at both ends.
+    frames0 : (m, 3, 3) float
+        Initial element triads.
+    l0 : (m,) float, m
+    k7 : (m, 7, 7) float
+    ea : (m,) float, N
+    shallow : bool
+        Shallow-arch local axial strain.
+    tangent : bool
+        Compute the tangent as well.
+    local_forces : (m, 7) float, optional
+        Use these local forces ``(N, m1, m2)`` (N, N m) instead of the constitutive ones and
+        no material stiffness: ``k`` is then the geometric (initial-stress) part of the
+        tangent at this configuration for those forces, linear in them (``K_l`` replaced
+        by the shallow-arch term ``N L0 H`` if ``shallow``), and ``f = B^T f_l``; the local
+        state's energy is zero.
+
+    Returns
+    -------
+    f : (m, 12) float
+        Internal forces/moments ``(f1, m1, f2, m2)`` in global axes, N and N m.
+    k : (m, 12, 12) float or None
+        ``d f / d (u1, w1, u2, w2)`` with spatial spins ``w``.
+    local : LocalState
+    """
+    m = x1.shape[0]
+    kin = _kinematics(x1, x2, rot, frames0, l0)
+    d, rr, rrt, r1, length, th = kin.d, kin.rr, kin.rrt, kin.r1, kin.length, kin.th
+    p1l, p2l, ql, inv_q2, eta, inv_l = kin.p1l, kin.p2l, kin.ql, kin.inv_q2, kin.eta, kin.inv_l
+    gt, p, ba = kin.gt, kin.p, kin.ba
+    if local_forces is None:
+        fl, kl, energy = local_response(d, k7, ea, l0, shallow)
+    else:  # the geometric part only: given local forces, no material stiffness
+        fl = np.asarray(local_forces, dtype=float)
+        kl = np.zeros((m, 7, 7))
+        if shallow:
+            kl += (fl[:, 0] * l0)[:, None, None] * _H
+        energy = np.zeros(m)
+    mloc = fl[:, 1:7].reshape(m, 2, 3)
+    tinv, kh = ts_inv_kh(th, mloc if tangent else None)  # (m, 2, 3, 3)
+    fa = np.empty((m, 7))
+    fa[:, 0] = fl[:, 0]
+    fa[:, 1:7] = (mloc[:, :, None, :] @ tinv)[:, :, 0, :].reshape(m, 6)
     f = (fa[:, None, :] @ ba)[:, 0]
     local = LocalState(d=d, f=fl, frame=rr, length=length, energy=energy)
     if not tangent:

@@ -1,0 +1,186 @@
+"""Linear buckling of beam networks against classical critical loads.
+
+References: S. P. Timoshenko and J. M. Gere, *Theory of Elastic Stability*, 2nd ed.,
+McGraw-Hill 1961: §2.1-2.4 (Euler columns, effective lengths K = 1, 2, 0.5 and the
+fixed-pinned root ``tan(kL) = kL``, ``kL = 4.493409``), §2.2 (cantilever carrying a rigid
+extension, the load at its end), §6.3 (lateral buckling of a narrow rectangular
+cantilever under a tip load at the centroid: ``P_cr = 4.013 sqrt(B C) / L^2``,
+``B = E I_weak``, ``C = G J``).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from scipy.optimize import brentq
+
+from flexure.fem import (
+    FrameLoadCase,
+    FrameModel,
+    ModelError,
+    RectangularSection,
+    frame_buckling,
+    solve_frame_nonlinear,
+)
+from tests.fem.test_frame_helpers import SEC, E, G, L, cantilever
+
+#: Weak-axis bending stiffness of SEC (thickness along local z), N m^2.
+EI = E * SEC.Iy
+
+#: Supports of each classical column (node 0 at x = 0, node n at x = L; load at node n):
+#: (clamped nodes at 0, DOFs fixed at 0, DOFs fixed at n, effective-length factor K).
+#: Lateral motion is in z only: uy and rz are fixed everywhere (no in-plane modes).
+_COLUMNS = {
+    "pinned-pinned": ((0, 1, 2, 3), (1, 2), 1.0),
+    "fixed-free": ((0, 1, 2, 3, 4, 5), (), 2.0),
+    "fixed-fixed": ((0, 1, 2, 3, 4, 5), (1, 2, 3, 4, 5), 0.5),
+    "fixed-pinned": ((0, 1, 2, 3, 4, 5), (1, 2), np.pi / 4.493409),
+}
+
+
+def _column(n: int, case: str) -> tuple[FrameModel, FrameLoadCase]:
+    fix0, fixn, _ = _COLUMNS[case]
+    fixed = {i: (1, 5) for i in range(n + 1)}  # keep the stiff plane out of the way
+    fixed[0] = tuple(set(fix0) | {1, 5})
+    fixed[n] = tuple(set(fixn) | {1, 5})
+    lc = FrameLoadCase.create(n + 1, fixed=fixed, forces={n: [-1.0, 0, 0, 0, 0, 0]})
+    return cantilever(n), lc
+
+
+@pytest.mark.parametrize("case", list(_COLUMNS))
+def test_euler_columns_converge(case: str) -> None:
+    k_eff = _COLUMNS[case][2]
+    p_cr = np.pi**2 * EI / (k_eff * L) ** 2
+    errors = []
+    for n in (4, 8, 16):
+        model, lc = _column(n, case)
+        res = frame_buckling(model, lc, n_modes=1)
+        errors.append(abs(res.load_factors[0] / p_cr - 1.0))
+    # Consistent cubic elements: error O(h^2) or better; 16 elements well below 0.5 %.
+    assert errors[2] < 5e-3
+    assert errors[0] > errors[1] > errors[2]
+    assert errors[1] / errors[2] > 3.5  # at least second order
+
+
+def test_pinned_column_half_sine_mode_and_higher_factors() -> None:
+    n = 32
+    model, lc = _column(n, "pinned-pinned")
+    res = frame_buckling(model, lc, n_modes=3)
+    p_cr = np.pi**2 * EI / L**2
+    # Higher Euler loads j^2 P_cr (Timoshenko & Gere §2.1), 32 elements: 1e-3 on the third.
+    np.testing.assert_allclose(res.load_factors / p_cr, [1.0, 4.0, 9.0], rtol=1e-3)
+    x = model.nodes[:, 0]
+    for j in (1, 2):
+        w = res.modes[j - 1, :, 2]
+        ref = np.sin(j * np.pi * x / L)
+        corr = abs(w @ ref) / (np.linalg.norm(w) * np.linalg.norm(ref))
+        assert corr > 0.999
+    assert np.max(np.abs(res.modes[0, :, :3])) == pytest.approx(1.0)
+
+
+def test_rotated_column_same_critical_load() -> None:
+    # A fixed-free column along an arbitrary direction: the load factor is frame-invariant.
+    n = 16
+    ang = 0.7
+    axis = np.array([1.0, 2.0, -0.5]) / np.linalg.norm([1.0, 2.0, -0.5])
+    kx = np.array([[0, -axis[2], axis[1]], [axis[2], 0, -axis[0]], [-axis[1], axis[0], 0]])
+    q = np.eye(3) + np.sin(ang) * kx + (1 - np.cos(ang)) * kx @ kx
+    model = cantilever(n, q=q, c=np.array([1e-3, -2e-3, 5e-4]))
+    f = np.zeros(6)
+    f[:3] = -q[:, 0]
+    lc = FrameLoadCase.create(n + 1, clamped=[0], forces={n: f})
+    res = frame_buckling(model, lc, n_modes=2)
+    p_cr = np.pi**2 * EI / (2 * L) ** 2
+    assert res.load_factors[0] == pytest.approx(p_cr, rel=1e-4)
+    # the weak-axis mode moves along the section's local z
+    tip = res.modes[0, n, :3]
+    assert abs(tip @ q[:, 2]) > 0.999 * np.linalg.norm(tip)
+
+
+def test_cantilever_with_rigid_extension() -> None:
+    # Column fixed at x = 0, a rigid bar of length a from x = L to L + a, axial dead load at
+    # the bar's end: EI v'' = P (delta - v) gives k L tan(k L) = L / a (k^2 = P / EI).
+    n = 16
+    a = 0.6 * L
+    nodes = np.zeros((n + 2, 3))
+    nodes[: n + 1, 0] = np.linspace(0.0, L, n + 1)
+    nodes[n + 1, 0] = L + a
+    el = np.c_[np.arange(n), np.arange(1, n + 1)]
+    model = FrameModel(nodes, el, SEC, E, G, orientation=[0.0, 0.0, 1.0],
+                       rigid_links=[(n, n + 1)])
+    lc = FrameLoadCase.create(n + 2, clamped=[0], forces={n + 1: [-1.0, 0, 0, 0, 0, 0]})
+    res = frame_buckling(model, lc, n_modes=1)
+    kl = brentq(lambda t: t * np.tan(t) - L / a, 1e-6, np.pi / 2 - 1e-9)
+    p_cr = kl**2 * EI / L**2
+    assert res.load_factors[0] == pytest.approx(p_cr, rel=1e-4)
+    # without the rigid-offset term of the slave the factor would be the plain Euler one
+    assert abs(res.load_factors[0] / (np.pi**2 * EI / (4 * L**2)) - 1.0) > 0.2
+
+
+def _ltb_cantilever(n: int) -> tuple[FrameModel, FrameLoadCase, float]:
+    # Narrow rectangle, depth / width = 20: width 0.76 mm along local y (the stiff plane
+    # x-y), thickness 38 um along local z. Tip load at the centroid, in -y (stiff plane).
+    length = 20e-3
+    sec = RectangularSection(20 * 38e-6, 38e-6)
+    model = cantilever(n, length=length, section=sec)
+    lc = FrameLoadCase.create(n + 1, clamped=[0], forces={n: [0.0, -1.0, 0, 0, 0, 0]})
+    p_cr = 4.013 * np.sqrt(E * sec.Iy * G * sec.J) / length**2
+    return model, lc, p_cr
+
+
+def test_lateral_torsional_buckling_of_narrow_cantilever() -> None:
+    errors = []
+    for n in (8, 16, 32):
+        model, lc, p_cr = _ltb_cantilever(n)
+        res = frame_buckling(model, lc, n_modes=1)
+        errors.append(res.load_factors[0] / p_cr - 1.0)
+    # 32 elements within 0.2 % of 4.013 sqrt(B C)/L^2 (the coefficient has 4 digits),
+    # converging monotonically from above at second order.
+    assert abs(errors[2]) < 2e-3
+    assert errors[0] > errors[1] > errors[2]
+    assert errors[0] / errors[1] > 3.0
+    # The mode is lateral (out of the load plane: z) with twist, no in-plane motion.
+    tip = res.modes[0, n]
+    assert abs(tip[2]) == pytest.approx(1.0)
+    assert abs(tip[3]) > 0.1 / 20e-3  # twist of the same order as w / L
+    assert abs(tip[1]) < 1e-6 and abs(tip[0]) < 1e-6
+
+
+def test_sparse_eigensolver_path() -> None:
+    model, lc, p_cr = _ltb_cantilever(32)
+    dense = frame_buckling(model, lc, n_modes=2)
+    sparse = frame_buckling(model, lc, n_modes=2, dense_limit=10)
+    assert sparse.load_factors[0] == pytest.approx(p_cr, rel=2e-3)
+    np.testing.assert_allclose(sparse.load_factors, dense.load_factors, rtol=1e-8)
+
+
+def test_reference_increment_on_a_nonlinear_state() -> None:
+    # Pinned column pre-compressed to P0 by the nonlinear solver, then a unit increment
+    # on the frozen state. The co-rotational beam measures curvature per reference length
+    # (Reissner's extensible, shear-rigid beam: E. Reissner, ZAMP 23 (1972) 795-804), so
+    # moment equilibrium of the column shortened by eps0 = P0 / EA reads
+    # EI theta'' + P (1 - eps0) theta = 0: the critical total force is P_E / (1 - eps0)
+    # (eps0 = 7e-4 at P0 = 0.6 P_E here, a shift the test resolves).
+    n = 32
+    model, unit = _column(n, "pinned-pinned")
+    p_e = np.pi**2 * EI / L**2
+    eps_mesh = frame_buckling(model, unit, n_modes=1).load_factors[0] / p_e  # 1 + 1e-7
+    for frac in (0.2, 0.6):
+        pre = FrameLoadCase(unit.fixed, unit.prescribed, frac * p_e * unit.forces)
+        state = solve_frame_nonlinear(model, pre, [1.0]).steps[-1]
+        res = frame_buckling(model, unit, n_modes=1, state=state, state_loads=pre)
+        eps0 = frac * p_e / (E * SEC.area)
+        total = frac * p_e + res.load_factors[0]
+        assert total == pytest.approx(eps_mesh * p_e / (1.0 - eps0), rel=2e-6)
+    # A straight column compressed beyond P_E is on the unstable branch: refused.
+    pre = FrameLoadCase(unit.fixed, unit.prescribed, 1.1 * p_e * unit.forces)
+    state = solve_frame_nonlinear(model, pre, [1.0]).steps[-1]
+    with pytest.raises(ModelError, match="not positive definite"):
+        frame_buckling(model, unit, state=state, state_loads=pre)
+
+
+def test_tension_has_no_positive_factor() -> None:
+    model, lc = _column(8, "pinned-pinned")
+    pull = FrameLoadCase(lc.fixed, lc.prescribed, -np.asarray(lc.forces))
+    with pytest.raises(ModelError, match="no positive critical"):
+        frame_buckling(model, pull)
