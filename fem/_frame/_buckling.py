@@ -24,7 +24,10 @@ Two reference states:
   ``du = K_T^{-1} dF`` (the perturbation buckling step of general FE codes): ``lambda`` is
   the factor on the reference *increment* applied on top of the state.
 
-Dead nodal loads carry no load stiffness (forces and moments fixed in global axes).
+Dead nodal loads carry no load stiffness (forces and moments fixed in global axes). A dead
+moment is not conservative under 3D rotations: ``K_G`` is then non-symmetric and the
+general eigensolver is used; complex eigenvalues (flutter-type, e.g. a cantilever under a
+dead end moment) are not critical factors and are discarded, never symmetrised away.
 """
 
 from __future__ import annotations
@@ -162,19 +165,19 @@ def frame_buckling(
     dn = _expand(sys, du, off)
     due = dn[el].reshape(-1, 12)
     dd = local_rates(x1, x2, re, model.frames, model.lengths, due)
-    _, kl, _ = local_response(loc.d, model.props["K7"], model.props["EA"], model.lengths,
-                              ev.shallow)
+    _, kl, _ = local_response(
+        loc.d, model.props["K7"], model.props["EA"], model.lengths, ev.shallow
+    )
     fl = (kl @ dd[:, :, None])[..., 0]
     # Geometric stiffness of the elements for the reference forces.
-    _, kg, _ = corotational(x1, x2, re, model.frames, model.lengths, model.props["K7"],
-                            model.props["EA"], ev.shallow, True, local_forces=fl)
+    args = (x1, x2, re, model.frames, model.lengths, model.props["K7"], model.props["EA"])
+    _, kg, _ = corotational(*args, ev.shallow, True, local_forces=fl)
     assert kg is not None
     sys.transform_elements(kg, None, off)
     diag = None
     if sys.slaves.size:
         # Increment of the rigid-offset term a f^T - (a . f) I: f is the slave's net force.
-        _, kt, _ = corotational(x1, x2, re, model.frames, model.lengths, model.props["K7"],
-                                model.props["EA"], ev.shallow, True)
+        _, kt, _ = corotational(*args, ev.shallow, True)
         assert kt is not None
         dfn = sys.nodal_element_sum((kt @ due[:, :, None])[..., 0])
         fs = dfn[sys.slaves, :3] - loads.forces[sys.slaves, :3]
@@ -197,7 +200,11 @@ def frame_buckling(
     mu, vec = _eig(kf, gf, n_modes, symmetric, dense_limit)
     pos = np.flatnonzero(mu > 1e-12 * np.max(np.abs(mu), initial=0.0))
     if pos.size == 0:
-        raise ModelError("no positive critical load factor (the reference load is stabilising)")
+        raise ModelError(
+            "no positive real critical load factor: the reference load does not cause a "
+            "static (divergence) instability (stabilising, or a non-conservative dead moment "
+            "whose eigenvalues are complex)"
+        )
     pos = pos[np.argsort(-mu[pos])][:n_modes]
     lam = 1.0 / mu[pos]
     modes = np.empty((pos.size, model.n_nodes, 6))

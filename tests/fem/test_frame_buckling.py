@@ -106,8 +106,7 @@ def test_cantilever_with_rigid_extension() -> None:
     nodes[: n + 1, 0] = np.linspace(0.0, L, n + 1)
     nodes[n + 1, 0] = L + a
     el = np.c_[np.arange(n), np.arange(1, n + 1)]
-    model = FrameModel(nodes, el, SEC, E, G, orientation=[0.0, 0.0, 1.0],
-                       rigid_links=[(n, n + 1)])
+    model = FrameModel(nodes, el, SEC, E, G, orientation=[0.0, 0.0, 1.0], rigid_links=[(n, n + 1)])
     lc = FrameLoadCase.create(n + 2, clamped=[0], forces={n + 1: [-1.0, 0, 0, 0, 0, 0]})
     res = frame_buckling(model, lc, n_modes=1)
     kl = brentq(lambda t: t * np.tan(t) - L / a, 1e-6, np.pi / 2 - 1e-9)
@@ -146,6 +145,44 @@ def test_lateral_torsional_buckling_of_narrow_cantilever() -> None:
     assert abs(tip[1]) < 1e-6 and abs(tip[0]) < 1e-6
 
 
+def test_uniform_moment_fork_supported_beam() -> None:
+    # Simply supported (fork: uy, uz, twist held at both ends) narrow beam bent by equal
+    # and opposite end moments about the strong axis: M_cr = n pi sqrt(B C) / L, n = 1, 2, 3
+    # (Timoshenko & Gere §6.2, phi = sin(n pi x / L)).
+    length = 20e-3
+    sec = RectangularSection(20 * 38e-6, 38e-6)
+    m_cr = np.pi / length * np.sqrt(E * sec.Iy * G * sec.J)
+    n = 32
+    model = cantilever(n, length=length, section=sec)
+    lc = FrameLoadCase.create(
+        n + 1,
+        fixed={0: (0, 1, 2, 3), n: (1, 2, 3)},
+        forces={0: [0, 0, 0, 0, 0, -1.0], n: [0, 0, 0, 0, 0, 1.0]},
+    )
+    res = frame_buckling(model, lc, n_modes=3)
+    # 32 elements: 7e-4, 6e-3 and 2e-2 above (second-order convergence, n^2 h^2).
+    ratios = res.load_factors / m_cr
+    for got, want, tol in zip(ratios, (1.0, 2.0, 3.0), (1.5e-3, 1e-2, 3e-2), strict=True):
+        assert got == pytest.approx(want, rel=tol)
+    x = model.nodes[:, 0]
+    twist = res.modes[0, :, 3]
+    ref = np.sin(np.pi * x / length)
+    assert abs(twist @ ref) / (np.linalg.norm(twist) * np.linalg.norm(ref)) > 0.999
+
+
+def test_cantilever_under_dead_end_moment_has_no_static_buckling() -> None:
+    # A moment fixed in space at the free end of a cantilever: in the deformed section it
+    # has the torque M u' and the lateral moment M phi, so C phi' = M u' and
+    # B u'' = -M phi; at the clamp u' = phi = 0 gives phi'(0) = 0 and only phi = 0: no
+    # divergence (the non-conservative "axial" moment, cf. H. Ziegler, Principles of
+    # Structural Stability, 1968, ch. 4). The non-symmetric K_G has complex eigenvalues
+    # only; a symmetrised K_G would report a spurious factor near pi sqrt(B C) / L.
+    model, _, _ = _ltb_cantilever(16)
+    lc = FrameLoadCase.create(17, clamped=[0], forces={16: [0, 0, 0, 0, 0, 1.0]})
+    with pytest.raises(ModelError, match="no positive real critical"):
+        frame_buckling(model, lc)
+
+
 def test_sparse_eigensolver_path() -> None:
     model, lc, p_cr = _ltb_cantilever(32)
     dense = frame_buckling(model, lc, n_modes=2)
@@ -182,5 +219,5 @@ def test_reference_increment_on_a_nonlinear_state() -> None:
 def test_tension_has_no_positive_factor() -> None:
     model, lc = _column(8, "pinned-pinned")
     pull = FrameLoadCase(lc.fixed, lc.prescribed, -np.asarray(lc.forces))
-    with pytest.raises(ModelError, match="no positive critical"):
+    with pytest.raises(ModelError, match="no positive real critical"):
         frame_buckling(model, pull)
