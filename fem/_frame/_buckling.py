@@ -159,7 +159,8 @@ def frame_buckling(
     # Reference increment: K du = dF - K_fp dp.
     fe = sys.reduce_nodal(loads.forces, off)
     du = np.zeros(sys.ndof)
-    du[sys.fixed] = sys.values[sys.fixed]
+    dp = loads.prescribed[sys.indep].ravel()  # the reference's values, not the base's
+    du[sys.fixed] = dp[sys.fixed]
     rhs = fe[sys.free] - sys.matrix(kdat, "fp") @ du[sys.fixed]
     du[sys.free] = sys.solver.solve(kdat, rhs)  # ModelError if singular
     dn = _expand(sys, du, off)

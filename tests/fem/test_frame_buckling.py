@@ -20,6 +20,7 @@ from flexure.fem import (
     ModelError,
     RectangularSection,
     frame_buckling,
+    frame_modes,
     solve_frame_nonlinear,
 )
 from tests.fem.test_frame_helpers import SEC, E, G, L, cantilever
@@ -214,6 +215,40 @@ def test_reference_increment_on_a_nonlinear_state() -> None:
     state = solve_frame_nonlinear(model, pre, [1.0]).steps[-1]
     with pytest.raises(ModelError, match="not positive definite"):
         frame_buckling(model, unit, state=state, state_loads=pre)
+
+
+def _stable(model: FrameModel, loads: FrameLoadCase) -> bool:
+    """Positive-definite consistent tangent at the converged state of ``loads``."""
+    state = solve_frame_nonlinear(model, loads, n_steps=8).steps[-1]
+    try:
+        frame_modes(model, loads, n_modes=1, state=state)
+    except ModelError:
+        return False
+    return True
+
+
+def test_increment_on_a_prescribed_twist_brackets_the_nonlinear_limit() -> None:
+    # Cantilever twisted by 1 rad at its tip (only the tip's rotation about the axis is
+    # held), then compressed. Reference: the stability limit of the nonlinear path under
+    # the twist and lambda P together (the tangent there loses positive definiteness
+    # between 0.999 and 1.001 of the perturbation factor: the prebuckling shortening is
+    # 1e-4 of the load's strain). The base load case's prescribed twist must not leak
+    # into the reference increment (held at zero in it).
+    n = 8
+    model = cantilever(n)
+    twist = FrameLoadCase.create(
+        n + 1, clamped=[0], prescribed={n: [np.nan] * 3 + [1.0, np.nan, np.nan]}
+    )
+    push = np.zeros((n + 1, 6))
+    push[n, 0] = -1.0
+    ref = FrameLoadCase(twist.fixed, np.zeros((n + 1, 6)), push)
+    state = solve_frame_nonlinear(model, twist, n_steps=8).steps[-1]
+    lam = frame_buckling(model, ref, n_modes=1, state=state, state_loads=twist).load_factors[0]
+    flat = frame_buckling(model, ref, n_modes=1).load_factors[0]
+    assert abs(lam / flat - 1.0) > 0.05  # the twist matters: the check can tell
+    for factor, stable in ((0.999, True), (1.001, False)):
+        both = FrameLoadCase(twist.fixed, twist.prescribed, factor * lam * push)
+        assert _stable(model, both) is stable
 
 
 def test_tension_has_no_positive_factor() -> None:
