@@ -17,7 +17,9 @@ local axes from an orientation vector per element (local z = its part normal to 
   :func:`frame_condensed_stiffness` (6x6 Schur complement at a node, linear or tangent),
   :func:`frame_modes` (consistent mass plus :class:`FramePointMass`).
 * Linear buckling: :func:`frame_buckling` (geometric stiffness of the co-rotational tangent,
-  linear prebuckling or a reference increment on a nonlinear state) -> :class:`BucklingResult`.
+  linear prebuckling or a reference increment on a nonlinear state) -> :class:`BucklingResult`;
+  the critical factor of the nonlinear path (prebuckling deformation included):
+  :func:`frame_critical_load` -> :class:`FrameCriticalLoad`.
 """
 
 from __future__ import annotations
@@ -29,6 +31,7 @@ from flexure.fem._lazy import lazy_exports
 #: Module -> the names it exports here (imported on first use).
 _EXPORTS = {
     "flexure.fem._frame._buckling": ("BucklingResult", "frame_buckling"),
+    "flexure.fem._frame._critical": ("FrameCriticalLoad", "frame_critical_load"),
     "flexure.fem._frame._dynamics": ("FrameModes", "frame_condensed_stiffness", "frame_modes"),
     "flexure.fem._frame._linear": ("FrameResult", "solve_frame"),
     "flexure.fem._frame._model": ("FrameLoadCase", "FrameModel", "FramePointMass"),
@@ -46,6 +49,7 @@ _EXPORTS = {
 
 if TYPE_CHECKING:
     from flexure.fem._frame._buckling import BucklingResult, frame_buckling
+    from flexure.fem._frame._critical import FrameCriticalLoad, frame_critical_load
     from flexure.fem._frame._dynamics import FrameModes, frame_condensed_stiffness, frame_modes
     from flexure.fem._frame._linear import FrameResult, solve_frame
     from flexure.fem._frame._model import FrameLoadCase, FrameModel, FramePointMass

@@ -32,6 +32,7 @@ dead end moment) are not critical factors and are discarded, never symmetrised a
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
@@ -129,6 +130,28 @@ def frame_buckling(
     ConvergenceError
         The iterative eigensolver did not converge.
     """
+    res = _buckle(model, loads, n_modes, state, state_loads, dense_limit)
+    if res is None:
+        raise ModelError(_NO_FACTOR)
+    return res
+
+
+_NO_FACTOR = (
+    "no positive real critical load factor: the reference load does not cause a static "
+    "(divergence) instability (stabilising, or a non-conservative dead moment whose "
+    "eigenvalues are complex)"
+)
+
+
+def _buckle(
+    model: FrameModel,
+    loads: FrameLoadCase,
+    n_modes: int,
+    state: FrameState | None,
+    state_loads: FrameLoadCase | None,
+    dense_limit: int,
+) -> BucklingResult | None:
+    """:func:`frame_buckling`, None when there is no positive real factor."""
     if n_modes < 1:
         raise ModelError(f"n_modes must be >= 1, got {n_modes}")
     if (state is None) != (state_loads is None):
@@ -201,11 +224,7 @@ def frame_buckling(
     mu, vec = _eig(kf, gf, n_modes, symmetric, dense_limit)
     pos = np.flatnonzero(mu > 1e-12 * np.max(np.abs(mu), initial=0.0))
     if pos.size == 0:
-        raise ModelError(
-            "no positive real critical load factor: the reference load does not cause a "
-            "static (divergence) instability (stabilising, or a non-conservative dead moment "
-            "whose eigenvalues are complex)"
-        )
+        return None
     pos = pos[np.argsort(-mu[pos])][:n_modes]
     lam = 1.0 / mu[pos]
     modes = np.empty((pos.size, model.n_nodes, 6))
@@ -219,31 +238,49 @@ def frame_buckling(
     return BucklingResult(load_factors=lam, modes=modes, element_forces=fl)
 
 
+def _spd_solver(kf: sp.csc_matrix) -> Callable[[_F], _F]:
+    """``K^{-1}`` of a symmetric matrix checked positive definite (else :class:`ModelError`).
+
+    Dense Cholesky up to 3000 rows; above, a sparse LU with diagonal pivots only
+    (``diag_pivot_thresh = 0``, symmetric ordering: ``P K P^T = L U``), positive
+    definite iff every pivot is positive (Sylvester's law of inertia on ``L D L^T``).
+    """
+    nf = kf.shape[0]
+    msg = "base stiffness not positive definite (a mechanism, or a state past buckling)"
+    if nf <= 3000:
+        try:
+            cho = sla.cho_factor(kf.toarray())
+        except np.linalg.LinAlgError as exc:
+            raise ModelError(f"{msg}: {exc}") from exc
+        return lambda b: np.asarray(sla.cho_solve(cho, b), dtype=float)
+    try:
+        lu = spla.splu(
+            kf, permc_spec="MMD_AT_PLUS_A", diag_pivot_thresh=0.0, options={"SymmetricMode": True}
+        )
+    except RuntimeError as exc:
+        raise ModelError(f"{msg}: {exc}") from exc
+    if not (np.array_equal(lu.perm_r, lu.perm_c) and np.all(lu.U.diagonal() > 0.0)):
+        raise ModelError(msg)
+    return lambda b: np.asarray(lu.solve(np.asarray(b, dtype=float)), dtype=float)
+
+
 def _eig(
     kf: sp.csc_matrix, gf: sp.csc_matrix, k: int, symmetric: bool, dense_limit: int
 ) -> tuple[_F, _F]:
     """Largest ``mu`` of ``G phi = mu K phi`` (``K`` symmetric positive definite), real parts."""
     nf = kf.shape[0]
+    solve = _spd_solver(kf)
     if nf <= dense_limit or k >= nf - 1:
         kd, gd = kf.toarray(), gf.toarray()
-        try:
-            sla.cholesky(kd)
-        except np.linalg.LinAlgError as exc:
-            raise ModelError(
-                f"base stiffness not positive definite (a mechanism or past buckling): {exc}"
-            ) from exc
         if symmetric:
             mu, vec = sla.eigh(gd, kd)
             return mu, vec
         w, v = sla.eig(gd, kd)
         real = np.abs(w.imag) <= 1e-8 * np.maximum(np.abs(w.real), np.finfo(float).tiny)
         return np.where(real, w.real, -np.inf), np.real(v)
-    # ARPACK in regular generalised mode: needs K^{-1} (a sparse LU) and converges to the
+    # ARPACK in regular generalised mode (M = K, positive definite): converges to the
     # largest mu = 1/lambda, i.e. the lowest positive critical factors.
-    from flexure.fem._frame._assembly import factorize
-
-    lu = factorize(kf)
-    kinv = spla.LinearOperator((nf, nf), matvec=lambda b: lu.solve(np.asarray(b, dtype=float)))
+    kinv = spla.LinearOperator((nf, nf), matvec=solve)
     v0 = np.random.default_rng(0).standard_normal(nf)
     nev = min(nf - 2, k + 4)
     try:

@@ -20,6 +20,7 @@ from flexure.fem import (
     ModelError,
     RectangularSection,
     frame_buckling,
+    frame_critical_load,
     frame_modes,
     solve_frame_nonlinear,
 )
@@ -249,6 +250,48 @@ def test_increment_on_a_prescribed_twist_brackets_the_nonlinear_limit() -> None:
     for factor, stable in ((0.999, True), (1.001, False)):
         both = FrameLoadCase(twist.fixed, twist.prescribed, factor * lam * push)
         assert _stable(model, both) is stable
+
+
+def test_nonlinear_critical_load_of_the_extensible_column() -> None:
+    # Along the nonlinear path the pinned column shortens before it buckles; for
+    # Reissner's beam (see above) P (1 - P / EA) = P_E at the critical point, i.e.
+    # P = EA (1 - sqrt(1 - 4 P_E / EA)) / 2, 1.2e-3 above P_E here: resolved with rtol 1e-5.
+    n = 32
+    model, unit = _column(n, "pinned-pinned")
+    p_e = np.pi**2 * EI / L**2
+    mesh = frame_buckling(model, unit, n_modes=1).load_factors[0] / p_e  # 1 + 1e-7
+    ea = E * SEC.area
+    exact = 0.5 * ea * (1.0 - np.sqrt(1.0 - 4.0 * mesh * p_e / ea))
+    crit = frame_critical_load(model, unit, rtol=1e-6)
+    assert crit.linear_estimate == pytest.approx(mesh * p_e, rel=1e-12)
+    assert crit.load_factor / p_e - 1.0 > 1e-3  # the shift is resolved
+    assert crit.load_factor == pytest.approx(exact, rel=1e-5)
+    assert crit.state.load_factor == pytest.approx(1.0)
+    x = model.nodes[:, 0]
+    corr = abs(crit.mode[:, 2] @ np.sin(np.pi * x / L)) / (
+        np.linalg.norm(crit.mode[:, 2]) * np.linalg.norm(np.sin(np.pi * x / L))
+    )
+    assert corr > 0.999
+
+
+def test_positive_definiteness_check_of_large_sparse_stiffness() -> None:
+    # Above 3000 DOFs the base stiffness is checked by the pivots of a sparse LU with
+    # diagonal pivoting (Sylvester's inertia). 1D Laplacian tridiag(-1, 2, -1) of size
+    # 4000: eigenvalues 2 - 2 cos(k pi / (n + 1)); shifted by -s it is indefinite as soon
+    # as s exceeds the smallest one.
+    import scipy.sparse as sp
+
+    from flexure.fem._frame._buckling import _spd_solver
+
+    n = 4000
+    lap = sp.diags([-np.ones(n - 1), 2 * np.ones(n), -np.ones(n - 1)], [-1, 0, 1]).tocsc()
+    lam1 = 2 - 2 * np.cos(np.pi / (n + 1))
+    solve = _spd_solver((lap - 0.5 * lam1 * sp.identity(n)).tocsc())
+    b = np.random.default_rng(1).standard_normal(n)
+    x = solve(b)
+    assert np.linalg.norm((lap - 0.5 * lam1 * sp.identity(n)) @ x - b) < 1e-8 * np.linalg.norm(b)
+    with pytest.raises(ModelError, match="not positive definite"):
+        _spd_solver((lap - 1.5 * lam1 * sp.identity(n)).tocsc())
 
 
 def test_tension_has_no_positive_factor() -> None:
