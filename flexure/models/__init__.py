@@ -1,7 +1,8 @@
 """The finite-element models of a pivot: beam network, plate and solid, one dispatcher.
 
 ``analyze(design, model_options, options)`` picks the model by the type of its options;
-:func:`convergence` runs a mesh study of the plate or solid model above it.
+:func:`convergence` runs a mesh study of the plate or solid model above it;
+:func:`pivot_buckling` gives the buckling load factor of a load on the output pad.
 """
 
 from __future__ import annotations
@@ -13,6 +14,7 @@ from flexure.geometry._lazy import lazy_exports
 #: Module -> the names it exports here (imported on first use).
 _EXPORTS = {
     "flexure.models._beam_model": ("BeamModel", "build_beam_model"),
+    "flexure.models._buckling": ("PivotBuckling", "pivot_buckling"),
     "flexure.models._continuum": ("write_fields",),
     "flexure.models._convergence": ("MeshConvergence", "convergence"),
     "flexure.models._dispatch": ("analyze",),
@@ -26,6 +28,7 @@ _EXPORTS = {
 
 if TYPE_CHECKING:
     from flexure.models._beam_model import BeamModel, build_beam_model
+    from flexure.models._buckling import PivotBuckling, pivot_buckling
     from flexure.models._continuum import write_fields
     from flexure.models._convergence import MeshConvergence, convergence
     from flexure.models._dispatch import analyze
