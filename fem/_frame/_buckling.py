@@ -5,11 +5,15 @@ consistent co-rotational tangent (:func:`~flexure.fem._frame._corotational.corot
 Battini & Pacoste 2002), evaluated for the element forces of a reference load: that
 tangent is linear in the local forces ``(N, m1, m2)`` at a fixed configuration, so
 ``K_G(f_ref) = K_T(x, R; f_ref) - K_T(x, R; 0)`` exactly. It contains the axial-force
-terms (chord rotation ``N/L (I - r1 r1^T)`` and, with the shallow-arch local strain,
-the consistent ``N L H`` rotation terms: together the consistent beam-column matrix
+terms (chord rotation ``N/L (I - r1 r1^T)`` and, with the default shallow-arch local
+strain, the ``N L H`` rotation terms: together exactly the consistent beam-column matrix
 ``N/(30 L) [36, 3L, 4L^2, -L^2]`` of e.g. McGuire, Gallagher & Ziemian, *Matrix Structural
-Analysis*, 2nd ed. 2000, §9.2) and the end-moment and torque terms of the frame
-variation and of ``T_s^{-1}`` that couple bending and twist (lateral-torsional buckling).
+Analysis*, 2nd ed. 2000, §9.2; with ``local_strain="linear"`` only the string part ``N/L``,
+which converges more slowly) and the end-moment and torque terms of the frame variation
+and of ``T_s^{-1}`` that couple bending and twist (lateral-torsional buckling). There is no
+Wagner term (``N I_p / A`` on the twist): torsional and flexural-torsional buckling under
+axial force are not represented (for the doubly symmetric rectangles of flexures that
+needs ``N ~ G J A / I_p``, far above the flexural critical forces of slender members).
 
 Two reference states:
 

@@ -49,6 +49,41 @@ def _column(n: int, case: str) -> tuple[FrameModel, FrameLoadCase]:
     return cantilever(n), lc
 
 
+def test_element_geometric_stiffness_is_the_consistent_beam_column_matrix() -> None:
+    # One element under N = 1 N: the (v1, rz1, v2, rz2) block of K_G is
+    # N/(30 L) [[36, 3L, -36, 3L], [3L, 4L^2, -3L, -L^2], ...] (McGuire, Gallagher &
+    # Ziemian, Matrix Structural Analysis, 2nd ed., eq. 9.19), also in the x-z plane.
+    from flexure.fem._frame._corotational import corotational
+
+    model = cantilever(1)
+    ln = float(model.lengths[0])
+    rot = np.broadcast_to(np.eye(3), (1, 2, 3, 3)).copy()
+    forces = np.zeros((1, 7))
+    forces[0, 0] = 1.0
+    p = model.props
+    x = model.nodes
+    _, kg, _ = corotational(
+        x[[0]], x[[1]], rot, model.frames, model.lengths, p["K7"], p["EA"], True,
+        local_forces=forces,
+    )  # fmt: skip
+    assert kg is not None
+    ref = np.array(
+        [
+            [36, 3 * ln, -36, 3 * ln],
+            [3 * ln, 4 * ln**2, -3 * ln, -(ln**2)],
+            [-36, -3 * ln, 36, -3 * ln],
+            [3 * ln, -(ln**2), -3 * ln, 4 * ln**2],
+        ]
+    ) / (30 * ln)
+    sign = np.array([1.0, -1.0, 1.0, -1.0])  # w and ry: dw/dx = -ry
+    np.testing.assert_allclose(
+        kg[0][np.ix_([1, 5, 7, 11], [1, 5, 7, 11])], ref, atol=1e-9 * ref.max()
+    )
+    xz = kg[0][np.ix_([2, 4, 8, 10], [2, 4, 8, 10])]
+    np.testing.assert_allclose(xz, ref * np.outer(sign, sign), atol=1e-9 * ref.max())
+    assert np.abs(kg[0][0]).max() < 1e-9 * ref.max()  # nothing on the axial DOF
+
+
 @pytest.mark.parametrize("case", list(_COLUMNS))
 def test_euler_columns_converge(case: str) -> None:
     k_eff = _COLUMNS[case][2]
