@@ -7,7 +7,7 @@ All quantities are SI (m, N, Pa, kg, rad, s).
 
 Beam networks (:mod:`fem._frame`)
     3D frame elements (6 DOF per node), linear and co-rotational
-    geometrically nonlinear statics, stress recovery and modal analysis.
+    geometrically nonlinear statics, stress recovery, modal analysis and buckling.
 Plates and solids (:mod:`fem._continuum`)
     Reissner-Mindlin plates and quadratic solids on scikit-fem.
 """

@@ -62,6 +62,11 @@ class PivotBuckling:
     linear_estimate : float
         The eigenvalue estimate of the lowest factor (equal to ``load_factors[0]`` for
         ``"linear"``).
+    critical_peak_von_mises : float or None, Pa
+        ``"nonlinear"``: the peak von Mises stress (element ends and mid-points) at the
+        last stable state, just below the critical factor -- above the material's yield
+        strength the elastic critical factor is not reached in practice. None for
+        ``"linear"``.
     pad_force : (3,) float, N
         The load's force, global axes (as applied).
     pad_moment : (3,) float, N m
@@ -75,6 +80,7 @@ class PivotBuckling:
     angle: float
     method: str
     linear_estimate: float
+    critical_peak_von_mises: float | None
     pad_force: _F
     pad_moment: _F
     beam_model: BeamModel
@@ -196,6 +202,7 @@ def pivot_buckling(
         )  # fmt: skip
         factors, modes = np.array([crit.load_factor]), crit.mode[None]
         estimate = crit.linear_estimate
+        peak: float | None = float(fem.frame_stresses(m, crit.state, 3).peak_value)
     else:
         if angle == 0.0:
             res = fem.frame_buckling(m, reference, n_modes)
@@ -204,12 +211,14 @@ def pivot_buckling(
             res = fem.frame_buckling(m, reference, n_modes, state=path.steps[-1], state_loads=turn)
         factors, modes = res.load_factors, res.modes
         estimate = float(factors[0])
+        peak = None
     return PivotBuckling(
         load_factors=factors,
         modes=modes,
         angle=float(angle),
         method=method,
         linear_estimate=estimate,
+        critical_peak_von_mises=peak,
         pad_force=force,
         pad_moment=moment,
         beam_model=bm,

@@ -60,6 +60,10 @@ def test_nonlinear_factor_of_the_flat_torsion_bar() -> None:
     res = pivot_buckling(d, [-1.0, 0, 0], [0, 0, 0], method="nonlinear", rtol=1e-5)
     assert res.load_factor == pytest.approx(k1**2 * ei_weak / d.length**2, rel=2e-4)
     assert res.linear_estimate == pytest.approx(k1**2 * ei_weak / d.length**2, rel=1e-5)
+    # Just below the critical factor the bar is straight, in uniform compression P / A.
+    assert res.critical_peak_von_mises == pytest.approx(
+        res.load_factor / (d.width * d.thickness), rel=1e-4
+    )
 
 
 def test_turned_torsion_bar_linear_factor_matches_the_nonlinear_path() -> None:
