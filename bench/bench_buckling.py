@@ -1,8 +1,9 @@
 """Buckling load factors of the paper's pivot under a 10 mN output-pad force (issue 12 item 3).
 
 Run: ``python bench/bench_buckling.py [--linear-only]``. For an in-sheet force normal to
-the axis (the direction of the centripetal pull m_r L thetadot^2 at mid-stroke) and an
-out-of-sheet force, at 0 and 60 deg, prints the linear eigenvalue estimate
+the axis turning with the pad (outward: the direction of the centripetal pull
+m_r L thetadot^2 on the pad), the opposite in-sheet force fixed in the pivot frame, and
+an out-of-sheet force, at 0 and 60 deg, prints the linear eigenvalue estimate
 (``pivot_buckling(method="linear")``), the critical factor of the nonlinear path
 (``method="nonlinear"``, rtol 1e-3) with the peak von Mises stress there, or the reason
 there is none, and the wall-clock time of each (one run each).
@@ -25,19 +26,26 @@ def main() -> None:
     args = parser.parse_args()
     design = flexure.bhushan_tomlin()
     pivot_buckling(design, [0, -1e-2, 0], [0, 0, 0])  # warm imports and caches
-    print("force (pivot frame, N) | angle deg | linear | t s | nonlinear | t s")
-    for force, name in (([0.0, -1e-2, 0.0], "in-sheet -y"), ([0.0, 0.0, 1e-2], "out-of-sheet +z")):
+    print("force | angle deg | linear | t s | nonlinear | t s")
+    cases = (
+        ([0.0, 1e-2, 0.0], "pad", "outward +y_pad (centripetal pull)"),
+        ([0.0, -1e-2, 0.0], "pivot", "in-sheet -y"),
+        ([0.0, 0.0, 1e-2], "pivot", "out-of-sheet +z"),
+    )
+    for force, frame, name in cases:
         for deg in (0.0, 60.0):
             angle = math.radians(deg)
             t0 = time.perf_counter()
-            lin = pivot_buckling(design, force, [0, 0, 0], angle=angle, n_modes=1)
+            lin = pivot_buckling(design, force, [0, 0, 0], angle=angle, frame=frame, n_modes=1)
             t_lin = time.perf_counter() - t0
             if args.linear_only:
                 print(f"{name} 10 mN | {deg:.0f} | {lin.load_factor:.4g} | {t_lin:.2f} | - | -")
                 continue
             t0 = time.perf_counter()
             try:
-                nl = pivot_buckling(design, force, [0, 0, 0], angle=angle, method="nonlinear")
+                nl = pivot_buckling(
+                    design, force, [0, 0, 0], angle=angle, frame=frame, method="nonlinear"
+                )
                 assert nl.critical_peak_von_mises is not None
                 text = f"{nl.load_factor:.4g} (peak {nl.critical_peak_von_mises / 1e9:.3g} GPa)"
             except fem.ConvergenceError as exc:

@@ -57,9 +57,9 @@ _EXPORTS = {
     "flexure.io": ("EXPORT_FORMATS", "atomic_write_text", "export", "json_ready", "pivot_meshes"),
     "flexure.models": (
         "AnalysisOptions", "BeamModel", "BeamModelOptions", "ContinuumModelOptions",
-        "MeshConvergence", "ModelOptions", "PivotAnalysis", "PlateModelOptions",
+        "MeshConvergence", "ModelOptions", "PivotAnalysis", "PivotBuckling", "PlateModelOptions",
         "SolidModelOptions", "StrokeCurve", "analyze", "build_beam_model", "convergence",
-        "write_fields", "write_pivot_fields"
+        "pivot_buckling", "write_fields", "write_pivot_fields"
     ),
     "flexure.reporting": (
         "DesignReport", "ModelComparison", "compare_models", "report", "versions", "write_report"
@@ -148,12 +148,14 @@ if TYPE_CHECKING:
         MeshConvergence,
         ModelOptions,
         PivotAnalysis,
+        PivotBuckling,
         PlateModelOptions,
         SolidModelOptions,
         StrokeCurve,
         analyze,
         build_beam_model,
         convergence,
+        pivot_buckling,
         write_fields,
         write_pivot_fields,
     )

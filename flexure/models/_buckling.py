@@ -41,6 +41,10 @@ __all__ = ["PivotBuckling", "pivot_buckling"]
 
 _F = NDArray[np.float64]
 
+#: ``"nonlinear"`` gives up above this factor on the load (ConvergenceError): far beyond
+#: any stress the material takes.
+_MAX_FACTOR = 1e3
+
 
 @dataclass(frozen=True, eq=False)
 class PivotBuckling:
@@ -156,8 +160,9 @@ def pivot_buckling(
         turned pivot is already unstable.
     fem.ConvergenceError
         The nonlinear path to ``angle`` or the eigensolver did not converge; for
-        ``"nonlinear"`` also when no critical point is found (the pivot keeps stiffening
-        under the load: ``last_converged`` is the largest factor verified stable).
+        ``"nonlinear"`` also when no critical point is found below 1000 times the load
+        (the pivot keeps stiffening under it: ``last_converged`` is the largest factor
+        verified stable).
     """
     f_in = _vector3("pad_force_N", pad_force_N)
     m_in = _vector3("pad_moment_N_m", pad_moment_N_m)
@@ -198,7 +203,7 @@ def pivot_buckling(
     if method == "nonlinear":
         crit = fem.frame_critical_load(
             m, reference, state_loads=None if angle == 0.0 else turn,
-            n_steps=max(n_steps, 4), rtol=rtol, options=newton,
+            n_steps=max(n_steps, 4), rtol=rtol, max_factor=_MAX_FACTOR, options=newton,
         )  # fmt: skip
         factors, modes = np.array([crit.load_factor]), crit.mode[None]
         estimate = crit.linear_estimate
