@@ -17,6 +17,7 @@ import numpy as np
 import pytest
 from scipy.optimize import brentq
 
+import flexure
 from flexure import DesignError, LeafPivot, fem
 from flexure.models import pivot_buckling
 
@@ -102,3 +103,21 @@ def test_bad_arguments_name_their_field(kwargs: dict[str, object], field: str) -
     with pytest.raises(DesignError) as err:
         pivot_buckling(LeafPivot(orientation="along"), **args)  # type: ignore[arg-type]
     assert err.value.field == field
+
+
+def test_buckling_example_runs(capsys: pytest.CaptureFixture[str]) -> None:
+    # examples/buckling_margin.py: the 4.013 cantilever within 0.2 % (32 elements), and the
+    # paper's pivot's linear factor, which scales inversely with the load (the eigenvalue
+    # problem is linear in it): 10 mN in the same direction gives pull / 10 mN times it.
+    import runpy
+    from pathlib import Path
+
+    path = Path(__file__).resolve().parents[2] / "examples" / "buckling_margin.py"
+    ns = runpy.run_path(str(path), run_name="example")
+    assert abs(ns["ltb_error"]()) < 2e-3
+    lin, _ = ns["pivot_margin"](nonlinear=False)
+    out = capsys.readouterr().out
+    assert "cantilever LTB" in out and "linear buckling factor" in out
+    pull = 2e-6 * 2.5e-3 * (2 * math.pi * 200.0 * math.radians(60.0)) ** 2
+    ten = pivot_buckling(flexure.bhushan_tomlin(), [0, 1e-2, 0], [0, 0, 0], n_modes=1)
+    assert lin == pytest.approx(ten.load_factor * 1e-2 / pull, rel=1e-9)
