@@ -51,6 +51,9 @@ def _report_arguments(p: argparse.ArgumentParser) -> None:
                         "kerf=5um,thickness=2um,youngs_modulus=10GPa")
     p.add_argument("--no-fillet-check", action="store_true",
                    help="beam model: skip the plate model's check of the fillet stress (~2 s)")
+    p.add_argument("--no-operating-loads", action="store_true",
+                   help="skip the pivot's check under the stroke's pad loads (axis wander, "
+                        "stress, buckling factor per mounting)")
     p.add_argument("--compare", action="store_true",
                    help="also run the plate and solid models with mesh-convergence studies")
     p.add_argument("--out", default="report", metavar="DIR",
@@ -118,6 +121,7 @@ def _report(args: argparse.Namespace) -> int:
     with progress_for(args) as progress:
         rep = flexure.report(design, model, aopt, ropt, tolerances=tolerances,
                              compare=args.compare, fillet_check=not args.no_fillet_check,
+                             operating_loads=not args.no_operating_loads,
                              progress=progress)
         if progress is not None:
             progress("writing the report", 0, None)
@@ -164,6 +168,13 @@ def _report(args: argparse.Namespace) -> int:
     if r is not None:
         print(f"  stroke              +-{math.degrees(r.stroke_amplitude):.4g} deg at "
               f"{r.frequency:.4g} Hz (steady state, m_r = {r.resonant_mass * 1e6:.4g} mg)")
+    if rep.transmission is not None:
+        for m in rep.transmission.mountings:
+            b = m.buckling_load_factor
+            print(f"  {m.mounting + ':':20s}axis wander {m.response.peak_wander * 1e6:.3g} um, "
+                  f"peak {m.response.peak_stress / 1e9:.3g} GPa (beam network, with the pad "
+                  f"loads), buckling factor " + ("none found" if b is None else f"{b:.3g}"))
+        print(f"  {rep.transmission.recommendation()}")
     for c in rep.comparisons:
         print(f"  paper: {c['claim']:24s} {c['verdict']}")
     if rep.models is not None:

@@ -24,7 +24,8 @@ def report_json(rep: DesignReport) -> str:
 #: plate run, ``stroke.png`` with a resonance) are removed, so that a report folder
 #: never shows a picture of another analysis.  No other file is touched.
 REPORT_FILES = ("report.json", "report.md", "torque_angle.png", "stress_angle.png",
-                "von_mises.png", "von_mises_plate.png", "stroke.png", "fields.vtu",
+                "von_mises.png", "von_mises_plate.png", "stroke.png", "axis_orbit.png",
+                "fields.vtu",
                 "pivot.dxf", "pivot.svg", "pivot.png")
 
 
@@ -32,7 +33,7 @@ def write_report(rep: DesignReport, out_dir: str | os.PathLike[str]) -> list[Pat
     """Write the report files into ``out_dir`` (created); return their paths.
 
     ``report.json``, ``report.md``, ``torque_angle.png``, ``stress_angle.png``,
-    ``von_mises.png``, ``stroke.png`` (with a resonance), the cut files
+    ``von_mises.png``, ``stroke.png`` and ``axis_orbit.png`` (with a resonance), the cut files
     ``pivot.dxf``, ``pivot.svg`` plus the drawing ``pivot.png``, and ``fields.vtu``:
     the whole pivot's displacement (m) and von Mises stress (Pa) at the analysed angle
     for ParaView (:func:`flexure.write_pivot_fields`), from the model
@@ -43,7 +44,7 @@ def write_report(rep: DesignReport, out_dir: str | os.PathLike[str]) -> list[Pat
     """
     from flexure.models._fields import has_pivot_fields, write_pivot_fields
     from flexure.visuals._dynamics import plot_time_history
-    from flexure.visuals._report import field_plot, stress_plot, torque_plot
+    from flexure.visuals._report import field_plot, orbit_plot, stress_plot, torque_plot
 
     folder = Path(out_dir)
     folder.mkdir(parents=True, exist_ok=True)
@@ -59,6 +60,9 @@ def write_report(rep: DesignReport, out_dir: str | os.PathLike[str]) -> list[Pat
             written.append(plate_png)
     if rep.resonance is not None:
         written.append(plot_time_history(rep.resonance.solution, folder / "stroke.png"))
+    orbit_png = orbit_plot(rep, folder / "axis_orbit.png")
+    if orbit_png is not None:
+        written.append(orbit_png)
     pictures = [p.name for p in written if p.suffix == ".png"]
     source = field_analysis(rep)
     fields = None

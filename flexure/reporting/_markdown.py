@@ -103,6 +103,42 @@ def _stress_cell(row: dict[str, object]) -> str:
     return f"{_f(value, 1e-9, 3)} +- {_f(u if isinstance(u, float) else None, 1e-9, 2)}"
 
 
+def _operating_text(rep: DesignReport) -> list[str]:
+    """The section "Under the operating loads" (issue 12), or nothing without it."""
+    t = rep.transmission
+    if t is None:
+        return []
+    m0 = t.mountings[0]
+    lines = ["", "## Under the operating loads", "",
+             f"The resonant mass and the wing load the output pad over the stroke (the "
+             f"ideal-hinge orbit of eq. 1 above): the pivot's beam network "
+             f"({m0.response.mesh.get('elements_per_beam')} elements per beam, "
+             f"{m0.response.index.size} phases of the period, stroke rotation prescribed, "
+             "the other five pad motions free under the load) gives how far the 'fixed' "
+             "axis moves, the stress with the parasitic loads (beam centre lines: no fillet "
+             "concentration), k_t under load and the linear buckling factor of the pad load. "
+             "Quasi-static and one-way: the wander's feedback on the stroke is not in it.", "",
+             "| mounting | peak pad force (y, z) | peak axis wander | peak von Mises "
+             "(unloaded) | k_t under load | buckling load factor |",
+             "|---|---|---|---|---|---|"]
+    for m in t.mountings:
+        r, f = m.response, m.loads.peak_force
+        unloaded = (np.max(r.unloaded_peak_von_mises) if r.unloaded_peak_von_mises is not None
+                    else None)
+        buck = (_f(m.buckling_load_factor, digits=3) if m.buckling_load_factor is not None
+                else f"none found ({m.buckling_note})")
+        lines.append(
+            f"| {m.mounting} | {_f(f[1], 1e3, 3)}, {_f(f[2], 1e3, 3)} mN | "
+            f"{_f(r.peak_wander, 1e6, 3)} um | {_f(r.peak_stress, 1e-6, 4)} MPa "
+            f"({_f(None if unloaded is None else float(unloaded), 1e-6, 4)}) | "
+            f"{_f(float(np.min(r.torsional_stiffness)), 1e6)}-"
+            f"{_f(float(np.max(r.torsional_stiffness)), 1e6)} uN*m/rad | {buck} |")
+    lines += ["", t.recommendation() + " The axis orbit is in `axis_orbit.png`; the full "
+              "dynamics of the transmission as built (the pivot's compliance in the stroke) "
+              "is not computed yet, so the stroke amplitude above assumes the ideal hinge."]
+    return lines
+
+
 def _stress_verdict(rep: DesignReport) -> list[str]:
     """The Verdict's stress bullets: the governing study's band and the rule's verdicts."""
     a, m, st = rep.analysis, rep.design.material, rep.stress
@@ -244,6 +280,7 @@ def markdown(rep: DesignReport, pictures: Sequence[str] = (), *,
                          "continued with its end tangent.")
         if r.note:
             lines.append(f"\nNote: {r.note}")
+    lines += _operating_text(rep)
     if rep.models is not None:
         model_rows = rep.models.rows(a)
         first = model_rows[0]

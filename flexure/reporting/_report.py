@@ -31,6 +31,7 @@ from flexure.models._stress import (
     stress_from_convergence,
 )
 from flexure.studies._tolerance import ToleranceAnalysis, check_tolerances, tolerance_analysis
+from flexure.studies._transmission import TransmissionCheck, transmission_check
 
 if TYPE_CHECKING:
     from flexure.models._convergence import MeshConvergence
@@ -219,6 +220,9 @@ class DesignReport:
     stress_studies : tuple of StressEstimate
         The studies considered: the plate's fillet study (beside the beam model or of a
         plate analysis) and, with ``models``, the solid's uniform-mesh study.
+    transmission : TransmissionCheck or None
+        The pivot under the operating loads of the stroke, per mounting (with a
+        resonance; :func:`flexure.studies.transmission_check`).
     """
 
     design: PivotDesign
@@ -232,6 +236,20 @@ class DesignReport:
     fillet_check: PivotAnalysis | None = None
     stress: StressEstimate | None = None
     stress_studies: tuple[StressEstimate, ...] = ()
+    transmission: TransmissionCheck | None = None
+
+    def _operating(self) -> dict[str, Any]:
+        """The "Under the operating loads" keys (issue 12): null without the check."""
+        t = self.transmission
+        if t is None:
+            return {"operating_loads": None, "axis_wander_m": None,
+                    "buckling_load_factor": None}
+        best = t.recommended
+        return {"operating_loads": t.as_dict(),
+                "axis_wander_m": {"mounting": best.mounting,
+                                  "peak": best.response.peak_wander,
+                                  "orbit": best.response.pad_displacement.tolist()},
+                "buckling_load_factor": best.buckling_load_factor}
 
     def _governing_stress(self) -> dict[str, Any]:
         """The top-level stress keys: the governing figure the verdicts use.
@@ -328,6 +346,7 @@ class DesignReport:
                 "strain_energy_J": c.strain_energy.tolist(),
             },
             "resonance": res,
+            **self._operating(),
             "tolerance": None if self.tolerance is None else self.tolerance.as_dict(),
             "model_comparison": None if self.models is None else self.models.rows(a),
             "fillet_check": None if self.fillet_check is None else {
@@ -403,6 +422,7 @@ def report(design: PivotDesign, model: ModelOptions | None = None,
            with_resonance: bool = True,
            tolerances: dict[str, float] | None = None,
            compare: bool = False, fillet_check: bool = True,
+           operating_loads: bool = True,
            progress: Progress | None = None) -> DesignReport:
     """Analyse a design and put it in the paper's transmission.
 
@@ -431,6 +451,10 @@ def report(design: PivotDesign, model: ModelOptions | None = None,
         fillets).  A plate analysis gets the same study around its own fillet size;
         with ``compare`` the solid's study too, and the one with the larger upper bound
         governs; a solid analysis alone has no study yet (no stress verdict).
+    operating_loads : bool
+        With the resonance: the pivot's beam network under the pad loads of the stroke
+        in each mounting -- axis wander, stress with the parasitic loads, k_t under load,
+        buckling factor (:func:`flexure.studies.transmission_check`).
     progress : Progress, optional
         ``progress(stage, done, total)`` through every step: the analysis (stages of
         :func:`flexure.analyze`), ``"stroke model"`` (:func:`resonance`),
@@ -449,6 +473,9 @@ def report(design: PivotDesign, model: ModelOptions | None = None,
     aopt = options or AnalysisOptions(resonant_mass=ropt.resonant_mass, resonant_arm=ropt.arm)
     analysis = analyze(design, model or BeamModelOptions(), aopt, progress=progress)
     res = resonance(analysis, ropt, progress=progress) if with_resonance else None
+    transmission = None
+    if res is not None and operating_loads:
+        transmission = transmission_check(design, res.solution, progress=progress)
     tol = None
     if tolerances:
         tol = tolerance_analysis(design, tolerances, model=model, options=aopt,
@@ -478,7 +505,7 @@ def report(design: PivotDesign, model: ModelOptions | None = None,
     return DesignReport(design=design, summary=summarize(design), analysis=analysis,
                         resonance=res, comparisons=_compare(analysis, res, stress),
                         tolerance=tol, models=models, fillet_check=check, stress=stress,
-                        stress_studies=tuple(studies))
+                        stress_studies=tuple(studies), transmission=transmission)
 
 
 def field_analysis(rep: DesignReport) -> tuple[PivotAnalysis, str] | None:

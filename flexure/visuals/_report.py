@@ -18,7 +18,7 @@ from flexure.models._results import PivotAnalysis
 if TYPE_CHECKING:
     from flexure.reporting._report import DesignReport
 
-__all__ = ["field_plot", "stress_plot", "torque_plot"]
+__all__ = ["field_plot", "orbit_plot", "stress_plot", "torque_plot"]
 
 
 def torque_plot(rep: DesignReport, path: Path) -> Path:
@@ -111,3 +111,27 @@ def field_plot(rep: DesignReport, path: Path,
     ax.legend(loc="upper right")
     return save_figure(fig, path)
 
+
+
+def orbit_plot(rep: DesignReport, path: Path) -> Path | None:
+    """The axis orbit under the operating loads: the output pad's reference point in the
+    plane normal to the axis (y in the sheet, z normal), um, one curve per mounting.
+    None without the operating-load check."""
+    t = rep.transmission
+    if t is None:
+        return None
+    fig = Figure(figsize=(6.0, 4.5))
+    ax = fig.add_subplot(1, 1, 1)
+    for m in t.mountings:
+        d = m.response.pad_displacement * 1e6
+        closed = np.vstack([d, d[:1]])
+        ax.plot(closed[:, 1], closed[:, 2], "o-", ms=3,
+                label=f"{m.mounting}: peak {m.response.peak_wander * 1e6:.3g} um")
+    ax.plot([0.0], [0.0], "k+", ms=12, label="axis at rest")
+    ax.set_xlabel("y, in the sheet (um)")
+    ax.set_ylabel("z, sheet normal (um)")
+    ax.set_aspect("equal", adjustable="datalim")
+    ax.set_title("axis orbit over one stroke period (beam network)")
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=8)
+    return save_figure(fig, path)

@@ -578,3 +578,44 @@ def test_sharp_corners_stress_is_not_verified() -> None:
         {"below": "agrees", "above": "differs", "cannot tell": "cannot tell"}[
             _rule(st.lower, st.upper, 0.8e9)])
     assert "Not verified" not in markdown(filleted)
+
+
+def test_operating_loads_section(paper_report: flexure.DesignReport,
+                                 written_report: tuple[Path, list[Path]]) -> None:
+    # Issue 12, items 1-2 and 6 on the paper's pivot.  The pad loads against the closed
+    # form of the paper's transmission: at mid-stroke (theta = 0) the arm lies along +y,
+    # so the in-sheet force there is the centripetal pull m_r L thetadot^2, with thetadot
+    # the orbit's peak rate (eq. 1's steady state, ~ omega theta_0): the peak F_y is at
+    # least that, and the drive and wing add at most a few per cent in y at theta = 0.
+    data = json.loads(report_json(paper_report))
+    ops = data["operating_loads"]
+    r = paper_report.resonance
+    assert r is not None
+    rate = float(np.max(np.abs(r.solution.rate)))
+    pull = r.resonant_mass * 2.5e-3 * rate ** 2  # ResonanceOptions default arm 2.5 mm
+    by = {m["mounting"]: m for m in ops["mountings"]}
+    assert set(by) == {"drive-normal", "drive-in-plane"}
+    for m in by.values():
+        assert pull * 0.999 <= max(abs(m["peak_force_N"][1]), abs(m["peak_force_N"][2])) \
+            <= 1.1 * pull
+        assert len(m["peak_moment_N_m"]) == 3
+        # The moment about the axis is eq. 1's spring torque at the stroke's extremes
+        # (no damping or inertia there): T(theta_max) within the curve's range.
+        assert m["peak_moment_N_m"][0] == pytest.approx(
+            paper_report.analysis.stiffness_secant * r.stroke_amplitude, rel=0.05)
+        assert m["axis_wander_m"]["peak"] > 0
+        assert m["buckling_load_factor"] is None or m["buckling_load_factor"] > 1
+    # The wander of the recommended mounting is the smaller one and the top-level keys
+    # are that mounting's.
+    best = min(by.values(), key=lambda m: m["axis_wander_m"]["peak"])
+    assert ops["recommended_mounting"] == best["mounting"]
+    assert data["axis_wander_m"]["mounting"] == best["mounting"]
+    assert data["axis_wander_m"]["peak"] == pytest.approx(best["axis_wander_m"]["peak"])
+    orbit = np.array(data["axis_wander_m"]["orbit"])
+    assert orbit.shape[1] == 3
+    assert np.max(np.linalg.norm(orbit, axis=1)) == pytest.approx(data["axis_wander_m"]["peak"])
+    assert data["buckling_load_factor"] == best["buckling_load_factor"]
+    folder, _ = written_report
+    md = (folder / "report.md").read_text()
+    assert "## Under the operating loads" in md and "Mount the drive" in md
+    assert (folder / "axis_orbit.png").stat().st_size > 0

@@ -1,0 +1,202 @@
+"""The transmission as built: the pivot under its operating loads, per mounting (issue 12).
+
+For a periodic stroke solution of the paper's eq. (1) (``resonance(...).solution``), and
+for each mounting of the drive (:data:`flexure.dynamics.MOUNTINGS`):
+
+1. the force and moment the resonant mass and the wing put on the output pad over one
+   period (:func:`flexure.dynamics.operating_loads`);
+2. the co-rotational beam network at each phase under those loads with the stroke
+   rotation prescribed (:func:`flexure.models.operating_response`): the orbit of the axis,
+   the peak von Mises stress with the parasitic loads, k_t under load;
+3. the linear buckling factor of the pad load (:func:`flexure.models.pivot_buckling`,
+   eigenvalue estimate about the turned pivot) at the phases of peak stress and of peak
+   force, the lower one reported.
+
+The loads follow the ideal-hinge stroke (one-way coupling, quasi-static): the pivot's own
+inertia and the feedback of the wander on the stroke are not in it.  The stresses are the
+beam network's (beam centre lines, no fillet concentration).
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from flexure import fem
+from flexure._progress import Progress, notify
+from flexure.design._pivots import PivotDesign
+from flexure.dynamics._loads import MOUNTINGS, OperatingLoads, operating_loads
+from flexure.dynamics._results import PeriodicSolution
+from flexure.models._buckling import pivot_buckling
+from flexure.models._operating import (
+    OperatingCheckOptions,
+    OperatingResponse,
+    operating_response,
+)
+from flexure.models._options import BeamModelOptions
+
+__all__ = ["MountingCheck", "TransmissionCheck", "transmission_check"]
+
+#: The beam network of the check: the figures agree with 8 and 16 elements per beam to
+#: the printed digits (bench/RESULTS.md, "operating loads").
+CHECK_MODEL = BeamModelOptions(elements_per_beam=4)
+CHECK_OPTIONS = OperatingCheckOptions(phases=16, unloaded=True)
+
+
+@dataclass(frozen=True, eq=False)
+class MountingCheck:
+    """One mounting of :func:`transmission_check`.
+
+    Attributes
+    ----------
+    mounting : str
+    loads : OperatingLoads
+        The pad loads over the period (pivot frame: x axis, y in the sheet, z normal).
+    response : OperatingResponse
+        The beam network at the sampled phases.
+    buckling_load_factor : float or None
+        Lowest linear critical factor on the pad load of the checked phases; None when
+        the load of no checked phase destabilises the pivot (``buckling_note`` says so).
+    buckling_angle : float, rad
+        Stroke angle of the phase with that factor (nan if None).
+    buckling_note : str
+    """
+
+    mounting: str
+    loads: OperatingLoads
+    response: OperatingResponse
+    buckling_load_factor: float | None
+    buckling_angle: float
+    buckling_note: str
+
+    def as_dict(self) -> dict[str, Any]:
+        r = self.response
+        lw = r.load_wander
+        return {
+            "mounting": self.mounting,
+            "peak_force_N": [float(x) for x in self.loads.peak_force],
+            "peak_moment_N_m": [float(x) for x in self.loads.peak_moment],
+            "axis_wander_m": {
+                "peak": r.peak_wander,
+                "loads_share_peak": None if lw is None else float(np.max(lw)),
+                "orbit": r.pad_displacement.tolist(),
+                "orbit_angle_rad": r.angle.tolist(),
+            },
+            "peak_von_mises_Pa": r.peak_stress,
+            "unloaded_peak_von_mises_Pa": (None if r.unloaded_peak_von_mises is None
+                                           else float(np.max(r.unloaded_peak_von_mises))),
+            "torsional_stiffness_under_load_Nm_per_rad": [
+                float(np.min(r.torsional_stiffness)), float(np.max(r.torsional_stiffness))],
+            "buckling_load_factor": self.buckling_load_factor,
+            "buckling_angle_deg": (None if not math.isfinite(self.buckling_angle)
+                                   else math.degrees(self.buckling_angle)),
+            "buckling_note": self.buckling_note,
+            "stress_model": f"beam network, {r.mesh.get('elements_per_beam')} elements per "
+                            "beam, no fillet concentration",
+        }
+
+
+@dataclass(frozen=True, eq=False)
+class TransmissionCheck:
+    """:func:`transmission_check`'s result: one :class:`MountingCheck` per mounting."""
+
+    mountings: tuple[MountingCheck, ...]
+
+    @property
+    def recommended(self) -> MountingCheck:
+        """The mounting with the smaller peak axis wander (then the lower stress)."""
+        return min(self.mountings,
+                   key=lambda m: (round(m.response.peak_wander, 9), m.response.peak_stress))
+
+    def recommendation(self) -> str:
+        """One sentence recommending the mounting, with the figures that decide it."""
+        best = self.recommended
+        others = [m for m in self.mountings if m is not best]
+        text = (f"Mount the drive {best.mounting.replace('drive-', '')} to the sheet "
+                f"({best.mounting}): the axis wanders {best.response.peak_wander * 1e6:.3g} um")
+        if others:
+            o = others[0]
+            text += (f" against {o.response.peak_wander * 1e6:.3g} um {o.mounting}")
+        return text + "."
+
+    def as_dict(self) -> dict[str, Any]:
+        return {"recommended_mounting": self.recommended.mounting,
+                "mountings": [m.as_dict() for m in self.mountings],
+                "note": "quasi-static: loads from the ideal-hinge stroke of eq. 1, the "
+                        "beam network at each phase; stresses without fillet concentration"}
+
+
+def _buckling(design: PivotDesign, response: OperatingResponse, loads: OperatingLoads
+              ) -> tuple[float | None, float, str]:
+    """Lowest linear buckling factor over the peak-stress and peak-force phases."""
+    phases = {response.worst_phase,
+              int(np.argmax(np.linalg.norm(response.force, axis=1)))}
+    best: tuple[float, float] | None = None
+    notes = []
+    for i in sorted(phases):
+        force, moment = response.force[i], response.moment[i].copy()
+        moment[0] = 0.0  # taken by the prescribed stroke rotation
+        try:
+            b = pivot_buckling(design, force, moment, float(response.angle[i]),
+                               model_options=CHECK_MODEL, n_modes=1)
+        except fem.ModelError as exc:  # no positive critical factor: that load is stable
+            notes.append(f"at {math.degrees(response.angle[i]):.3g} deg: {exc}")
+            continue
+        if best is None or b.load_factor < best[0]:
+            best = (b.load_factor, float(response.angle[i]))
+    if best is None:
+        return None, math.nan, "; ".join(notes)
+    note = (f"linear eigenvalue estimate about the turned pivot, lowest of the phases of "
+            f"peak stress and peak force ({len(phases)} checked)")
+    return best[0], best[1], note
+
+
+def transmission_check(design: PivotDesign, solution: PeriodicSolution, *,
+                       mountings: Sequence[str] = MOUNTINGS,
+                       options: OperatingCheckOptions = CHECK_OPTIONS,
+                       model_options: BeamModelOptions = CHECK_MODEL,
+                       progress: Progress | None = None) -> TransmissionCheck:
+    """The pivot under the operating loads of ``solution`` in each mounting.
+
+    Parameters
+    ----------
+    design : PivotDesign
+        The pivot whose torque curve ``solution`` was computed with.
+    solution : PeriodicSolution
+        A stroke steady state of eq. (1).
+    mountings : sequence of str
+        Of :data:`flexure.dynamics.MOUNTINGS`.
+    options : OperatingCheckOptions
+        Phases sampled (16 by default) and the unloaded reference solve.
+    model_options : BeamModelOptions
+    progress : Progress, optional
+        Stage ``"operating loads: <mounting>"`` counting phases, and ``"buckling"``.
+
+    Returns
+    -------
+    TransmissionCheck
+
+    Raises
+    ------
+    fem.ConvergenceError
+        A phase of the beam network did not converge.
+    """
+    out = []
+    for mounting in mountings:
+        loads = operating_loads(solution, mounting)
+
+        def phase(stage: str, done: int, total: int | None, _m: str = mounting) -> None:
+            notify(progress, f"operating loads: {_m}", done, total)
+
+        resp = operating_response(design, loads.angle, loads.force, loads.moment,
+                                  time=loads.time, options=options,
+                                  model_options=model_options,
+                                  progress=None if progress is None else phase)
+        notify(progress, "buckling", 0, None)
+        factor, angle, note = _buckling(design, resp, loads)
+        out.append(MountingCheck(mounting, loads, resp, factor, angle, note))
+    return TransmissionCheck(tuple(out))
