@@ -99,6 +99,24 @@ def test_euler_columns_converge(case: str) -> None:
     assert errors[1] / errors[2] > 3.5  # at least second order
 
 
+def test_stubby_timoshenko_column_follows_engesser() -> None:
+    # Shear-flexible pinned column, L / t = 8: Engesser's P_E / (1 + P_E / (k G A))
+    # (Timoshenko & Gere §2.16), 4 % below Euler. The geometric stiffness is the
+    # Euler-Bernoulli one, so the shear-flexible result may differ from Engesser (or
+    # Haringx, 1.5e-3 higher) at O((P_E / kGA)^2) = 2e-3: within 1e-3 of Engesser here.
+    n, length = 32, 0.3e-3
+    model = cantilever(n, length=length, shear_deformation=True)
+    fixed = {i: (1, 5) for i in range(n + 1)}
+    fixed[0] = (0, 1, 2, 3, 5)
+    fixed[n] = (1, 2, 5)
+    lc = FrameLoadCase.create(n + 1, fixed=fixed, forces={n: [-1.0, 0, 0, 0, 0, 0]})
+    p_e = np.pi**2 * EI / length**2
+    engesser = p_e / (1.0 + p_e / (SEC.shear_area_z * G))
+    res = frame_buckling(model, lc, n_modes=1)
+    assert res.load_factors[0] == pytest.approx(engesser, rel=1e-3)
+    assert res.load_factors[0] < 0.97 * p_e
+
+
 def test_pinned_column_half_sine_mode_and_higher_factors() -> None:
     n = 32
     model, lc = _column(n, "pinned-pinned")
