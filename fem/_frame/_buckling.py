@@ -225,8 +225,10 @@ def _buckle(
     symmetric = asym <= 1e-10 * scale
     if symmetric:
         gf = (0.5 * (gf + gf.T)).tocsc()
-    mu, vec = _eig(kf, gf, n_modes, symmetric, dense_limit)
-    pos = np.flatnonzero(mu > 1e-12 * np.max(np.abs(mu), initial=0.0))
+    mu, vec, scale = _eig(kf, gf, n_modes, symmetric, dense_limit)
+    # Complex eigenvalues come back as -inf; the scale of round-off is the largest
+    # modulus of all of them (real or complex).
+    pos = np.flatnonzero(mu > 1e-12 * scale)
     if pos.size == 0:
         return None
     pos = pos[np.argsort(-mu[pos])][:n_modes]
@@ -270,18 +272,20 @@ def _spd_solver(kf: sp.csc_matrix) -> Callable[[_F], _F]:
 
 def _eig(
     kf: sp.csc_matrix, gf: sp.csc_matrix, k: int, symmetric: bool, dense_limit: int
-) -> tuple[_F, _F]:
-    """Largest ``mu`` of ``G phi = mu K phi`` (``K`` symmetric positive definite), real parts."""
+) -> tuple[_F, _F, float]:
+    """Largest ``mu`` of ``G phi = mu K phi`` (``K`` symmetric positive definite): the real
+    ones (complex ones as -inf), their vectors, and the largest modulus of all found."""
     nf = kf.shape[0]
     solve = _spd_solver(kf)
     if nf <= dense_limit or k >= nf - 1:
         kd, gd = kf.toarray(), gf.toarray()
         if symmetric:
             mu, vec = sla.eigh(gd, kd)
-            return mu, vec
+            return mu, vec, float(np.max(np.abs(mu), initial=0.0))
         w, v = sla.eig(gd, kd)
         real = np.abs(w.imag) <= 1e-8 * np.maximum(np.abs(w.real), np.finfo(float).tiny)
-        return np.where(real, w.real, -np.inf), np.real(v)
+        return (np.where(real, w.real, -np.inf), np.real(v),
+                float(np.max(np.abs(w), initial=0.0)))
     # ARPACK in regular generalised mode (M = K, positive definite): converges to the
     # largest mu = 1/lambda, i.e. the lowest positive critical factors.
     kinv = spla.LinearOperator((nf, nf), matvec=solve)
@@ -290,9 +294,9 @@ def _eig(
     try:
         if symmetric:
             mu, vec = spla.eigsh(gf, k=nev, M=kf, Minv=kinv, which="LA", v0=v0)
-            return np.asarray(mu), np.asarray(vec)
+            return np.asarray(mu), np.asarray(vec), float(np.max(np.abs(mu), initial=0.0))
         w, v = spla.eigs(gf, k=nev, M=kf, Minv=kinv, which="LR", v0=v0)
     except (spla.ArpackNoConvergence, spla.ArpackError) as exc:
         raise ConvergenceError(f"buckling eigensolver did not converge: {exc}") from exc
     real = np.abs(w.imag) <= 1e-8 * np.maximum(np.abs(w.real), np.finfo(float).tiny)
-    return np.where(real, w.real, -np.inf), np.real(v)
+    return np.where(real, w.real, -np.inf), np.real(v), float(np.max(np.abs(w), initial=0.0))

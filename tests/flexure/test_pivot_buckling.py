@@ -121,3 +121,20 @@ def test_buckling_example_runs(capsys: pytest.CaptureFixture[str]) -> None:
     pull = 2e-6 * 2.5e-3 * (2 * math.pi * 200.0 * math.radians(60.0)) ** 2
     ten = pivot_buckling(flexure.bhushan_tomlin(), [0, 1e-2, 0], [0, 0, 0], n_modes=1)
     assert lin == pytest.approx(ten.load_factor * 1e-2 / pull, rel=1e-9)
+
+
+def test_dense_and_sparse_paths_agree_where_some_eigenvalues_are_complex() -> None:
+    # The paper's pivot at the stroke's extreme (-56 deg) under that phase's pad force
+    # (centripetal pull and drive reaction, ~7 mN): the dead load makes the problem
+    # non-symmetric and some eigenvalues complex.  The 4-elements-per-beam network is
+    # solved densely, the 8- and 16-element ones by ARPACK; the lowest real factor
+    # must converge with the mesh (within 0.2 % from 4 to 16 elements) -- the dense
+    # path once lost every real factor to the complex ones' -inf in its scale.
+    from flexure.models import BeamModelOptions
+
+    force, angle = [0.0, -0.00599538, -0.00421691], -0.9795210370395003
+    f = [flexure.pivot_buckling(flexure.bhushan_tomlin(), force, [0.0, 0.0, 0.0], angle,
+                                n_modes=1,
+                                model_options=BeamModelOptions(elements_per_beam=n)
+                                ).load_factor for n in (4, 16)]
+    assert f[0] == pytest.approx(f[1], rel=2e-3)
