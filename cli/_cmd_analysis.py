@@ -51,6 +51,8 @@ def _report_arguments(p: argparse.ArgumentParser) -> None:
                         "kerf=5um,thickness=2um,youngs_modulus=10GPa")
     p.add_argument("--no-fillet-check", action="store_true",
                    help="beam model: skip the plate model's check of the fillet stress (~2 s)")
+    p.add_argument("--no-plots", action="store_true",
+                   help="write no pictures (PNG): the report's numbers and files only")
     p.add_argument("--no-operating-loads", action="store_true",
                    help="skip the pivot's check under the stroke's pad loads (axis wander, "
                         "stress, buckling factor per mounting)")
@@ -125,7 +127,7 @@ def _report(args: argparse.Namespace) -> int:
                              progress=progress)
         if progress is not None:
             progress("writing the report", 0, None)
-        written = flexure.write_report(rep, args.out)
+        written = flexure.write_report(rep, args.out, plots=not args.no_plots)
     if args.json:
         from flexure.reporting import report_json
 
@@ -189,7 +191,8 @@ def _report(args: argparse.Namespace) -> int:
               f"{math.degrees(t.amplitude_p05):.3g}-{math.degrees(t.amplitude_p95):.3g} deg "
               "at the nominal drive")
     fields = ", fields.vtu (m, Pa)" if any(p.name == "fields.vtu" for p in written) else ""
-    print(f"wrote {len(written)} files to {args.out}/ (report.md, report.json, pictures, DXF, "
+    pictures = "" if args.no_plots else "pictures, "
+    print(f"wrote {len(written)} files to {args.out}/ (report.md, report.json, {pictures}DXF, "
           f"SVG{fields})")
     return 0
 

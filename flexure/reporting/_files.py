@@ -29,7 +29,8 @@ REPORT_FILES = ("report.json", "report.md", "torque_angle.png", "stress_angle.pn
                 "pivot.dxf", "pivot.svg", "pivot.png")
 
 
-def write_report(rep: DesignReport, out_dir: str | os.PathLike[str]) -> list[Path]:
+def write_report(rep: DesignReport, out_dir: str | os.PathLike[str], *,
+                 plots: bool = True) -> list[Path]:
     """Write the report files into ``out_dir`` (created); return their paths.
 
     ``report.json``, ``report.md``, ``torque_angle.png``, ``stress_angle.png``,
@@ -40,7 +41,8 @@ def write_report(rep: DesignReport, out_dir: str | os.PathLike[str]) -> list[Pat
     whose peak the report states (:func:`flexure.reporting._report.field_analysis`);
     not written when the report has no plate or solid field (report.md says so).
     Files of :data:`REPORT_FILES` left by an earlier report and not written by this
-    one are removed; report.json is written last.
+    one are removed; report.json is written last.  ``plots=False`` writes no PNG
+    (the pictures take about a third of a default report's time).
     """
     from flexure.models._fields import has_pivot_fields, write_pivot_fields
     from flexure.visuals._dynamics import plot_time_history
@@ -48,21 +50,23 @@ def write_report(rep: DesignReport, out_dir: str | os.PathLike[str]) -> list[Pat
 
     folder = Path(out_dir)
     folder.mkdir(parents=True, exist_ok=True)
-    written = export(rep.design, folder, formats=("dxf", "svg", "png"))
-    written.append(torque_plot(rep, folder / "torque_angle.png"))
-    written.append(stress_plot(rep, folder / "stress_angle.png"))
-    field_png = field_plot(rep, folder / "von_mises.png")
-    if field_png is not None:
-        written.append(field_png)
-    if rep.models is not None:
-        plate_png = field_plot(rep, folder / "von_mises_plate.png", rep.models.plate)
-        if plate_png is not None:
-            written.append(plate_png)
-    if rep.resonance is not None:
-        written.append(plot_time_history(rep.resonance.solution, folder / "stroke.png"))
-    orbit_png = orbit_plot(rep, folder / "axis_orbit.png")
-    if orbit_png is not None:
-        written.append(orbit_png)
+    written = export(rep.design, folder, formats=("dxf", "svg", "png") if plots
+                     else ("dxf", "svg"))
+    if plots:
+        written.append(torque_plot(rep, folder / "torque_angle.png"))
+        written.append(stress_plot(rep, folder / "stress_angle.png"))
+        field_png = field_plot(rep, folder / "von_mises.png")
+        if field_png is not None:
+            written.append(field_png)
+        if rep.models is not None:
+            plate_png = field_plot(rep, folder / "von_mises_plate.png", rep.models.plate)
+            if plate_png is not None:
+                written.append(plate_png)
+        if rep.resonance is not None:
+            written.append(plot_time_history(rep.resonance.solution, folder / "stroke.png"))
+        orbit_png = orbit_plot(rep, folder / "axis_orbit.png")
+        if orbit_png is not None:
+            written.append(orbit_png)
     pictures = [p.name for p in written if p.suffix == ".png"]
     source = field_analysis(rep)
     fields = None

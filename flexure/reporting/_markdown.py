@@ -103,7 +103,7 @@ def _stress_cell(row: dict[str, object]) -> str:
     return f"{_f(value, 1e-9, 3)} +- {_f(u if isinstance(u, float) else None, 1e-9, 2)}"
 
 
-def _operating_text(rep: DesignReport) -> list[str]:
+def _operating_text(rep: DesignReport, pictures: Sequence[str] = ()) -> list[str]:
     """The section "Under the operating loads" (issue 12), or nothing without it."""
     t = rep.transmission
     if t is None:
@@ -133,9 +133,11 @@ def _operating_text(rep: DesignReport) -> list[str]:
             f"({_f(None if unloaded is None else float(unloaded), 1e-6, 4)}) | "
             f"{_f(float(np.min(r.torsional_stiffness)), 1e6)}-"
             f"{_f(float(np.max(r.torsional_stiffness)), 1e6)} uN*m/rad | {buck} |")
-    lines += ["", t.recommendation() + " The axis orbit is in `axis_orbit.png`; the full "
-              "dynamics of the transmission as built (the pivot's compliance in the stroke) "
-              "is not computed yet, so the stroke amplitude above assumes the ideal hinge."]
+    orbit = (" The axis orbit is in `axis_orbit.png`." if "axis_orbit.png" in pictures
+             else "")
+    lines += ["", t.recommendation() + orbit + " The full dynamics of the transmission as "
+              "built (the pivot's compliance in the stroke) is not computed yet, so the "
+              "stroke amplitude above assumes the ideal hinge."]
     return lines
 
 
@@ -280,7 +282,7 @@ def markdown(rep: DesignReport, pictures: Sequence[str] = (), *,
                          "continued with its end tangent.")
         if r.note:
             lines.append(f"\nNote: {r.note}")
-    lines += _operating_text(rep)
+    lines += _operating_text(rep, pictures)
     if rep.models is not None:
         model_rows = rep.models.rows(a)
         first = model_rows[0]
