@@ -126,7 +126,8 @@ def main(argv: Sequence[str] | None = None) -> int:
 #: Library field names whose command-line option has another name: an error about
 #: the field names the option the user typed.
 _FLAGS = {"max_rotation": "--angle", "fillet_radii": "--fillets", "n_steps": "--steps",
-          "resonant_mass": "--mass", "n_candidates": "--candidates"}
+          "resonant_mass": "--mass", "n_candidates": "--candidates", "layers": "--layers",
+          "layer_grading": "--layer-grading"}
 
 
 def _with_flag(exc: Exception) -> str:

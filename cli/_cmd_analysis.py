@@ -32,6 +32,13 @@ def _report_arguments(p: argparse.ArgumentParser) -> None:
                    help="plate/solid models: element size at the fillets, graded to "
                         "--mesh-size (plate default: a quarter of the fillet radius; the "
                         "solid is uniform unless this is given); 'none' for a uniform mesh")
+    p.add_argument("--layers", type=int, metavar="N",
+                   help="solid model: element layers through the thickness, 1-16 (default 2)")
+    p.add_argument("--layer-grading", type=float, metavar="RATIO",
+                   help="solid model: thickest / thinnest layer, 1-100, layers thinnest at "
+                        "both surfaces (where the bending stress peaks) and growing "
+                        "geometrically to the mid-plane; needs --layers >= 3 (default 1: "
+                        "uniform)")
     p.add_argument("--max-dof", type=int, metavar="N",
                    help="plate/solid models: refuse a mesh expected to have more unknowns "
                         "(default: refuse what would not fit in the available memory)")
@@ -62,6 +69,11 @@ def _report_arguments(p: argparse.ArgumentParser) -> None:
 
 def _model_options(args: argparse.Namespace) -> flexure.ModelOptions:
     """The model named by --model, with its discretisation options."""
+    if args.model != "solid":
+        for flag, value in (("--layers", args.layers), ("--layer-grading", args.layer_grading)):
+            if value is not None:
+                raise flexure.DesignError(f"{flag} applies to the solid model only "
+                                          f"(--model solid), not --model {args.model}")
     if args.model == "beam":
         return flexure.BeamModelOptions(elements_per_beam=args.elements_per_beam)
     size = (None if args.mesh_size is None
@@ -73,9 +85,12 @@ def _model_options(args: argparse.Namespace) -> flexure.ModelOptions:
     if args.model == "plate":
         return flexure.PlateModelOptions(mesh_size=size, fillet_mesh_size=fillet,
                                          refine_fillets=not uniform, max_dof=args.max_dof)
+    layers = {} if args.layers is None else {"layers": args.layers}
+    grading = {} if args.layer_grading is None else {"layer_grading": args.layer_grading}
     return flexure.SolidModelOptions(mesh_size=size, nonlinear=args.solid_nonlinear,
                                      fillet_mesh_size=fillet,
-                                     refine_fillets=fillet is not None, max_dof=args.max_dof)
+                                     refine_fillets=fillet is not None, max_dof=args.max_dof,
+                                     **layers, **grading)
 
 
 def _parse_tolerances(spec: str) -> dict[str, float]:

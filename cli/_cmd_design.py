@@ -38,6 +38,14 @@ def _export_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--kerf", metavar="LENGTH", help="laser kerf to compensate, e.g. '20 um'")
     p.add_argument("--mesh-size", metavar="LENGTH", default=None,
                    help="FE mesh size (default: a quarter of the beam width)")
+    p.add_argument("--fillet-mesh-size", metavar="LENGTH", default=None,
+                   help="FE mesh size at the fillets, graded to --mesh-size away from them "
+                        "(default: uniform mesh)")
+    p.add_argument("--layers", type=int, default=2, metavar="N",
+                   help="3D mesh: element layers through the thickness, 1-16 (default 2)")
+    p.add_argument("--layer-grading", type=float, default=1.0, metavar="RATIO",
+                   help="3D mesh: thickest / thinnest layer, 1-100, thinnest at both "
+                        "surfaces; needs --layers >= 3 (default 1: uniform)")
     add_quiet_argument(p)
     p.set_defaults(func=_export)
 
@@ -90,10 +98,15 @@ def _export(args: argparse.Namespace) -> int:
     chosen = [f for f in EXPORT_FORMATS if getattr(args, f)] or list(EXPORT_FORMATS)
     mesh_size = (None if args.mesh_size is None
                  else flexure.parse_quantity(args.mesh_size, "length", field="--mesh-size"))
+    fillet = (None if args.fillet_mesh_size is None
+              else flexure.parse_quantity(args.fillet_mesh_size, "length",
+                                          field="--fillet-mesh-size"))
     with progress_for(args) as progress:
         if progress is not None:
             progress(f"exporting {', '.join(chosen)}", 0, None)
-        written = flexure.export(design, args.out, formats=chosen, mesh_size=mesh_size)
+        written = flexure.export(design, args.out, formats=chosen, mesh_size=mesh_size,
+                                 layers=args.layers, layer_grading=args.layer_grading,
+                                 fillet_mesh_size=fillet, refine_fillets=fillet is not None)
     for path in written:
         print(path)
     return 0

@@ -7,7 +7,8 @@ from collections.abc import Iterable
 
 from flexure._errors import DesignError
 
-__all__ = ["check_choice", "check_int", "check_length", "check_nonnegative_length"]
+__all__ = ["check_choice", "check_int", "check_layers", "check_length",
+           "check_nonnegative_length"]
 
 
 def _mm(value: float) -> str:
@@ -55,3 +56,24 @@ def check_choice(name: str, value: object, choices: Iterable[str]) -> str:
             f"{name} = {value!r} is not allowed (choose one of: {', '.join(allowed)})", field=name
         )
     return str(value)
+
+
+def check_layers(layers: object, layer_grading: object) -> tuple[int, float]:
+    """Check the element layers through the thickness and their grading.
+
+    ``layers`` an integer in [1, 16]; ``layer_grading`` (ratio of the thickest, middle
+    layer to the thinnest, surface one, :func:`flexure.geometry.layer_levels`) a number in
+    [1, 100], and 1 with one or two layers (they are equal by symmetry).
+    """
+    from flexure.geometry._layers import MAX_LAYER_GRADING, MAX_LAYERS
+
+    n = check_int("layers", layers, minimum=1, maximum=MAX_LAYERS)
+    g = layer_grading
+    if isinstance(g, bool) or not isinstance(g, (int, float)) or not math.isfinite(g) \
+            or not 1.0 <= g <= MAX_LAYER_GRADING:
+        raise DesignError(f"layer_grading = {g!r} must be a ratio in [1, {MAX_LAYER_GRADING:g}] "
+                          "(thickest / thinnest layer)", field="layer_grading")
+    if n <= 2 and g != 1:
+        raise DesignError(f"layer_grading = {g!r} needs layers >= 3 (with layers = {n} the "
+                          "layers are equal by symmetry; use 1)", field="layer_grading")
+    return n, float(g)

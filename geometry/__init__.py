@@ -21,7 +21,8 @@ Pipeline
 ``build_outline`` → :class:`Outline` → ``extrude`` (trimesh solid) /
 ``mesh_outline`` (:class:`TriMesh2D`) → ``extrude_mesh`` (:class:`TetMesh`,
 ``to_quadratic()`` → :class:`Tet10Mesh`) / ``extrude_prisms``
-(:class:`PrismMesh`); writers ``write_dxf``, ``write_svg``, ``write_solid``,
+(:class:`PrismMesh`), layers through the thickness uniform or graded toward the
+surfaces (``layer_levels``); writers ``write_dxf``, ``write_svg``, ``write_solid``,
 ``write_mesh``, ``write_png`` (all atomic: ``atomic_path``, ``atomic_write_bytes``).
 """
 
@@ -39,6 +40,9 @@ _EXPORTS = {
     "flexure.geometry._errors": ("GeometryError",),
     "flexure.geometry._estimate": ("MeshEstimate", "estimate_mesh"),
     "flexure.geometry._extrude": ("DEFAULT_SAGITTA", "extrude"),
+    "flexure.geometry._layers": (
+        "MAX_LAYERS", "MAX_LAYER_GRADING", "layer_levels", "layer_thicknesses"
+    ),
     "flexure.geometry._mesh2d": ("FREE_TAG", "TriMesh2D", "mesh_outline"),
     "flexure.geometry._mesh3d": (
         "PrismMesh", "Tet10Mesh", "TetMesh", "extrude_mesh", "extrude_prisms"
@@ -55,6 +59,12 @@ if TYPE_CHECKING:
     from flexure.geometry._errors import GeometryError
     from flexure.geometry._estimate import MeshEstimate, estimate_mesh
     from flexure.geometry._extrude import DEFAULT_SAGITTA, extrude
+    from flexure.geometry._layers import (
+        MAX_LAYER_GRADING,
+        MAX_LAYERS,
+        layer_levels,
+        layer_thicknesses,
+    )
     from flexure.geometry._mesh2d import FREE_TAG, TriMesh2D, mesh_outline
     from flexure.geometry._mesh3d import PrismMesh, Tet10Mesh, TetMesh, extrude_mesh, extrude_prisms
     from flexure.geometry._mesh_export import AnyMesh, region_arrays, write_mesh, write_solid

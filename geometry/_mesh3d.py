@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 from typing import Any
 
@@ -10,6 +9,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from flexure.geometry._errors import GeometryError
+from flexure.geometry._layers import layer_levels
 from flexure.geometry._mesh2d import TriMesh2D, check_tags
 
 __all__ = ["PrismMesh", "Tet10Mesh", "TetMesh", "extrude_mesh", "extrude_prisms"]
@@ -188,22 +188,19 @@ class PrismMesh:
         return float(np.sum(area * dz))
 
 
-def _layer_points(mesh: TriMesh2D, thickness: float, layers: int) -> NDArray[np.float64]:
-    t = float(thickness)
-    if not (math.isfinite(t) and t > 0.0):
-        raise GeometryError(f"thickness must be a finite length > 0 m, got {thickness!r}")
-    if int(layers) != layers or layers < 1:
-        raise GeometryError(f"layers must be an integer >= 1, got {layers!r}")
-    z = np.linspace(-t / 2.0, t / 2.0, int(layers) + 1)
+def _layer_points(mesh: TriMesh2D, thickness: float, layers: int,
+                  grading: float) -> NDArray[np.float64]:
+    z = layer_levels(thickness, layers, grading)
     n = len(mesh.points)
-    pts = np.empty(((int(layers) + 1) * n, 3))
+    pts = np.empty((len(z) * n, 3))
     for k, zk in enumerate(z):
         pts[k * n : (k + 1) * n, :2] = mesh.points
         pts[k * n : (k + 1) * n, 2] = zk
     return pts
 
 
-def extrude_prisms(mesh: TriMesh2D, thickness: float, *, layers: int = 2) -> PrismMesh:
+def extrude_prisms(mesh: TriMesh2D, thickness: float, *, layers: int = 2,
+                   grading: float = 1.0) -> PrismMesh:
     """Stack ``layers`` layers of prisms on a triangle mesh, ``z ∈ [−t/2, t/2]``.
 
     Parameters
@@ -211,22 +208,29 @@ def extrude_prisms(mesh: TriMesh2D, thickness: float, *, layers: int = 2) -> Pri
     mesh : TriMesh2D
     thickness : float, m
     layers : int
-        Number of element layers through the thickness, >= 1.
+        Number of element layers through the thickness, in [1, 16].
+    grading : float
+        Ratio of the thickest (middle) to the thinnest (surface) layer, in [1, 100];
+        layers graded geometrically and symmetric about the mid-plane
+        (:func:`~flexure.geometry.layer_levels`); 1: uniform.
 
     Returns
     -------
     PrismMesh
-        Node ``k·n + i`` is 2D node ``i`` at level ``k`` (``z_k = −t/2 + k·t/layers``);
-        prism ``k·e + j`` is triangle ``j`` in layer ``k`` and carries its tag.
+        Node ``k·n + i`` is 2D node ``i`` at level ``k`` (``z_k`` =
+        ``layer_levels(thickness, layers, grading)[k]``, uniformly
+        ``−t/2 + k·t/layers``); prism ``k·e + j`` is triangle ``j`` in layer ``k`` and
+        carries its tag.
     """
-    pts = _layer_points(mesh, thickness, layers)
+    pts = _layer_points(mesh, thickness, layers, grading)
     n, tri = len(mesh.points), mesh.triangles
     cells = np.vstack([np.hstack([tri + k * n, tri + (k + 1) * n]) for k in range(int(layers))])
     tags = np.tile(mesh.cell_tags, int(layers))
     return PrismMesh(points=pts, prisms=cells, cell_tags=tags, tag_names=mesh.tag_names)
 
 
-def extrude_mesh(mesh: TriMesh2D, thickness: float, *, layers: int = 2) -> TetMesh:
+def extrude_mesh(mesh: TriMesh2D, thickness: float, *, layers: int = 2,
+                 grading: float = 1.0) -> TetMesh:
     """Conforming tetrahedral mesh of the extruded sheet, ``z ∈ [−t/2, t/2]``.
 
     Every prism of :func:`extrude_prisms` is split into three tetrahedra.  Each
@@ -243,15 +247,18 @@ def extrude_mesh(mesh: TriMesh2D, thickness: float, *, layers: int = 2) -> TetMe
     mesh : TriMesh2D
     thickness : float, m
     layers : int
-        Number of element layers through the thickness; at least 2 is
-        recommended for bending with linear elements (any >= 1 is accepted).
+        Number of element layers through the thickness, in [1, 16]; at least 2 is
+        recommended for bending with linear elements.
+    grading : float
+        Ratio of the thickest (middle) to the thinnest (surface) layer, in [1, 100]
+        (:func:`~flexure.geometry.layer_levels`; 1: uniform).
 
     Returns
     -------
     TetMesh
         ``3·e·layers`` tetrahedra; the region tags are those of the triangles.
     """
-    pts = _layer_points(mesh, thickness, layers)
+    pts = _layer_points(mesh, thickness, layers, grading)
     n = len(mesh.points)
     srt = np.sort(mesh.triangles, axis=1)
     i, j, k = srt[:, 0], srt[:, 1], srt[:, 2]

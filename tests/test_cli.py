@@ -10,6 +10,7 @@ import sys
 from pathlib import Path
 
 import ezdxf
+import numpy as np
 import pytest
 
 import flexure
@@ -207,3 +208,29 @@ def test_fillet_mesh_options(capsys: pytest.CaptureFixture[str]) -> None:
     rc = main(["report", "--model", "plate", "--fillet-mesh-size", "5 kg"])
     err = capsys.readouterr().err.strip().splitlines()
     assert rc == 2 and len(err) == 1 and "--fillet-mesh-size" in err[0]
+
+
+def test_export_writes_the_graded_solid_mesh(tmp_path: Path,
+                                             capsys: pytest.CaptureFixture[str]) -> None:
+    # The 3D mesh of `flexure export --layers 5 --layer-grading 4` has its nodes on the
+    # graded levels (closed form in tests/geometry/test_layers.py) and its fillets
+    # refined: smaller elements than the uniform mesh's.
+    import meshio
+
+    from flexure import geometry
+
+    base = ["export", "--preset", "bending-leaf", "--mesh", "--layers", "5",
+            "--layer-grading", "4", "--mesh-size", "50um"]
+    code, _, err = run([*base, "--out", str(tmp_path / "g"), "--fillet-mesh-size", "5um"],
+                       capsys)
+    assert code == 0, err
+    m = meshio.read(tmp_path / "g" / "pivot-3d.vtu")
+    d = flexure.preset("bending-leaf")
+    levels = geometry.layer_levels(d.thickness, 5, 4.0)
+    np.testing.assert_allclose(np.unique(m.points[:, 2]), levels, rtol=0,
+                               atol=1e-9 * d.thickness)
+    code, _, err = run([*base, "--out", str(tmp_path / "u")], capsys)
+    assert code == 0, err
+    tri_g = meshio.read(tmp_path / "g" / "pivot-2d.vtu").cells[0].data
+    tri_u = meshio.read(tmp_path / "u" / "pivot-2d.vtu").cells[0].data
+    assert len(tri_g) > len(tri_u)

@@ -1,6 +1,6 @@
 """The bad command lines a new user types: each is one line on stderr and exit 2 (issue 15).
 
-A corpus of 155 command lines in the classes the issue names, each run in a fresh
+A corpus of 175 command lines in the classes the issue names, each run in a fresh
 folder holding the input files below:
 
 * encodings and file kinds: binary, UTF-16, Latin-1 and NUL bytes as TOML or CSV,
@@ -167,6 +167,16 @@ CORPUS = [
     'report --mesh-size 1nm --model solid',
     'report --fillet-mesh-size 1nm --model plate',
     'report --fillet-mesh-size "5 kg" --model plate',
+    'report --model solid --layers 0',
+    'report --model solid --layers 17',
+    'report --model solid --layers x',
+    'report --model solid --layers 4 --layer-grading 0.5',
+    'report --model solid --layers 4 --layer-grading nan',
+    'report --model solid --layers 8 --layer-grading 1000',
+    'report --model solid --layers 2 --layer-grading 3',
+    'report --model solid --layer-grading 3',
+    'report --model plate --layers 4',
+    'report --layer-grading 2',
     'report --max-dof 0 --model plate',
     'report --max-dof -5 --model plate',
     'report --max-dof x --model plate',
@@ -183,6 +193,12 @@ CORPUS = [
     'report --bogus-option',
     'export --out o --mesh-size 1nm --mesh',
     'export --out o --mesh-size "0 m" --mesh',
+    'export --out o --layers 0 --mesh',
+    'export --out o --layers 3 --layer-grading 0.9 --mesh',
+    'export --out o --layers 6 --layer-grading inf',
+    'export --out o --layer-grading 2 --dxf',
+    'export --out o --fillet-mesh-size "0 um" --mesh',
+    'export --out o --fillet-mesh-size "-5 um" --mesh',
     'export --out o --kerf "-1 um"',
     'export --out o --kerf "nan um"',
     'export --out o --kerf "1 m"',

@@ -15,7 +15,7 @@ from numpy.typing import NDArray
 from flexure import geometry
 from flexure._errors import DesignError
 from flexure._resources import ResourceEstimate, check_resources
-from flexure._validate import check_length
+from flexure._validate import check_layers, check_length
 from flexure.design._layout import Layout, layout
 from flexure.design._pivots import LeafPivot, PivotDesign, SerpentinePivot
 from flexure.design._summary import outline
@@ -94,7 +94,7 @@ def mesh_regions(lay: Layout) -> dict[str, NDArray[np.float64]]:
 
 def pivot_meshes(design: PivotDesign, mesh_size: float | None = None,
                  layers: int = 2, fillet_mesh_size: float | None = None,
-                 refine_fillets: bool = False
+                 refine_fillets: bool = False, layer_grading: float = 1.0
                  ) -> tuple[geometry.TriMesh2D, geometry.TetMesh]:
     """Return the 2D triangle mesh and 3D tetrahedral mesh of a design, pads tagged.
 
@@ -104,23 +104,34 @@ def pivot_meshes(design: PivotDesign, mesh_size: float | None = None,
     mesh_size : float, m, optional
         Largest element edge (default :func:`default_mesh_size`).
     layers : int
-        Element layers through the thickness (>= 2).
+        Element layers through the thickness, in [1, 16] (as the solid model's
+        :class:`~flexure.SolidModelOptions`).
     fillet_mesh_size : float, m, optional
         Element edge on the fillets with ``refine_fillets`` (default
         :func:`default_fillet_mesh_size`).
     refine_fillets : bool
         Grade the mesh from ``fillet_mesh_size`` at the fillets (default: uniform).
+    layer_grading : float
+        Ratio of the thickest (middle) to the thinnest (surface) layer, in [1, 100], 1
+        with <= 2 layers (:func:`geometry.layer_levels`; default 1: uniform).
+
+    Raises
+    ------
+    DesignError
+        A value out of range (``field`` names it).
     """
     h = default_mesh_size(design) if mesh_size is None else mesh_size
     if not (np.isfinite(h) and h > 0):
         raise DesignError(f"mesh_size = {h!r} must be a finite length > 0", field="mesh_size")
+    layers, layer_grading = check_layers(layers, layer_grading)
     lay = layout(design)
     out = outline(design, lay=lay)
     arc_edge, arc_radius = fillet_refinement(design, h, fillet_mesh_size, refine_fillets)
     check_resources(mesh_resources(out, h, layers, arc_edge, arc_radius))
     tri = geometry.mesh_outline(out, h, regions=mesh_regions(lay),
                                 arc_edge=arc_edge, arc_radius_max=arc_radius)
-    return tri, geometry.extrude_mesh(tri, design.thickness, layers=layers)
+    return tri, geometry.extrude_mesh(tri, design.thickness, layers=layers,
+                                      grading=layer_grading)
 
 
 #: Peak memory per tetrahedron of the extruded mesh and its VTU/XDMF/MSH writers.
@@ -147,7 +158,9 @@ def _check_writable(folder: Path) -> None:
 
 def export(design: PivotDesign, out_dir: str | os.PathLike[str], *,
            formats: Sequence[str] = EXPORT_FORMATS, name: str = "pivot",
-           mesh_size: float | None = None) -> list[Path]:
+           mesh_size: float | None = None, layers: int = 2, layer_grading: float = 1.0,
+           fillet_mesh_size: float | None = None, refine_fillets: bool = False
+           ) -> list[Path]:
     """Write the chosen files of a design into ``out_dir`` (created); return their paths.
 
     Every file is written atomically.  All geometry is built and checked
@@ -163,16 +176,24 @@ def export(design: PivotDesign, out_dir: str | os.PathLike[str], *,
     tetrahedral FE meshes (in m, pad regions tagged: cell data ``region`` and, for the
     names, ``region_<name>`` = 1 in that region; ``.msh`` physical names); ``png``: ``NAME.png``
     drawing with the main dimensions.
+
+    The FE meshes are those of :func:`pivot_meshes`: ``mesh_size``, ``layers`` through
+    the thickness graded by ``layer_grading`` (thickest / thinnest layer), and with
+    ``refine_fillets`` the in-plane mesh graded from ``fillet_mesh_size`` at the
+    fillets -- the solid model's mesh for the same options (before its reduction to
+    the flexible part of one branch).
     """
     unknown = [f for f in formats if f not in EXPORT_FORMATS]
     if unknown:
         raise DesignError(f"unknown export format(s) {unknown} (allowed: {EXPORT_FORMATS})")
+    check_layers(layers, layer_grading)  # also when no mesh is written: a bad value is an error
     folder = Path(out_dir)
     lay = layout(design)
     designed = outline(design, lay=lay)
     cut = outline(design, cutting=True, lay=lay) if design.kerf > 0 else designed
     solid = geometry.extrude(designed, design.thickness) if "stl" in formats else None
-    meshes = pivot_meshes(design, mesh_size) if "mesh" in formats else None
+    meshes = pivot_meshes(design, mesh_size, layers, fillet_mesh_size, refine_fillets,
+                          layer_grading) if "mesh" in formats else None
     _check_writable(folder)
     written: list[Path] = []
     if "dxf" in formats:

@@ -15,7 +15,7 @@ import numpy as np
 
 from flexure import fem
 from flexure._errors import DesignError
-from flexure._validate import check_length
+from flexure._validate import check_layers, check_length
 
 __all__ = ["AnalysisOptions", "BeamModelOptions", "ContinuumModelOptions", "ModelOptions",
            "PlateModelOptions", "SolidModelOptions"]
@@ -193,8 +193,15 @@ class SolidModelOptions(ContinuumModelOptions):
         In-plane edge on the fillets with ``refine_fillets`` (default
         fillet_radius / 4 at the default mesh size, in proportion for others).
     layers : int
-        Layers of tetrahedra through the thickness (>= 1; quadratic elements, so 1-2
-        resolve bending, 2 is the default).
+        Layers of tetrahedra through the thickness, in [1, 16] (quadratic elements, so
+        1-2 resolve plain bending, 2 is the default; the 3D stress at a fillet whose
+        radius is comparable to the thickness needs more).
+    layer_grading : float
+        Ratio of the thickest layer (at the mid-plane) to the thinnest (at both
+        surfaces, where the peak bending stress sits), in [1, 100]: the layers grow
+        geometrically from each surface toward the mid-plane, symmetric about it
+        (:func:`flexure.geometry.layer_levels`).  1 (default): uniform layers; must be
+        1 with ``layers`` <= 2.
     nonlinear : bool
         Geometrically nonlinear path to ``max_rotation`` (else the linear line).
     symmetry : bool
@@ -209,6 +216,7 @@ class SolidModelOptions(ContinuumModelOptions):
 
     refine_fillets: bool = False
     layers: int = 2
+    layer_grading: float = 1.0
     nonlinear: bool = True
     symmetry: bool = True
     solver: fem.SolverOptions = field(default_factory=fem.SolverOptions)
@@ -216,10 +224,7 @@ class SolidModelOptions(ContinuumModelOptions):
 
     def __post_init__(self) -> None:
         super().__post_init__()
-        if isinstance(self.layers, bool) or not isinstance(self.layers, int) \
-                or not 1 <= self.layers <= 16:
-            raise DesignError(f"layers = {self.layers!r} must be an integer in [1, 16]",
-                              field="layers")
+        check_layers(self.layers, self.layer_grading)
 
 
 #: The model is chosen by the type of its options.

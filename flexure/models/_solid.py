@@ -2,7 +2,8 @@
 
 The sheet mesh of :mod:`flexure.models._continuum` (flexible cells, one ring of pad
 cells, one of two mirror branches) is extruded to ``layers`` layers of linear
-tetrahedra through the thickness and solved with 10-node quadratic tetrahedra (linear
+tetrahedra through the thickness (uniform, or graded toward both surfaces by
+``layer_grading``) and solved with 10-node quadratic tetrahedra (linear
 tets lock in the bending of 38 um sheet, ``fe-performance-notes.md``).  Base pads
 clamped, output pad turned rigidly about the x axis:
 
@@ -54,9 +55,12 @@ def _tet_volumes(points: NDArray[np.float64], cells: NDArray[np.int64]) -> NDArr
 
 
 def build_solid(design: PivotDesign, pm: PivotMesh, layers: int, angle: float,
-                solver: fem.SolverOptions | None = None
+                solver: fem.SolverOptions | None = None, layer_grading: float = 1.0
                 ) -> tuple[fem.SolidModel, geometry.TetMesh]:
     """The fem solid model of a prepared pivot mesh, output pad driven to ``angle`` (rad).
+
+    ``layers`` layers through the thickness, graded by ``layer_grading`` (thickest /
+    thinnest, :func:`geometry.layer_levels`).
 
     Returns
     -------
@@ -64,7 +68,8 @@ def build_solid(design: PivotDesign, pm: PivotMesh, layers: int, angle: float,
     tet : geometry.TetMesh
         The linear tetrahedra (vertex ``k n + i`` is sheet vertex ``i`` at level ``k``).
     """
-    tet = geometry.extrude_mesh(pm.tri, design.thickness, layers=layers)
+    tet = geometry.extrude_mesh(pm.tri, design.thickness, layers=layers,
+                                grading=layer_grading)
     model = fem.SolidModel(
         (tet.points, tet.tets), fem_material(design), cell_tags=tet.cell_tags,
         clamped_regions=pm.clamped_tags,
@@ -110,7 +115,8 @@ def analyze_solid(design: PivotDesign, options: AnalysisOptions | None = None,
     pm = prepare_mesh(design, mopt.mesh_size, symmetry=mopt.symmetry,
                       fillet_mesh_size=mopt.fillet_mesh_size,
                       refine_fillets=mopt.refine_fillets, resources=mopt)
-    model, tet = build_solid(design, pm, mopt.layers, theta, mopt.solver)
+    model, tet = build_solid(design, pm, mopt.layers, theta, mopt.solver,
+                             layer_grading=mopt.layer_grading)
     t_build = time.perf_counter() - t0
     notify(progress, stage, 1, 2)
     lin = fem.solve_solid(model)
@@ -126,6 +132,9 @@ def analyze_solid(design: PivotDesign, options: AnalysisOptions | None = None,
         "mesh": {
             "n_nodes": len(lin.points), "n_elements": len(cells),
             "element": "TetP2 (10-node quadratic tetrahedron)", "layers": mopt.layers,
+            "layer_grading": mopt.layer_grading,
+            "layer_levels_m": [float(z) for z in geometry.layer_levels(
+                design.thickness, mopt.layers, mopt.layer_grading)],
             "mesh_size_m": pm.mesh_size, "dof": int(lin.ndof),
             "free_dof": int(model.free_dofs.size), "symmetry_copies": copies, **pm.notes,
         },

@@ -89,3 +89,15 @@ def test_a_mesh_that_cannot_fit_is_refused_before_it_is_built(tmp_path) -> None:
 def test_max_dof_is_validated(bad: object) -> None:
     with pytest.raises(flexure.DesignError, match="max_dof"):
         flexure.PlateModelOptions(max_dof=bad)  # type: ignore[arg-type]
+
+
+@pytest.mark.parametrize(("layers", "grading"), [(1, 1.0), (6, 3.0)])
+def test_solid_dof_estimate_follows_the_layers(layers: int, grading: float) -> None:
+    # 3 (4 + 8 L) DOF per sheet vertex against the 10-node tetrahedra counted on the
+    # extruded mesh; grading moves the levels, not the node count.
+    d = flexure.bhushan_tomlin()
+    solid = flexure.SolidModelOptions(mesh_size=50e-6, layers=layers, layer_grading=grading)
+    pm = prepare_mesh(d, solid.mesh_size, refine_fillets=False)
+    tet = geometry.extrude_mesh(pm.tri, d.thickness, layers=layers, grading=grading)
+    dof = 3 * (len(tet.points) + _edges(tet.tets))
+    assert 1 / FACTOR < estimate_resources(d, solid).dof / dof < FACTOR
