@@ -45,6 +45,11 @@ def _report_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--solid-nonlinear", action="store_true",
                    help="solid model: geometrically nonlinear path to the angle (slow on thin "
                         "flexures; default linear, torque and stress scaled to the angle)")
+    p.add_argument("--stress-study", action="store_true",
+                   help="solid model: refinement study of the peak stress (fillet elements "
+                        "2f, f, f/2 with L/2, L, 2L layers around --fillet-mesh-size and "
+                        "--layers) for an uncertainty band and a stress verdict; refused "
+                        "before any work if a level would not fit in memory")
     p.add_argument("--mass", default="2mg", metavar="MASS",
                    help="resonant mass m_r (default 2mg; ignored with --drive-frequency)")
     p.add_argument("--arm", default="2.5mm", metavar="LENGTH", help="radius L of m_r")
@@ -70,7 +75,8 @@ def _report_arguments(p: argparse.ArgumentParser) -> None:
 def _model_options(args: argparse.Namespace) -> flexure.ModelOptions:
     """The model named by --model, with its discretisation options."""
     if args.model != "solid":
-        for flag, value in (("--layers", args.layers), ("--layer-grading", args.layer_grading)):
+        for flag, value in (("--layers", args.layers), ("--layer-grading", args.layer_grading),
+                            ("--stress-study", args.stress_study or None)):
             if value is not None:
                 raise flexure.DesignError(f"{flag} applies to the solid model only "
                                           f"(--model solid), not --model {args.model}")
@@ -133,6 +139,7 @@ def _report(args: argparse.Namespace) -> int:
     with progress_for(args) as progress:
         rep = flexure.report(design, model, aopt, ropt, tolerances=tolerances,
                              compare=args.compare, fillet_check=not args.no_fillet_check,
+                             solid_study=args.stress_study,
                              progress=progress)
         if progress is not None:
             progress("writing the report", 0, None)

@@ -1,6 +1,6 @@
 """The bad command lines a new user types: each is one line on stderr and exit 2 (issue 15).
 
-A corpus of 175 command lines in the classes the issue names, each run in a fresh
+A corpus of 178 command lines in the classes the issue names, each run in a fresh
 folder holding the input files below:
 
 * encodings and file kinds: binary, UTF-16, Latin-1 and NUL bytes as TOML or CSV,
@@ -177,6 +177,9 @@ CORPUS = [
     'report --model solid --layer-grading 3',
     'report --model plate --layers 4',
     'report --layer-grading 2',
+    'report --model solid --stress-study --max-dof 100000',
+    'report --model solid --stress-study --layers 3',
+    'report --model plate --stress-study',
     'report --max-dof 0 --model plate',
     'report --max-dof -5 --model plate',
     'report --max-dof x --model plate',

@@ -1,7 +1,9 @@
 """The peak stress a verdict is judged by: a refinement study with an uncertainty band.
 
 :func:`fillet_stress_study` runs the linear plate model with the fillet elements at
-three sizes in a fixed ratio and estimates the converged peak von Mises with
+three sizes in a fixed ratio, :func:`solid_stress_study` the 3D solid with the fillet
+elements and the layers through the thickness refined together (in-plane size halved,
+layers doubled), and both estimate the converged peak von Mises with
 :func:`fem discretisation_uncertainty <flexure.fem._continuum._convergence.
 discretisation_uncertainty>` (observed order, Roache's GCI);
 :func:`stress_from_convergence` does the same for a :class:`MeshConvergence`.
@@ -18,19 +20,30 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
+from flexure._errors import DesignError
 from flexure.design._pivots import PivotDesign
 from flexure.fem._continuum._convergence import (
     DiscretisationUncertainty,
     discretisation_uncertainty,
 )
-from flexure.io._export import default_fillet_mesh_size
+from flexure.io._export import default_fillet_mesh_size, default_mesh_size
 from flexure.models._dispatch import analyze
-from flexure.models._options import AnalysisOptions, PlateModelOptions
+from flexure.models._options import AnalysisOptions, PlateModelOptions, SolidModelOptions
 from flexure.models._results import PivotAnalysis
 
-__all__ = ["FORMAL_STRESS_ORDER", "PLATE_BIAS_NOTE", "REFINEMENT_RATIO", "StressEstimate",
-           "StressLevel", "fillet_stress_study", "judge_below", "safety_factor",
-           "stress_from_convergence"]
+__all__ = [
+    "FORMAL_STRESS_ORDER",
+    "PLATE_BIAS_NOTE",
+    "REFINEMENT_RATIO",
+    "StressEstimate",
+    "StressLevel",
+    "fillet_stress_study",
+    "judge_below",
+    "safety_factor",
+    "solid_stress_study",
+    "solid_study_levels",
+    "stress_from_convergence",
+]
 
 #: Formal order in h of the peak stress: the plate's surface stresses come from the
 #: gradient of its linear rotations (Arnold-Falk), one order below the displacement;
@@ -64,12 +77,15 @@ class StressLevel:
         Peak von Mises at the analysed angle.
     location : (3,) float, m
         Where.
+    layers : int or None
+        Element layers through the thickness (the solid's; None for the plate).
     """
 
     mesh_size: float
     dof: int
     peak_von_mises: float
     location: NDArray[np.float64]
+    layers: int | None = None
 
 
 @dataclass(frozen=True, eq=False)
@@ -125,7 +141,8 @@ class StressEstimate:
             "model": self.model,
             "levels": [{"mesh_size_m": lv.mesh_size, "dof": lv.dof,
                         "peak_von_mises_Pa": lv.peak_von_mises,
-                        "location_m": [float(x) for x in lv.location]}
+                        "location_m": [float(x) for x in lv.location],
+                        **({} if lv.layers is None else {"layers": lv.layers})}
                        for lv in self.levels],
             "formal_order": u.formal_order,
             "observed_order": None if not np.isfinite(u.observed_order)
@@ -172,10 +189,10 @@ def safety_factor(estimate: StressEstimate, strength: float | None
     return strength / estimate.upper, best
 
 
-def _level(a: PivotAnalysis, size: float) -> StressLevel:
+def _level(a: PivotAnalysis, size: float, layers: int | None = None) -> StressLevel:
     return StressLevel(mesh_size=size, dof=int(a.details["mesh"]["dof"]),
                        peak_von_mises=a.peak_von_mises,
-                       location=np.asarray(a.peak_location, dtype=float))
+                       location=np.asarray(a.peak_location, dtype=float), layers=layers)
 
 
 def fillet_stress_study(design: PivotDesign, options: AnalysisOptions | None = None,
@@ -225,8 +242,119 @@ def fillet_stress_study(design: PivotDesign, options: AnalysisOptions | None = N
     return replace(_estimate("plate", levels, 2 * design.fillet_radius), finest=a)
 
 
+#: What the solid fillet study's band covers.
+SOLID_STUDY_NOTE = (
+    "The band is the 3D solid's discretisation uncertainty, from three levels refining "
+    "the fillet elements in-plane and the element layers through the thickness "
+    "together (size halved, layers doubled).")
+
+
+def solid_study_levels(design: PivotDesign, model_options: SolidModelOptions | None = None
+                       ) -> tuple[SolidModelOptions, ...]:
+    """The three solid model options of :func:`solid_stress_study`, coarsest first.
+
+    With ``f`` the fillet element size of ``model_options`` (default
+    :func:`default_fillet_mesh_size`, a quarter of the fillet radius) and ``L`` its
+    layers: fillet elements ``2 f, f, f / 2`` (:data:`REFINEMENT_RATIO`) with
+    ``L / 2, L, 2 L`` layers, the fillets refined, the far-field mesh, the layer
+    grading (1 on a level of <= 2 layers, where it must be) and everything else as in
+    ``model_options``.
+
+    Raises
+    ------
+    ValueError
+        No fillets.
+    DesignError
+        An odd number of layers (``L / 2`` must be a whole number) or more than 8
+        (``2 L`` must not exceed 16); ``field="layers"``.
+    """
+    base = model_options or SolidModelOptions()
+    f = base.fillet_mesh_size
+    if f is None:
+        f = default_fillet_mesh_size(design, base.mesh_size)
+    if f is None:
+        raise ValueError("the solid stress study needs fillets (fillet_radius > 0)")
+    n = base.layers
+    if n % 2 or 2 * n > 16:
+        raise DesignError(f"layers = {n}: the solid stress study halves and doubles the "
+                          "layers, so they must be even and at most 8", field="layers")
+    out = []
+    for size, layers in ((REFINEMENT_RATIO * f, n // 2), (f, n),
+                         (f / REFINEMENT_RATIO, 2 * n)):
+        grading = base.layer_grading if layers > 2 else 1.0
+        out.append(replace(base, refine_fillets=True, fillet_mesh_size=size, layers=layers,
+                           layer_grading=grading))
+    return tuple(out)
+
+
+def solid_stress_study(design: PivotDesign, options: AnalysisOptions | None = None,
+                       model_options: SolidModelOptions | None = None, *,
+                       analysis: PivotAnalysis | None = None) -> StressEstimate:
+    """Peak von Mises of the 3D solid on three levels refined together, with its band.
+
+    The levels are :func:`solid_study_levels`: the fillet elements ``2 f, f, f / 2`` and
+    ``L / 2, L, 2 L`` layers through the thickness, so that the stress at a fillet whose
+    radius is comparable to the thickness is refined in all three directions at one
+    ratio.  The solid is linear or nonlinear as ``model_options`` says.
+
+    Parameters
+    ----------
+    design : PivotDesign
+        With fillets (``fillet_radius > 0``).
+    options : AnalysisOptions, optional
+        ``max_rotation`` (and ``n_steps`` for a nonlinear solid); the drift and modes are
+        not computed.
+    model_options : SolidModelOptions, optional
+        The middle level's mesh (default: fillet elements a quarter of the fillet
+        radius, 2 layers; i.e. levels r/2 with 1 layer, r/4 with 2, r/8 with 4).
+    analysis : PivotAnalysis, optional
+        A solid analysis already run with exactly the middle level's options (reused).
+
+    Returns
+    -------
+    StressEstimate
+        Band from :func:`discretisation_uncertainty` with formal order 2 (stresses from
+        the gradient of quadratic displacements); not asymptotic if the peak moves
+        between fillets (more than two fillet radii) on the levels.
+
+    Raises
+    ------
+    ValueError, DesignError
+        See :func:`solid_study_levels`.
+    flexure.ResourceError
+        A level would not fit (checked for every level before the first is solved).
+    """
+    from flexure.models._resources import check_model_resources
+
+    levels_opt = solid_study_levels(design, model_options)
+    for mo in levels_opt:  # refuse before minutes of work, not after
+        check_model_resources(design, mo)
+    opt = replace(options or AnalysisOptions(), drift=False, n_modes=0)
+    middle = levels_opt[1]
+    levels = []
+    a: PivotAnalysis | None = None
+    for mo in levels_opt:
+        reuse = (analysis is not None and analysis.model == "solid" and mo == middle
+                 and _same_mesh(design, analysis, mo))
+        a = analysis if reuse else analyze(design, mo, opt)
+        assert a is not None and mo.fillet_mesh_size is not None
+        levels.append(_level(a, mo.fillet_mesh_size, mo.layers))
+    est = _estimate("solid", levels, 2 * design.fillet_radius, note=SOLID_STUDY_NOTE)
+    return replace(est, finest=a)
+
+
+def _same_mesh(design: PivotDesign, analysis: PivotAnalysis, mo: SolidModelOptions) -> bool:
+    """Whether a solid analysis was run on the mesh of ``mo`` (sizes, layers, path)."""
+    mesh = analysis.details.get("mesh", {})
+    h = default_mesh_size(design) if mo.mesh_size is None else mo.mesh_size
+    return (mesh.get("layers") == mo.layers and mesh.get("mesh_size_m") == h
+            and mesh.get("layer_grading", 1.0) == mo.layer_grading
+            and mesh.get("fillet_mesh_size_m") == mo.fillet_mesh_size
+            and analysis.nonlinear == mo.nonlinear)
+
+
 def _estimate(model: str, levels: Sequence[StressLevel],
-              same_spot: float | None = None) -> StressEstimate:
+              same_spot: float | None = None, note: str | None = None) -> StressEstimate:
     """The band of ``levels``; not asymptotic if the three finest peaks lie more than
     ``same_spot`` (m) apart: the peak then jumps between stress concentrations, each
     converging on its own, and the maximum is not a smooth function of h."""
@@ -242,9 +370,10 @@ def _estimate(model: str, levels: Sequence[StressLevel],
                                    [lv.peak_von_mises for lv in levels],
                                    formal_order=FORMAL_STRESS_ORDER[model],
                                    not_asymptotic=reason)
-    note = PLATE_BIAS_NOTE if model == "plate" else (
-        "The band is the solid model's discretisation uncertainty on its uniform "
-        "meshes.")
+    if note is None:
+        note = PLATE_BIAS_NOTE if model == "plate" else (
+            "The band is the solid model's discretisation uncertainty on its uniform "
+            "meshes.")
     return StressEstimate(model=model, levels=ordered, uncertainty=u, note=note)
 
 

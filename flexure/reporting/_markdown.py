@@ -106,11 +106,14 @@ def _stress_verdict(rep: DesignReport) -> list[str]:
                 f"{_f(a.yield_safety_factor, digits=3)} and "
                 f"{_f(a.fatigue_safety_factor, digits=3)}."]
     u = st.uncertainty
-    sizes = ", ".join(f"{lv.mesh_size * 1e6:.3g}" for lv in st.levels)
+    sizes = ", ".join(f"{lv.mesh_size * 1e6:.3g}"
+                      + ("" if lv.layers is None else f" ({lv.layers} layers)")
+                      for lv in st.levels)
     peaks = ", ".join(f"{lv.peak_von_mises / 1e9:.3f}" for lv in st.levels)
     x, y = (v * 1e3 for v in st.location[:2])
     where = "" if not np.all(np.isfinite(st.location)) else f" at ({x:.3f}, {y:.3f}) mm"
     what = ("plate model, fillet elements" if st.model == "plate"
+            else "solid model, fillet elements" if st.levels[0].layers is not None
             else f"{st.model} model of the comparison, uniform mesh")
     order = (f"observed order {u.observed_order:.3g}" if math.isfinite(u.observed_order)
              else "no observed order")

@@ -21,7 +21,12 @@ from flexure.design._pivots import PivotDesign
 from flexure.design._summary import DesignSummary, summarize
 from flexure.dynamics._resonance import ResonanceOptions, ResonanceSummary, resonance
 from flexure.models._dispatch import analyze
-from flexure.models._options import AnalysisOptions, BeamModelOptions, ModelOptions
+from flexure.models._options import (
+    AnalysisOptions,
+    BeamModelOptions,
+    ModelOptions,
+    SolidModelOptions,
+)
 from flexure.models._results import PivotAnalysis
 from flexure.models._stress import (
     StressEstimate,
@@ -361,6 +366,7 @@ def report(design: PivotDesign, model: ModelOptions | None = None,
            with_resonance: bool = True,
            tolerances: dict[str, float] | None = None,
            compare: bool = False, fillet_check: bool = True,
+           solid_study: bool = False,
            progress: Progress | None = None) -> DesignReport:
     """Analyse a design and put it in the paper's transmission.
 
@@ -388,7 +394,15 @@ def report(design: PivotDesign, model: ModelOptions | None = None,
         factors by the upper bound of its band (the beam network cannot see the
         fillets).  A plate analysis gets the same study around its own fillet size;
         with ``compare`` the solid's study too, and the one with the larger upper bound
-        governs; a solid analysis alone has no study yet (no stress verdict).
+        governs; a solid analysis has a study only with ``solid_study``.
+    solid_study : bool
+        With the solid model: also run its refinement study
+        (:func:`flexure.models._stress.solid_stress_study`: fillet elements ``2 f, f,
+        f / 2`` with ``L / 2, L, 2 L`` layers around the analysis's own ``f`` and
+        ``L``, linear or nonlinear as the analysis).  Off by default: on the paper's
+        pivot the default levels (r/8 with 4 layers at the finest) need about 3.3
+        million unknowns, more memory than a workstation has
+        (:class:`flexure.ResourceError`, raised before any level is solved).
     progress : Progress, optional
         ``progress(stage, done, total)`` through every step: the analysis (stages of
         :func:`flexure.analyze`), ``"stroke model"`` (:func:`resonance`),
@@ -405,6 +419,12 @@ def report(design: PivotDesign, model: ModelOptions | None = None,
         check_tolerances(design, tolerances)  # before minutes of work, not after
     ropt = resonance_options or ResonanceOptions()
     aopt = options or AnalysisOptions(resonant_mass=ropt.resonant_mass, resonant_arm=ropt.arm)
+    if solid_study and isinstance(model, SolidModelOptions) and design.fillet_radius > 0:
+        from flexure.models._resources import check_model_resources
+        from flexure.models._stress import solid_study_levels
+
+        for level in solid_study_levels(design, model):  # refuse before the work, not after
+            check_model_resources(design, level)
     analysis = analyze(design, model or BeamModelOptions(), aopt, progress=progress)
     res = resonance(analysis, ropt, progress=progress) if with_resonance else None
     tol = None
@@ -430,6 +450,12 @@ def report(design: PivotDesign, model: ModelOptions | None = None,
         if popt.refine_fillets:
             notify(progress, "stress refinement study", 0, None)
             studies.append(fillet_stress_study(design, aopt, popt, analysis=analysis))
+    elif analysis.model == "solid" and design.fillet_radius > 0 and solid_study:
+        from flexure.models._stress import solid_stress_study
+
+        sopt = model if isinstance(model, SolidModelOptions) else SolidModelOptions()
+        notify(progress, "stress refinement study", 0, None)
+        studies.append(solid_stress_study(design, aopt, sopt, analysis=analysis))
     if models is not None:
         studies.append(models.solid_stress)
     stress = max(studies, key=lambda e: e.upper) if studies else None

@@ -10,6 +10,8 @@ mesh keeps that exactness and the stiffness, against the closed forms.
 
 from __future__ import annotations
 
+import functools
+
 import numpy as np
 import pytest
 
@@ -132,6 +134,16 @@ def test_bad_layers_name_the_field(layers: object, grading: object, what: str) -
                              layer_grading=grading)  # type: ignore[arg-type]
 
 
+@functools.cache
+def fillet_peak(layers: int, grading: float, fillet_mesh_size: float = 2.5e-6) -> float:
+    """Peak von Mises of the linear bending leaf, fillets meshed at ``fillet_mesh_size``,
+    50 um away (cached: the slow tests share the 8-layer reference)."""
+    mo = flexure.SolidModelOptions(mesh_size=50e-6, refine_fillets=True,
+                                   fillet_mesh_size=fillet_mesh_size, layers=layers,
+                                   layer_grading=grading, nonlinear=False)
+    return flexure.analyze(bending_leaf(), mo, LIN).peak_von_mises
+
+
 @pytest.mark.slow
 def test_graded_layers_converge_faster_at_the_fillets() -> None:
     # Where plain bending is exact on any layering, the 3D stress at a fillet whose
@@ -141,13 +153,7 @@ def test_graded_layers_converge_faster_at_the_fillets() -> None:
     # layers, 8 uniform): 4 layers graded 4:1 toward the surfaces land closer to it than
     # 4 uniform layers, with the same unknowns (measured 4887 / 4905 MPa vs 4880 MPa,
     # i.e. +0.14 % vs +0.51 %).  ~4 min; the fast tests above cover the same code.
-    def peak(layers: int, grading: float) -> float:
-        mo = flexure.SolidModelOptions(mesh_size=50e-6, refine_fillets=True,
-                                       fillet_mesh_size=2.5e-6, layers=layers,
-                                       layer_grading=grading, nonlinear=False)
-        return flexure.analyze(bending_leaf(), mo, LIN).peak_von_mises
-
-    ref, uniform, graded = peak(8, 1.0), peak(4, 1.0), peak(4, 4.0)
+    ref, uniform, graded = fillet_peak(8, 1.0), fillet_peak(4, 1.0), fillet_peak(4, 4.0)
     print(f"bending leaf fillet peak: 8 uniform {ref / 1e6:.1f}, 4 uniform "
           f"{uniform / 1e6:.1f}, 4 graded x4 {graded / 1e6:.1f} MPa")
     assert abs(graded - ref) < 0.5 * abs(uniform - ref)
