@@ -195,7 +195,8 @@ def test_fillet_mesh_options(capsys: pytest.CaptureFixture[str]) -> None:
 
     def ns(**kw: object) -> argparse.Namespace:
         base = {"model": "plate", "mesh_size": None, "fillet_mesh_size": None,
-                "solid_nonlinear": False, "elements_per_beam": 8, "max_dof": None}
+                "solid_nonlinear": False, "elements_per_beam": 8, "max_dof": None,
+                "layers": None, "layer_grading": None, "stress_study": False}
         return argparse.Namespace(**{**base, **kw})
 
     assert _model_options(ns()) == flexure.PlateModelOptions()
@@ -205,6 +206,9 @@ def test_fillet_mesh_options(capsys: pytest.CaptureFixture[str]) -> None:
     assert isinstance(solid, flexure.SolidModelOptions) and solid.refine_fillets is False
     refined = _model_options(ns(model="solid", fillet_mesh_size="5um"))
     assert refined.refine_fillets is True and refined.fillet_mesh_size == pytest.approx(5e-6)
+    graded = _model_options(ns(model="solid", layers=6, layer_grading=3.0))
+    assert (graded.layers, graded.layer_grading) == (6, 3.0)
+    assert (solid.layers, solid.layer_grading) == (2, 1.0)  # the library's defaults
     rc = main(["report", "--model", "plate", "--fillet-mesh-size", "5 kg"])
     err = capsys.readouterr().err.strip().splitlines()
     assert rc == 2 and len(err) == 1 and "--fillet-mesh-size" in err[0]
