@@ -104,7 +104,10 @@ def _stress_verdict(rep: DesignReport) -> list[str]:
                 "verdict on the stress** (cannot tell at this resolution); the single-mesh "
                 f"yield and fatigue safety factors would be "
                 f"{_f(a.yield_safety_factor, digits=3)} and "
-                f"{_f(a.fatigue_safety_factor, digits=3)}."]
+                f"{_f(a.fatigue_safety_factor, digits=3)}."
+                + (" `flexure report --model solid --stress-study` adds the solid's "
+                   "refinement study (fillet elements and layers refined together), where "
+                   "its levels fit in memory." if a.model == "solid" else "")]
     u = st.uncertainty
     sizes = ", ".join(f"{lv.mesh_size * 1e6:.3g}"
                       + ("" if lv.layers is None else f" ({lv.layers} layers)")

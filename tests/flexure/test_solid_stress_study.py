@@ -106,3 +106,15 @@ def test_solid_study_band_holds_the_next_finer_level(study) -> None:
     print(f"solid study band {st.lower / 1e6:.1f}-{st.upper / 1e6:.1f} MPa, next level "
           f"{finer / 1e6:.1f} MPa")
     assert st.lower < finer < st.upper
+
+
+def test_without_the_study_the_solid_report_gives_no_stress_verdict() -> None:
+    # One mesh has no uncertainty band, so no verdict; the report says how to get one.
+    from flexure.reporting._markdown import markdown
+
+    rep = flexure.report(bending_leaf(), flexure.SolidModelOptions(mesh_size=50e-6,
+                                                                  nonlinear=False),
+                         LIN, with_resonance=False)
+    assert rep.stress is None and rep.stress_studies == ()
+    text = markdown(rep)
+    assert "**no verdict on the stress**" in text and "--stress-study" in text
