@@ -180,6 +180,11 @@ class SolidModel:
         Indices into ``mesh.facets`` whose nodes are fixed.
     tractions : sequence of (facets ndarray int, traction (3,) Pa), optional
         Uniform surface tractions (reference configuration) on facet sets.
+    prescribed : (nodes ndarray (k,) int, displacements ndarray (k, 3) float m), optional
+        Given displacements of nodes (indices into :attr:`points`, the quadratic
+        mesh's nodes), e.g. a submodel's cut boundary driven by a global solution;
+        nodes also clamped or driven keep those conditions.  Linear solve only
+        (:func:`solve_solid`).
     options : SolidOptions, optional
     """
 
@@ -193,6 +198,7 @@ class SolidModel:
         driven: RigidRotation | None = None,
         clamped_facets: np.ndarray | None = None,
         tractions: Sequence[tuple[np.ndarray, Sequence[float]]] = (),
+        prescribed: tuple[np.ndarray, np.ndarray] | None = None,
         options: SolidOptions | None = None,
     ) -> None:
         self.mesh = m = _as_mesh(mesh)
@@ -238,9 +244,24 @@ class SolidModel:
             self.axis_point = driven.point3()
         else:
             self.driven_nodes = np.zeros(0, dtype=np.int64)
-        if self.clamped_nodes.size == 0 and self.driven_nodes.size == 0:
+        self.prescribed_nodes = np.zeros(0, dtype=np.int64)
+        self.prescribed_values = np.zeros((0, 3))
+        if prescribed is not None:
+            pn = np.asarray(prescribed[0], dtype=np.int64).ravel()
+            pv = np.asarray(prescribed[1], dtype=float).reshape(-1, 3)
+            if len(pn) != len(pv) or (pn.size and (pn.min() < 0 or pn.max() >= self.nnodes)):
+                raise ModelError("prescribed: need node indices in range and one (3,) "
+                                 "displacement per node")
+            if not np.all(np.isfinite(pv)):
+                raise ModelError("prescribed displacements must be finite")
+            own = fixed.copy()
+            own[self.driven_nodes] = True
+            keep = ~own[pn]
+            self.prescribed_nodes, self.prescribed_values = pn[keep], pv[keep]
+        if self.clamped_nodes.size == 0 and self.driven_nodes.size == 0 \
+                and self.prescribed_nodes.size == 0:
             raise ModelError("no supports: the solid is free")
-        fn = np.concatenate([self.clamped_nodes, self.driven_nodes])
+        fn = np.concatenate([self.clamped_nodes, self.driven_nodes, self.prescribed_nodes])
         self.fixed_dofs = (3 * fn[:, None] + np.arange(3)).ravel()
         mask = np.ones(self.ndof, dtype=bool)
         mask[self.fixed_dofs] = False
@@ -379,7 +400,7 @@ def solve_solid(
     material : IsotropicMaterial, optional
     **kwargs
         Keyword arguments of :class:`SolidModel` (``cell_tags``, ``clamped_regions``,
-        ``driven``, ``clamped_facets``, ``tractions``, ``options``).
+        ``driven``, ``clamped_facets``, ``tractions``, ``prescribed``, ``options``).
 
     Returns
     -------
@@ -393,6 +414,7 @@ def solve_solid(
     angle = model.driven.angle if model.driven is not None else 0.0
     if model.driven is not None:
         u.reshape(-1, 3)[model.driven_nodes] = model.prescribed(angle, linear=True)
+    u.reshape(-1, 3)[model.prescribed_nodes] = model.prescribed_values
     rhs = model.f_ext - K @ u
     free = model.free_dofs
     Kff = model.free_block(K)

@@ -157,6 +157,8 @@ def solve_solid_nonlinear(
         raise ModelError("solve_solid_nonlinear needs a driven region")
     if np.any(model.f_ext):
         raise ModelError("tractions are not supported by the nonlinear solver")
+    if model.prescribed_nodes.size:
+        raise ModelError("prescribed displacements are not supported by the nonlinear solver")
     nl = nonlinear_options or NonlinearOptions()
     target = float(model.driven.angle)
     sign = 1.0 if target >= 0 else -1.0

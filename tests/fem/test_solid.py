@@ -322,3 +322,34 @@ def test_nonlinear_thin_leaf_60_degrees_in_few_increments() -> None:
     assert abs(coarse.torques[-1] / fine.torques[-1] - 1) < 1e-8
     assert np.allclose(coarse.displacement, fine.displacement, rtol=0,
                        atol=1e-8 * np.abs(fine.displacement).max())
+
+
+def test_prescribed_boundary_displacement_patch_test() -> None:
+    # Patch test (Zienkiewicz & Taylor, The Finite Element Method, vol. 1, ch. 10): a
+    # linear displacement u = A x prescribed on the whole boundary of a block has the
+    # uniform strain eps = (A + A^T)/2 as its exact solution; TetP2 must reproduce it
+    # inside (displacement and Hooke's-law stress to round-off, 1e-9 relative).
+    m = fe.MeshTet.init_tensor(np.linspace(0, 1e-4, 4), np.linspace(0, 6e-5, 3),
+                               np.linspace(0, 4e-5, 3))
+    A = np.array([[1.0, 0.3, -0.2], [0.1, -0.5, 0.4], [0.2, 0.0, 0.7]]) * 1e-3
+    probe = SolidModel(m, MAT, clamped_facets=m.boundary_facets())
+    nodes = probe.clamped_nodes
+    x = probe.points
+    r = solve_solid(m, MAT, prescribed=(nodes, x[nodes] @ A.T))
+    np.testing.assert_allclose(r.displacement, x @ A.T, rtol=0, atol=1e-9 * np.abs(A).max()
+                               * 1e-4)
+    eps = 0.5 * (A + A.T)
+    lam, mu = MAT.lame
+    sig = lam * np.trace(eps) * np.eye(3) + 2 * mu * eps
+    voigt = np.array([sig[0, 0], sig[1, 1], sig[2, 2], sig[1, 2], sig[0, 2], sig[0, 1]])
+    np.testing.assert_allclose(r.stress, np.tile(voigt, (len(x), 1)), rtol=0,
+                               atol=1e-9 * np.abs(voigt).max())
+    b = 2.6 * T38
+    sm, tags = strip_mesh(3 * b, b, T38, 3, 2)
+    mid = int(np.argmin(np.abs(sm.p[0] - 2 * b)))  # a free vertex in the middle
+    with pytest.raises(ModelError, match="prescribed"):
+        solve_solid_nonlinear(sm, MAT, cell_tags=tags, clamped_regions=[1],
+                              driven=RigidRotation(2, (0, 0, 0), (1, 0, 0), 0.1),
+                              prescribed=([mid], np.zeros((1, 3))))
+    with pytest.raises(ModelError, match="prescribed"):
+        SolidModel(m, MAT, prescribed=(nodes, np.zeros((len(nodes) - 1, 3))))
