@@ -135,13 +135,19 @@ def test_bad_layers_name_the_field(layers: object, grading: object, what: str) -
 
 
 @functools.cache
-def fillet_peak(layers: int, grading: float, fillet_mesh_size: float = 2.5e-6) -> float:
-    """Peak von Mises of the linear bending leaf, fillets meshed at ``fillet_mesh_size``,
-    50 um away (cached: the slow tests share the 8-layer reference)."""
+def fillet_analysis(layers: int, grading: float, fillet_mesh_size: float = 2.5e-6
+                    ) -> flexure.PivotAnalysis:
+    """The linear bending leaf, fillets meshed at ``fillet_mesh_size``, 50 um away
+    (cached: the slow tests share the 8-layer reference)."""
     mo = flexure.SolidModelOptions(mesh_size=50e-6, refine_fillets=True,
                                    fillet_mesh_size=fillet_mesh_size, layers=layers,
                                    layer_grading=grading, nonlinear=False)
-    return flexure.analyze(bending_leaf(), mo, LIN).peak_von_mises
+    return flexure.analyze(bending_leaf(), mo, LIN)
+
+
+def fillet_peak(layers: int, grading: float, fillet_mesh_size: float = 2.5e-6) -> float:
+    """Peak von Mises of :func:`fillet_analysis`, Pa."""
+    return fillet_analysis(layers, grading, fillet_mesh_size).peak_von_mises
 
 
 @pytest.mark.slow

@@ -1,0 +1,54 @@
+"""3D submodel of a fillet driven by the global solid (flexure.models._submodel)."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+import flexure
+from flexure.design._presets import bending_leaf
+from flexure.models._continuum import field_source
+from flexure.models._submodel import solid_submodel
+from tests.flexure.test_solid_layers import LIN, fillet_analysis
+
+
+def _global(fillet: float, layers: int) -> flexure.PivotAnalysis:
+    return flexure.analyze(bending_leaf(), flexure.SolidModelOptions(
+        mesh_size=50e-6, refine_fillets=True, fillet_mesh_size=fillet, layers=layers,
+        nonlinear=False), LIN)
+
+
+def test_submodel_on_the_global_mesh_reproduces_the_global_field() -> None:
+    # Reference: uniqueness of the linear elastic Dirichlet problem.  On the global
+    # model's own mesh (fillet elements 10 um, 2 layers) the disc driven by the global
+    # displacements on its cut is the global model restricted to it: the peak von Mises
+    # inside radius / 2 must equal the global one there (to 1e-6; round-off of the
+    # interpolation at the cut nodes and of the solve).
+    g = _global(10e-6, 2)
+    sub = solid_submodel(g, fillet_mesh_size=10e-6, layers=2, radius=100e-6)
+    src = field_source(g)
+    assert src is not None and src.von_mises is not None
+    pts = src.result.points
+    inner = np.linalg.norm(pts[:, :2] - sub.centre, axis=1) <= sub.radius / 2
+    ref = float(np.max(src.von_mises[inner]))
+    assert sub.peak_von_mises == pytest.approx(ref, rel=1e-6)
+    assert sub.peak_von_mises == pytest.approx(g.peak_von_mises, rel=1e-6)  # peak inside
+    assert sub.details["cut_nodes"] > 0 and sub.dof < g.details["mesh"]["dof"]
+    with pytest.raises(flexure.DesignError, match="linear solid"):
+        solid_submodel(flexure.analyze(bending_leaf(), options=LIN))
+
+
+@pytest.mark.slow
+def test_refined_submodel_matches_the_fully_refined_solid() -> None:
+    # Reference: the whole bending leaf with its fillets meshed at 2.5 um and 8 layers
+    # (655k DOF).  The submodel of its peak fillet (disc of 100 um, 2.5 um, 8 layers,
+    # ~110k DOF) driven by a global solid at 5 um with 4 layers gives the same peak
+    # within 0.5 % (measured -0.15 %; driven by 10 um with 2 layers: -0.5 %).
+    full = fillet_analysis(8, 1.0)
+    g = _global(5e-6, 4)
+    sub = solid_submodel(g, centre=full.peak_location[:2], fillet_mesh_size=2.5e-6,
+                         layers=8, radius=100e-6)
+    print(f"submodel {sub.peak_von_mises / 1e6:.1f} MPa ({sub.dof} DOF), full "
+          f"{full.peak_von_mises / 1e6:.1f} MPa ({full.details['mesh']['dof']} DOF)")
+    assert sub.peak_von_mises == pytest.approx(full.peak_von_mises, rel=5e-3)
+    assert sub.dof < 0.3 * full.details["mesh"]["dof"]
