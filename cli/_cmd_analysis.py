@@ -32,12 +32,24 @@ def _report_arguments(p: argparse.ArgumentParser) -> None:
                    help="plate/solid models: element size at the fillets, graded to "
                         "--mesh-size (plate default: a quarter of the fillet radius; the "
                         "solid is uniform unless this is given); 'none' for a uniform mesh")
+    p.add_argument("--layers", type=int, metavar="N",
+                   help="solid model: element layers through the thickness, 1-16 (default 2)")
+    p.add_argument("--layer-grading", type=float, metavar="RATIO",
+                   help="solid model: thickest / thinnest layer, 1-100, layers thinnest at "
+                        "both surfaces (where the bending stress peaks) and growing "
+                        "geometrically to the mid-plane; needs --layers >= 3 (default 1: "
+                        "uniform)")
     p.add_argument("--max-dof", type=int, metavar="N",
                    help="plate/solid models: refuse a mesh expected to have more unknowns "
                         "(default: refuse what would not fit in the available memory)")
     p.add_argument("--solid-nonlinear", action="store_true",
                    help="solid model: geometrically nonlinear path to the angle (slow on thin "
                         "flexures; default linear, torque and stress scaled to the angle)")
+    p.add_argument("--stress-study", action="store_true",
+                   help="solid model: refinement study of the peak stress (fillet elements "
+                        "2f, f, f/2 with L/2, L, 2L layers around --fillet-mesh-size and "
+                        "--layers) for an uncertainty band and a stress verdict; refused "
+                        "before any work if a level would not fit in memory")
     p.add_argument("--mass", default="2mg", metavar="MASS",
                    help="resonant mass m_r (default 2mg; ignored with --drive-frequency)")
     p.add_argument("--arm", default="2.5mm", metavar="LENGTH", help="radius L of m_r")
@@ -67,6 +79,12 @@ def _report_arguments(p: argparse.ArgumentParser) -> None:
 
 def _model_options(args: argparse.Namespace) -> flexure.ModelOptions:
     """The model named by --model, with its discretisation options."""
+    if args.model != "solid":
+        for flag, value in (("--layers", args.layers), ("--layer-grading", args.layer_grading),
+                            ("--stress-study", args.stress_study or None)):
+            if value is not None:
+                raise flexure.DesignError(f"{flag} applies to the solid model only "
+                                          f"(--model solid), not --model {args.model}")
     if args.model == "beam":
         return flexure.BeamModelOptions(elements_per_beam=args.elements_per_beam)
     size = (None if args.mesh_size is None
@@ -78,9 +96,12 @@ def _model_options(args: argparse.Namespace) -> flexure.ModelOptions:
     if args.model == "plate":
         return flexure.PlateModelOptions(mesh_size=size, fillet_mesh_size=fillet,
                                          refine_fillets=not uniform, max_dof=args.max_dof)
+    layers = {} if args.layers is None else {"layers": args.layers}
+    grading = {} if args.layer_grading is None else {"layer_grading": args.layer_grading}
     return flexure.SolidModelOptions(mesh_size=size, nonlinear=args.solid_nonlinear,
                                      fillet_mesh_size=fillet,
-                                     refine_fillets=fillet is not None, max_dof=args.max_dof)
+                                     refine_fillets=fillet is not None, max_dof=args.max_dof,
+                                     **layers, **grading)
 
 
 def _parse_tolerances(spec: str) -> dict[str, float]:
@@ -124,6 +145,7 @@ def _report(args: argparse.Namespace) -> int:
         rep = flexure.report(design, model, aopt, ropt, tolerances=tolerances,
                              compare=args.compare, fillet_check=not args.no_fillet_check,
                              operating_loads=not args.no_operating_loads,
+                             solid_study=args.stress_study,
                              progress=progress)
         if progress is not None:
             progress("writing the report", 0, None)
