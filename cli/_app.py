@@ -127,7 +127,7 @@ def main(argv: Sequence[str] | None = None) -> int:
 #: the field names the option the user typed.
 _FLAGS = {"max_rotation": "--angle", "fillet_radii": "--fillets", "n_steps": "--steps",
           "resonant_mass": "--mass", "n_candidates": "--candidates", "layers": "--layers",
-          "layer_grading": "--layer-grading"}
+          "layer_grading": "--layer-grading", "max_drift": "--max-drift"}
 
 
 def _with_flag(exc: Exception) -> str:
