@@ -247,9 +247,12 @@ class FreeSolver:
         self.ab_col = pc
 
     def factor(self, data: _F) -> Callable[[_F], _F]:
-        """Factorise ``K_ff`` from the full CSC data; returns ``solve(rhs) -> x``."""
+        """Factorise ``K_ff`` from the full CSC data; returns ``solve(rhs) -> x``.
+
+        ``rhs`` is ``(n_free,)`` or ``(n_free, k)`` (k right-hand sides); ``x`` has its shape.
+        """
         if self.n == 0:
-            return lambda rhs: np.zeros(0)
+            return lambda rhs: np.zeros(np.shape(rhs))
         vals = data[self.keep]
         if not self.banded:
             mat = sp.csc_matrix((vals, self.indices, self.indptr), shape=(self.n, self.n))
@@ -272,7 +275,7 @@ class FreeSolver:
             x, inf = dgbtrs(lub, bw, bw, rhs[perm], piv)
             if inf != 0 or not np.all(np.isfinite(x)):
                 raise ModelError("singular stiffness (insufficient supports or a mechanism?)")
-            res = np.empty(self.n)
+            res = np.empty_like(x)
             res[perm] = x
             return res
 

@@ -12,7 +12,7 @@ import scipy.sparse.linalg as spla
 from numpy.typing import NDArray
 
 from flexure.fem._errors import ModelError
-from flexure.fem._frame._assembly import System, factorize
+from flexure.fem._frame._assembly import System
 from flexure.fem._frame._corotational import local_state
 from flexure.fem._frame._elements import local_mass, to_global
 from flexure.fem._frame._linear import global_element_stiffness
@@ -24,21 +24,37 @@ __all__ = ["FrameModes", "frame_condensed_stiffness", "frame_modes"]
 _F = NDArray[np.float64]
 
 
+def _tangent_data(sys: System, loads: FrameLoadCase, state: FrameState) -> _F:
+    """CSC data of the consistent tangent at ``state`` (the solver's own, if it recorded it)."""
+    rec = state.tangent
+    if (rec is not None and rec[1].shape == (sys.pattern.nnz,)
+            and np.array_equal(rec[0], loads.forces)):
+        return rec[1]
+    ev = Evaluator(sys.model, loads)
+    _, _, data, _ = ev.evaluate(state.positions, state.rotations, state.load_factor)
+    assert data is not None
+    return data
+
+
 def _stiffness(
     model: FrameModel, loads: FrameLoadCase, state: FrameState | None
 ) -> tuple[System, sp.csc_matrix, _F]:
     """Reduced stiffness (linear, or consistent tangent at ``state``) and slave offsets."""
+    sys, data, off = _stiffness_data(model, loads, state)
+    return sys, sys.matrix(data), off
+
+
+def _stiffness_data(
+    model: FrameModel, loads: FrameLoadCase, state: FrameState | None
+) -> tuple[System, _F, _F]:
+    """As :func:`_stiffness`, the matrix as the CSC data of the system's pattern."""
+    sys = System(model, loads)
     if state is None:
-        sys = System(model, loads)
         ke = global_element_stiffness(model).copy()
         sys.transform_elements(ke, None, sys.r0)
-        return sys, sys.matrix(sys.assemble_matrix(ke)), sys.r0
-    ev = Evaluator(model, loads)
-    x, rot = state.positions, state.rotations
-    _, _, data, _ = ev.evaluate(x, rot, state.load_factor)
-    assert data is not None
-    s = ev.sys
-    return s, s.matrix(data), x[s.slaves] - x[s.slave_master]
+        return sys, sys.assemble_matrix(ke), sys.r0
+    x = state.positions
+    return sys, _tangent_data(sys, loads, state), x[sys.slaves] - x[sys.slave_master]
 
 
 def frame_condensed_stiffness(
@@ -76,21 +92,27 @@ def frame_condensed_stiffness(
     if model.master[node] != node:
         raise ModelError(f"node {node} is a rigid-link slave; condense at its master")
     fixed = np.array(loads.fixed)
-    fixed[node] = False
+    fixed[node] = True  # the others: free DOFs f; the node's own six are condensed onto
     lc = FrameLoadCase(fixed, np.where(fixed, loads.prescribed, 0.0), loads.forces)
-    sys, k, _ = _stiffness(model, lc, state)
-    k = k.tocsc()
+    sys, data, _ = _stiffness_data(model, lc, state)
     k_idx = int(np.flatnonzero(sys.indep == node)[0])
     r = 6 * k_idx + np.arange(6)
-    f = np.setdiff1d(sys.free_idx, r)
-    krr = k[r][:, r].toarray()
-    if f.size == 0:
-        return krr
-    kff = k[f][:, f].tocsc()
-    krf = k[r][:, f].toarray()
-    kfr = k[f][:, r].toarray()
-    lu = factorize(kff)
-    return np.asarray(krr - krf @ lu.solve(kfr), dtype=float)
+    cols = sys.matrix(data)[:, r].toarray()  # (ndof, 6): K_fr and K_rr
+    krr = cols[r]
+    if sys.free_idx.size == 0:
+        return np.asarray(krr, dtype=float)
+    kfr = cols[sys.free_idx]
+    krf = sys.matrix(data).tocsr()[r][:, sys.free_idx].toarray()
+    # K_ff on the cached pattern of this support set: banded LU (or SuperLU), which
+    # raises ModelError when singular; two steps of iterative refinement, as the
+    # network's axial-to-bending stiffness ratio (~1e4) costs the direct solve digits
+    # that the small difference K_rr - K_rf K_ff^-1 K_fr needs (k_t to ~1e-12, not ~1e-8).
+    solve = sys.solver.factor(data)
+    kff = sys.matrix(data, "ff")
+    x = solve(kfr)
+    for _ in range(2):
+        x = x + solve(kfr - kff @ x)
+    return np.asarray(krr - krf @ x, dtype=float)
 
 
 @dataclass(frozen=True, eq=False)

@@ -26,7 +26,7 @@ carrying the last converged load factor. No unconverged state is ever returned.
 from __future__ import annotations
 
 from collections.abc import Callable, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Any, Literal
 
 import numpy as np
@@ -99,6 +99,11 @@ class FrameState:
         Number of increments used (1 unless the step was cut).
     residual : float, N m
         Final weighted free-residual norm ``||W r_free||``.
+    tangent : tuple of ((n, 6) float, (nnz,) float) or None
+        The dead loads ``F`` (N, N m) and the CSC data of the reduced consistent tangent
+        that the solver evaluated at this state (its last Newton evaluation, slave terms
+        with ``lambda F``), kept so that :func:`frame_condensed_stiffness` and
+        :func:`frame_modes` need not evaluate it again; None if not recorded.
     """
 
     load_factor: float
@@ -109,6 +114,7 @@ class FrameState:
     iterations: int
     substeps: int
     residual: float
+    tangent: tuple[_F, _F] | None = field(default=None, repr=False)
 
     @property
     def rotation_vectors(self) -> _F:
@@ -427,6 +433,7 @@ def solve_frame_nonlinear(
                 iterations=iters,
                 substeps=subs,
                 residual=res_norm,
+                tangent=(loads.forces, cache["k"]),
             )
         )
     return FramePath(tuple(steps))
