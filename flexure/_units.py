@@ -181,6 +181,12 @@ def _factor(unit: str, target: str) -> decimal.Decimal | None:
     return decimal.Decimal(f"{f:.15g}")
 
 
+@lru_cache(maxsize=256)
+def _base_unit(unit: str) -> str:
+    """The SI base-unit string of ``unit`` (``"um"`` -> ``"meter"``)."""
+    return str(_registry().Quantity(1.0, unit).to_base_units().units)
+
+
 def exact_string(value: float, unit: str) -> str:
     """Format an SI value in ``unit`` so that :func:`parse_quantity` gives it back exactly.
 
@@ -189,7 +195,7 @@ def exact_string(value: float, unit: str) -> str:
     """
     with decimal.localcontext() as ctx:
         ctx.prec = 60
-        factor = _factor(unit, _registry().Quantity(1.0, unit).to_base_units().units.__str__())
+        factor = _factor(unit, _base_unit(unit))
         assert factor is not None
         magnitude = (_decimal(value) / factor).normalize()
     text = format(magnitude, "f") if abs(magnitude.adjusted()) < 12 else str(magnitude)

@@ -98,6 +98,8 @@ class System:
                 f"slave nodes {bad[:10]} have supports; constrain their master instead"
             )
         self.r0 = model.nodes[self.slaves] - model.nodes[self.slave_master]  # (s, 3)
+        # reduced DOFs of each slave's master, (6 s,)
+        self._slave_dofs = (6 * self.node_ind[self.slave_master][:, None] + np.arange(6)).ravel()
         fixed = loads.fixed[self.indep].ravel()
         self.fixed = fixed
         self.free = ~fixed
@@ -155,24 +157,35 @@ class System:
         if self.slave_elems.size == 0:
             return
         a = self.slave_offsets_at(offsets)
-        t = np.broadcast_to(np.eye(12), (a.shape[0], 12, 12)).copy()
-        t[:, 0:3, 3:6] = -skew(a[:, 0])
-        t[:, 6:9, 9:12] = -skew(a[:, 1])
         idx = self.slave_elems
+        # T = I + N, N with the blocks -S(a_1) at (0:3, 3:6) and -S(a_2) at (6:9, 9:12):
+        # T^T K T = K + N^T K + (K + N^T K) N, done on those 3-column/3-row blocks only.
+        ns = -skew(a)  # (m_s, 2, 3, 3)
         if k is not None:
-            k[idx] = np.swapaxes(t, 1, 2) @ k[idx] @ t
+            kk = k[idx]
+            for j, (t0, r0) in enumerate(((0, 3), (6, 9))):  # rows r0:r0+3 += S^T K[t0:t0+3]
+                kk[:, r0:r0 + 3] += np.swapaxes(ns[:, j], 1, 2) @ kk[:, t0:t0 + 3]
+            for j, (t0, r0) in enumerate(((0, 3), (6, 9))):  # cols r0:r0+3 += K[:, t0:t0+3] S
+                kk[:, :, r0:r0 + 3] += kk[:, :, t0:t0 + 3] @ ns[:, j]
+            k[idx] = kk
         if f is not None:
-            f[idx] = np.einsum("mji,mj->mi", t, f[idx])
+            ff = f[idx]
+            for j, (t0, r0) in enumerate(((0, 3), (6, 9))):
+                ff[:, r0:r0 + 3] += np.einsum("mji,mj->mi", ns[:, j], ff[:, t0:t0 + 3])
+            f[idx] = ff
 
     def reduce_nodal(self, vec: _F, offsets: _F) -> _F:
         """Reduce an (n, 6) nodal force array to the (6 n_i,) reduced vector (``T^T f``)."""
-        v = np.array(vec, dtype=float)
+        v = np.asarray(vec, dtype=float)
+        out = v[self.indep]  # a copy
         if self.slaves.size:
             fs = v[self.slaves]
             add = fs.copy()
             add[:, 3:] += np.cross(offsets, fs[:, :3])
-            np.add.at(v, self.slave_master, add)
-        return v[self.indep].ravel()
+            # np.bincount: np.add.at (an unbuffered loop) is several times slower
+            out += np.bincount(self._slave_dofs, weights=add.ravel(),
+                               minlength=out.size).reshape(out.shape)
+        return out.ravel()
 
     def assemble_vector(self, fe: _F) -> _F:
         """Sum (m, 12) element vectors into the (6 n_i,) reduced vector."""
@@ -243,8 +256,8 @@ class FreeSolver:
         bw = int(np.max(np.abs(pr - pc))) if nr else 0
         self.banded = nr > 0 and bw <= max_band
         self.perm, self.bw = perm, bw
-        self.ab_row = 2 * bw + pr - pc
-        self.ab_col = pc
+        # Flat positions in the Fortran-ordered (3 bw + 1, n) band storage of LAPACK.
+        self.ab_flat = (2 * bw + pr - pc) + (3 * bw + 1) * pc
 
     def factor(self, data: _F) -> Callable[[_F], _F]:
         """Factorise ``K_ff`` from the full CSC data; returns ``solve(rhs) -> x``.
@@ -261,8 +274,9 @@ class FreeSolver:
         from scipy.linalg.lapack import dgbtrf, dgbtrs
 
         bw, perm = self.bw, self.perm
-        ab = np.zeros((3 * bw + 1, self.n))
-        ab[self.ab_row, self.ab_col] = vals
+        flat = np.zeros((3 * bw + 1) * self.n)
+        flat[self.ab_flat] = vals
+        ab = flat.reshape(self.n, 3 * bw + 1).T  # Fortran order, as LAPACK wants: no copy
         diag = np.abs(ab[2 * bw])
         lub, piv, info = dgbtrf(ab, bw, bw, overwrite_ab=True)
         # Pivots relative to the original diagonal (unit-independent): ~eps for a singular

@@ -222,6 +222,9 @@ class Evaluator:
         span = np.ptp(model.nodes, axis=0) if model.n_nodes else np.zeros(3)
         self.l_ref = float(np.linalg.norm(span)) or 1.0
         self._chords: _ChordSolver | None = None
+        # No dead load on a slave: the reduced load vector does not depend on the offsets.
+        self._fe = None if np.any(loads.forces[s.slaves]) else s.reduce_nodal(
+            loads.forces, np.zeros((s.slaves.size, 3)))
 
     def update_slaves(self, x: _F, rot: _F) -> None:
         s = self.sys
@@ -317,7 +320,7 @@ class Evaluator:
         fn = s.nodal_element_sum(f)
         off = x[s.slaves] - x[s.slave_master]
         fi = s.reduce_nodal(fn, off)
-        fe = s.reduce_nodal(self.loads.forces, off)
+        fe = s.reduce_nodal(self.loads.forces, off) if self._fe is None else self._fe.copy()
         data = None
         if k is not None:
             s.transform_elements(k, None, off)

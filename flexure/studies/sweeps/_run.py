@@ -4,11 +4,18 @@ All three run the same top-level :func:`~flexure.studies.sweeps._point.run_point
 picklable tasks and hand each finished record to a callback in the calling
 process as soon as it arrives (the sweep caches it there), so completion
 order does not matter: the sweep puts the rows back in point order.
+
+Pool and cluster workers get the points in chunks (:func:`run_points`, up to
+:data:`MAX_CHUNK` points per task): one submission, one pickled base design
+and settings and one result message per chunk instead of per point.  Pool
+workers load, once, the modules a point imports on first use
+(:func:`warm_up`, their initializer), so no point pays for them.
 """
 
 from __future__ import annotations
 
 import concurrent.futures as cf
+import importlib
 import re
 from collections.abc import Callable, Sequence
 from typing import Any
@@ -17,9 +24,43 @@ from flexure._errors import DesignError
 from flexure.studies._workers import ignore_interrupt
 from flexure.studies.sweeps._point import PointTask, run_point
 
-__all__ = ["check_scheduler_address", "execute"]
+__all__ = ["MAX_CHUNK", "check_scheduler_address", "chunked", "execute", "run_points",
+           "warm_up"]
 
 Done = Callable[[int, dict[str, Any]], None]
+
+#: Largest number of points per worker task.
+MAX_CHUNK = 16
+
+#: Modules the analysis of a point imports inside functions (pint loads dask, ~1 s).
+_LAZY_MODULES = ("pint", "scipy.sparse.csgraph", "scipy.sparse.linalg", "scipy.linalg.lapack",
+                 "flexure.models._beam", "flexure.dynamics._resonance")
+
+
+def warm_up() -> None:
+    """Import what a point imports on first use (worker initializer; idempotent)."""
+    from flexure._units import exact_string
+
+    for name in _LAZY_MODULES:
+        importlib.import_module(name)
+    exact_string(1e-3, "mm")  # builds the unit registry
+
+
+def _init_worker() -> None:
+    ignore_interrupt()
+    warm_up()
+
+
+def run_points(tasks: Sequence[PointTask]) -> list[dict[str, Any]]:
+    """:func:`run_point` on each task, in order (one worker task for a chunk of points)."""
+    return [run_point(task) for task in tasks]
+
+
+def chunked(items: Sequence[tuple[int, PointTask]], workers: int
+            ) -> list[list[tuple[int, PointTask]]]:
+    """Consecutive chunks of ``items``: about 8 per worker (load balance), 1-16 points each."""
+    size = max(1, min(MAX_CHUNK, len(items) // (8 * max(1, workers))))
+    return [list(items[i:i + size]) for i in range(0, len(items), size)]
 
 
 def _serial(items: Sequence[tuple[int, PointTask]], done: Done) -> None:
@@ -28,12 +69,15 @@ def _serial(items: Sequence[tuple[int, PointTask]], done: Done) -> None:
 
 
 def _pool(items: Sequence[tuple[int, PointTask]], jobs: int, done: Done) -> None:
-    with cf.ProcessPoolExecutor(max_workers=jobs, initializer=ignore_interrupt) as pool:
-        futures = {pool.submit(run_point, task): index for index, task in items}
+    warm_up()  # once here: forked workers inherit the modules (others load them at start)
+    with cf.ProcessPoolExecutor(max_workers=jobs, initializer=_init_worker) as pool:
+        futures = {pool.submit(run_points, [t for _, t in chunk]): [i for i, _ in chunk]
+                   for chunk in chunked(items, jobs)}
         try:
             for fut in cf.as_completed(futures):
-                done(futures[fut], fut.result())
-        except BaseException:  # Ctrl-C: the running points finish (and are cached)
+                for index, record in zip(futures[fut], fut.result(), strict=True):
+                    done(index, record)
+        except BaseException:  # Ctrl-C: the running chunks finish (and are cached)
             pool.shutdown(wait=True, cancel_futures=True)
             raise
 
@@ -68,11 +112,14 @@ def _dask(items: Sequence[tuple[int, PointTask]], scheduler: Any, done: Done) ->
         raise DesignError(f"scheduler {scheduler!r} is not a Dask scheduler address "
                           f"(tcp://host:8786): {exc}", field="scheduler") from None
     try:
-        futures = client.map(run_point, [task for _, task in items], pure=False)
-        index_of = {f.key: index for f, (index, _) in zip(futures, items, strict=True)}
+        n_workers = max(1, len(client.scheduler_info().get("workers", {})))
+        chunks = chunked(items, n_workers)
+        futures = client.map(run_points, [[t for _, t in c] for c in chunks], pure=False)
+        index_of = {f.key: [i for i, _ in c] for f, c in zip(futures, chunks, strict=True)}
         try:
             for fut in as_completed(futures):
-                done(index_of[fut.key], fut.result())
+                for index, record in zip(index_of[fut.key], fut.result(), strict=True):
+                    done(index, record)
         except BaseException:
             client.cancel(futures)
             raise
