@@ -1,6 +1,7 @@
 """Time a 1,000-design sweep of the paper's pivot with the beam model.
 
-Run: ``python bench/bench_sweep.py [--jobs 2] [--n 1000] [--geometry layout|outline]``.
+Run: ``python bench/bench_sweep.py [--jobs 2] [--n 1000] [--geometry layout|outline]
+[--scheduler tcp://127.0.0.1:8786]``.
 
 A Latin hypercube over beam_length 0.6-1.4 mm, beam_width 60-140 um and
 n_beams 4-12 around the ``bhushan-tomlin`` preset; each point is the sweep's
@@ -11,7 +12,11 @@ designs 4 elements agree with 16 to 1e-9 (linear k_t), 1.5e-6 (secant) and
 ``--geometry layout`` (default here) takes mass and footprint from the layout
 rectangles; ``outline`` builds and checks the exact outline as well (about
 0.4 s more per design).  The issue's target: 1,000 designs in under 2
-minutes on a 2-core machine with ``--jobs 2``.  Prints designs/s.
+minutes on a 2-core machine with ``--jobs 2`` (issue 13: under 30 s).
+``--scheduler`` runs the points on a Dask cluster instead (start one with
+``dask scheduler`` and ``dask worker tcp://127.0.0.1:8786 --nworkers 2
+--nthreads 1``, with this source tree on the workers' PYTHONPATH); the CPU
+figure then counts this process only.  Prints designs/s.
 """
 
 from __future__ import annotations
@@ -30,6 +35,7 @@ def main() -> None:
     ap.add_argument("--n", type=int, default=1000)
     ap.add_argument("--geometry", default="layout", choices=("layout", "outline"))
     ap.add_argument("--elements", type=int, default=4, help="elements per beam (4)")
+    ap.add_argument("--scheduler", default=None, help="Dask scheduler address")
     args = ap.parse_args()
     variations = {"beam_length": (0.6e-3, 1.4e-3), "beam_width": (60e-6, 140e-6),
                   "n_beams": (4, 12)}
@@ -40,13 +46,14 @@ def main() -> None:
 
     t0, c0 = time.perf_counter(), cpu()
     result = sweep(flexure.bhushan_tomlin(), variations, sample="lhs", n_samples=args.n,
-                   seed=1, jobs=args.jobs, geometry=args.geometry,
+                   seed=1, jobs=args.jobs, geometry=args.geometry, scheduler=args.scheduler,
                    model=flexure.BeamModelOptions(elements_per_beam=args.elements))
     dt, dc = time.perf_counter() - t0, cpu() - c0
     ok = len(result.ok_rows)
     print(f"{args.n} designs ({ok} analysed, {args.n - ok} invalid or not converged) in "
           f"{dt:.1f} s wall with jobs={args.jobs}, geometry={args.geometry}, "
-          f"{args.elements} elements/beam: {args.n / dt:.2f} designs/s "
+          f"{args.elements} elements/beam, scheduler={args.scheduler}: "
+          f"{args.n / dt:.2f} designs/s "
           f"({dc:.1f} s CPU, {dc / args.n * 1e3:.0f} ms CPU per design; "
           f"{args.n / (dc / args.jobs):.2f} designs/s on {args.jobs} idle cores)")
 

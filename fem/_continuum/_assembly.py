@@ -102,14 +102,22 @@ class BlockPattern:
         r = uk // N
         c = uk - r * N
         nind = np.searchsorted(r, np.arange(N + 1))
-        indptr, indices, slots = _block_csr(nind, np.diff(nind), r, c)
+        m = np.diff(nind)
+        indptr, indices, slots = _block_csr(nind, m, r, c)
         self.nnz = int(indptr[-1])
         self.indptr = indptr.astype(idx_t, copy=False)
         self.indices = indices.astype(idx_t, copy=False)
-        slots = slots.astype(idx_t, copy=False)
-        # CSR slot of element-matrix entry (e, a, i, b, j)
-        self.perm = np.ascontiguousarray(
-            slots[inv.reshape(ne, nl, nl)].transpose(0, 1, 3, 2, 4)).reshape(ne, -1)
+        # CSR slot of element-matrix entry (e, a, i, b, j): slots[p, i, j] of the pair p of
+        # (a, b) is base[p] + i stride[p] + j (see _block_csr), written in place instead of
+        # gathering and transposing the (ne, nloc, nloc, 3, 3) slot array
+        p = inv.reshape(ne, nl, nl)
+        base = slots[:, 0, 0].astype(idx_t)[p]  # (ne, nl, nl)
+        stride = (3 * m[r]).astype(idx_t)[p]
+        perm = np.empty((ne, nl, 3, nl, 3), dtype=idx_t)
+        for i in range(3):
+            for j in range(3):
+                np.add(base, i * stride + j, out=perm[:, :, i, :, j])
+        self.perm = perm.reshape(ne, -1)
         # ---- free-free sub-pattern (condensed Dirichlet DOFs) ---------------------------
         # deleting rows and columns keeps the CSR order: the free-free entries are the
         # slots whose row and column are both free, in increasing order
@@ -120,9 +128,14 @@ class BlockPattern:
         keep = rowfree & freed[self.indices]
         self.ff_take = np.flatnonzero(keep).astype(idx_t)
         self.nf = int(freed.sum())
-        cs = np.zeros(self.nnz + 1, dtype=np.int64)
-        np.cumsum(keep, out=cs[1:])
-        self.ff_indptr = np.append(0, cs[indptr[1:]][freed]).astype(idx_t)
+        # kept entries per row (reduceat needs non-empty rows: a node in no element has none)
+        starts = indptr[:-1].astype(np.int64)
+        if self.nnz and np.all(np.diff(indptr) > 0):
+            per_row = np.add.reduceat(keep, starts, dtype=np.int64)
+        else:
+            cs = np.concatenate([[0], np.cumsum(keep, dtype=np.int64)])
+            per_row = cs[indptr[1:]] - cs[starts]
+        self.ff_indptr = np.append(0, np.cumsum(per_row[freed])).astype(idx_t)
         self.ff_indices = newdof[self.indices[self.ff_take]]
 
     def assemble(self, Ke: np.ndarray) -> sp.csr_matrix:
