@@ -104,6 +104,9 @@ class FrameState:
         that the solver evaluated at this state (its last Newton evaluation, slave terms
         with ``lambda F``), kept so that :func:`frame_condensed_stiffness` and
         :func:`frame_modes` need not evaluate it again; None if not recorded.
+    local : LocalState or None
+        The co-rotated frames, local deformations and forces of every element at this
+        state, from the same evaluation (reused by :func:`frame_stresses`).
     """
 
     load_factor: float
@@ -115,6 +118,7 @@ class FrameState:
     substeps: int
     residual: float
     tangent: tuple[_F, _F] | None = field(default=None, repr=False)
+    local: LocalState | None = field(default=None, repr=False)
 
     @property
     def rotation_vectors(self) -> _F:
@@ -437,6 +441,7 @@ def solve_frame_nonlinear(
                 substeps=subs,
                 residual=res_norm,
                 tangent=(loads.forces, cache["k"]),
+                local=cache["loc"],
             )
         )
     return FramePath(tuple(steps))

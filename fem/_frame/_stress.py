@@ -101,12 +101,16 @@ def _end_forces(model: FrameModel, result: FrameResult | FrameState) -> tuple[_F
         return f12[:, :6], np.array(model.lengths), np.array(model.frames), ends
     if isinstance(result, FrameState):
         x, rot = result.positions, result.rotations
-        d, rr, length, _, _ = local_state(
-            x[el[:, 0]], x[el[:, 1]], rot[el], model.frames, model.lengths
-        )
-        fl, _, _ = local_response(
-            d, p["K7"], p["EA"], model.lengths, model.local_strain == "shallow_arch"
-        )
+        loc = result.local  # the solver's own evaluation at this state, if recorded
+        if loc is not None and loc.f.shape == (el.shape[0], 7):
+            fl, rr, length = loc.f, loc.frame, loc.length
+        else:
+            d, rr, length, _, _ = local_state(
+                x[el[:, 0]], x[el[:, 1]], rot[el], model.frames, model.lengths
+            )
+            fl, _, _ = local_response(
+                d, p["K7"], p["EA"], model.lengths, model.local_strain == "shallow_arch"
+            )
         f1 = np.zeros((el.shape[0], 6))
         f1[:, 0] = -fl[:, 0]
         f1[:, 1] = (fl[:, 3] + fl[:, 6]) / length
