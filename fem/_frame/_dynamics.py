@@ -97,12 +97,19 @@ def frame_condensed_stiffness(
     sys, data, _ = _stiffness_data(model, lc, state)
     k_idx = int(np.flatnonzero(sys.indep == node)[0])
     r = 6 * k_idx + np.arange(6)
-    cols = sys.matrix(data)[:, r].toarray()  # (ndof, 6): K_fr and K_rr
+    # Rows and columns r of the CSC data, densely (r is six consecutive DOFs).
+    pat, r0 = sys.pattern, int(r[0])
+    cols = np.zeros((sys.ndof, 6))  # K[:, r]
+    seg = slice(int(pat.indptr[r0]), int(pat.indptr[r0 + 6]))
+    cols[pat.row[seg], pat.col[seg] - r0] = data[seg]
+    in_r = np.flatnonzero((pat.row >= r0) & (pat.row < r0 + 6))
+    rows = np.zeros((6, sys.ndof))  # K[r, :]
+    rows[pat.row[in_r] - r0, pat.col[in_r]] = data[in_r]
     krr = cols[r]
     if sys.free_idx.size == 0:
         return np.asarray(krr, dtype=float)
     kfr = cols[sys.free_idx]
-    krf = sys.matrix(data).tocsr()[r][:, sys.free_idx].toarray()
+    krf = rows[:, sys.free_idx]
     # K_ff on the cached pattern of this support set: banded LU (or SuperLU), which
     # raises ModelError when singular; two steps of iterative refinement, as the
     # network's axial-to-bending stiffness ratio (~1e4) costs the direct solve digits
