@@ -54,8 +54,9 @@ def main() -> None:
           f"{dt:.1f} s wall with jobs={args.jobs}, geometry={args.geometry}, "
           f"{args.elements} elements/beam, scheduler={args.scheduler}: "
           f"{args.n / dt:.2f} designs/s "
-          f"({dc:.1f} s CPU, {dc / args.n * 1e3:.0f} ms CPU per design; "
-          f"{args.n / (dc / args.jobs):.2f} designs/s on {args.jobs} idle cores)")
+          + (f"(this process {dc:.1f} s CPU; the workers' is not counted)" if args.scheduler
+             else f"({dc:.1f} s CPU, {dc / args.n * 1e3:.0f} ms CPU per design; "
+                  f"{args.n / (dc / args.jobs):.2f} designs/s on {args.jobs} idle cores)"))
 
 
 if __name__ == "__main__":
