@@ -26,7 +26,7 @@ carrying the last converged load factor. No unconverged state is ever returned.
 from __future__ import annotations
 
 from collections.abc import Callable, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Any, Literal
 
 import numpy as np
@@ -99,6 +99,14 @@ class FrameState:
         Number of increments used (1 unless the step was cut).
     residual : float, N m
         Final weighted free-residual norm ``||W r_free||``.
+    tangent : tuple of ((n, 6) float, (nnz,) float) or None
+        The dead loads ``F`` (N, N m) and the CSC data of the reduced consistent tangent
+        that the solver evaluated at this state (its last Newton evaluation, slave terms
+        with ``lambda F``), kept so that :func:`frame_condensed_stiffness` and
+        :func:`frame_modes` need not evaluate it again; None if not recorded.
+    local : LocalState or None
+        The co-rotated frames, local deformations and forces of every element at this
+        state, from the same evaluation (reused by :func:`frame_stresses`).
     """
 
     load_factor: float
@@ -109,6 +117,8 @@ class FrameState:
     iterations: int
     substeps: int
     residual: float
+    tangent: tuple[_F, _F] | None = field(default=None, repr=False)
+    local: LocalState | None = field(default=None, repr=False)
 
     @property
     def rotation_vectors(self) -> _F:
@@ -216,6 +226,9 @@ class Evaluator:
         span = np.ptp(model.nodes, axis=0) if model.n_nodes else np.zeros(3)
         self.l_ref = float(np.linalg.norm(span)) or 1.0
         self._chords: _ChordSolver | None = None
+        # No dead load on a slave: the reduced load vector does not depend on the offsets.
+        self._fe = None if np.any(loads.forces[s.slaves]) else s.reduce_nodal(
+            loads.forces, np.zeros((s.slaves.size, 3)))
 
     def update_slaves(self, x: _F, rot: _F) -> None:
         s = self.sys
@@ -311,7 +324,7 @@ class Evaluator:
         fn = s.nodal_element_sum(f)
         off = x[s.slaves] - x[s.slave_master]
         fi = s.reduce_nodal(fn, off)
-        fe = s.reduce_nodal(self.loads.forces, off)
+        fe = s.reduce_nodal(self.loads.forces, off) if self._fe is None else self._fe.copy()
         data = None
         if k is not None:
             s.transform_elements(k, None, off)
@@ -427,6 +440,8 @@ def solve_frame_nonlinear(
                 iterations=iters,
                 substeps=subs,
                 residual=res_norm,
+                tangent=(loads.forces, cache["k"]),
+                local=cache["loc"],
             )
         )
     return FramePath(tuple(steps))
