@@ -13,6 +13,7 @@ when the whole band is below the limit.
 
 from __future__ import annotations
 
+import math
 from collections.abc import Sequence
 from dataclasses import dataclass, field, replace
 from typing import Any
@@ -105,6 +106,11 @@ class StressEstimate:
     finest : PivotAnalysis or None
         The analysis of the finest level, when the study ran it in this process (its
         field is the one written to ``fields.vtu``); None for a mesh-convergence study.
+    nonlinear_scale : float
+        Factor applied to the linear study's value and band for geometric nonlinearity
+        (1: none): the nonlinear beam network's peak over its linear one at the same
+        angle, applied where the two differ by more than :data:`NONLINEAR_THRESHOLD`
+        (issue 11, item 3; :func:`with_nonlinear_scale`).
     """
 
     model: str
@@ -112,21 +118,23 @@ class StressEstimate:
     uncertainty: DiscretisationUncertainty
     note: str
     finest: PivotAnalysis | None = field(default=None, repr=False)
+    nonlinear_scale: float = 1.0
 
     @property
     def value(self) -> float:
-        """Extrapolated peak (the finest level's outside the asymptotic range), Pa."""
-        return self.uncertainty.estimate
+        """Extrapolated peak (the finest level's outside the asymptotic range), times
+        :attr:`nonlinear_scale`, Pa."""
+        return self.uncertainty.estimate * self.nonlinear_scale
 
     @property
     def lower(self) -> float:
         """Lower end of the band, Pa."""
-        return self.uncertainty.lower
+        return self.uncertainty.lower * self.nonlinear_scale
 
     @property
     def upper(self) -> float:
         """Upper end of the band, Pa."""
-        return self.uncertainty.upper
+        return self.uncertainty.upper * self.nonlinear_scale
 
     @property
     def location(self) -> NDArray[np.float64]:
@@ -151,8 +159,10 @@ class StressEstimate:
             "extrapolated_Pa": u.estimate,
             "uncertainty_Pa": u.uncertainty,
             "gci_safety_factor": u.safety_factor,
-            "lower_Pa": u.lower,
-            "upper_Pa": u.upper,
+            "nonlinear_scale": self.nonlinear_scale,
+            "value_Pa": self.value,
+            "lower_Pa": self.lower,
+            "upper_Pa": self.upper,
             "location_m": [float(x) for x in self.location],
             "convergence_note": u.note,
             "note": self.note,
@@ -164,6 +174,28 @@ class StressEstimate:
             out[f"{name}_verdict"] = ("unknown" if strength is None
                                       else judge_below(self, strength))
         return out
+
+
+#: Relative linear-to-nonlinear difference above which the nonlinear figure is used.
+NONLINEAR_THRESHOLD = 0.01
+
+
+def nonlinear_stress_ratio(analysis: PivotAnalysis) -> float | None:
+    """Peak von Mises of a nonlinear beam-network analysis over its linear peak at the
+    same angle (``stress_per_rad_linear x max_rotation``); None if not available."""
+    per_rad = analysis.details.get("stress_per_rad_linear_Pa")
+    if not analysis.nonlinear or not isinstance(per_rad, float) or per_rad <= 0:
+        return None
+    return analysis.peak_von_mises / (per_rad * analysis.max_rotation)
+
+
+def with_nonlinear_scale(estimate: StressEstimate, ratio: float | None) -> StressEstimate:
+    """``estimate`` scaled by ``ratio`` where it differs from 1 by more than
+    :data:`NONLINEAR_THRESHOLD` (a linear fillet study judged at a large angle), else
+    unchanged."""
+    if ratio is None or not math.isfinite(ratio) or abs(ratio - 1) <= NONLINEAR_THRESHOLD:
+        return estimate
+    return replace(estimate, nonlinear_scale=float(ratio))
 
 
 def judge_below(estimate: StressEstimate | None, limit: float) -> str:

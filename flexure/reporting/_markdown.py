@@ -66,11 +66,15 @@ def _fields_text(rep: DesignReport, fields: str | None) -> list[str]:
         "`mirrored_copy` (1 where the solved branch was mirrored to the other).")
     st = rep.stress
     if st is not None:
-        governs = a is st.finest and not st.uncertainty.asymptotic
+        governs = (a is st.finest and not st.uncertainty.asymptotic
+                   and st.nonlinear_scale == 1.0)
         lines += ["", "The verdicts on the stress are judged by the governing refinement "
                   f"study ({st.model} model, {len(st.levels)} levels; see the Verdict): "
                   + ("its levels are not in the asymptotic range, so its figure is this "
                      "finest level's peak, the maximum of this file." if governs else
+                     f"its figure is this linear field's peak scaled by "
+                     f"{st.nonlinear_scale:.4g} for geometric nonlinearity."
+                     if st.nonlinear_scale != 1.0 else
                      "its figure is extrapolated from the levels, which no single mesh's "
                      "field has.")]
     return lines
@@ -168,12 +172,20 @@ def _stress_verdict(rep: DesignReport) -> list[str]:
              else "no observed order")
     out = [
         f"- Governing peak von Mises stress (the figure every verdict below uses): "
-        f"**{_f(st.value, 1e-9, 3)} +- {_f(u.uncertainty, 1e-9, 2)} GPa**, band "
+        f"**{_f(st.value, 1e-9, 3)} +- {_f(u.uncertainty * st.nonlinear_scale, 1e-9, 2)} "
+        "GPa**, band "
         f"{_f(st.lower, 1e-9, 3)}-{_f(st.upper, 1e-9, 3)} GPa{where} ({what} {sizes} um: "
         f"peaks {peaks} GPa; {order}; {u.note}).",
         f"- Y{_sf_text(st, 'yield', m.design_yield_strength)[1:]}; "
         f"{_sf_text(st, 'fatigue', m.fatigue_strength)}.",
     ]
+    if st.nonlinear_scale != 1.0:
+        out.append(f"- Geometric nonlinearity: the study is linear; its value and band are "
+                   f"scaled by {st.nonlinear_scale:.4g}, the nonlinear beam network's peak "
+                   "over its linear one at this angle (they differ by more than 1 %).")
+    elif a.model == "beam" and a.nonlinear:
+        out.append("- Geometric nonlinearity changes the beam network's peak by less than "
+                   "1 % at this angle: the linear study is used as it is.")
     if a.model == "beam":
         out.append(f"- The beam network's own peak is {_f(a.peak_von_mises, 1e-9, 3)} GPa: it "
                    "cannot see the fillets, where the peak is.")

@@ -29,11 +29,14 @@ from flexure.models._options import (
 )
 from flexure.models._results import PivotAnalysis
 from flexure.models._stress import (
+    NONLINEAR_THRESHOLD,
     StressEstimate,
     fillet_stress_study,
     judge_below,
+    nonlinear_stress_ratio,
     safety_factor,
     stress_from_convergence,
+    with_nonlinear_scale,
 )
 from flexure.studies._tolerance import ToleranceAnalysis, check_tolerances, tolerance_analysis
 from flexure.studies._transmission import TransmissionCheck, transmission_check
@@ -350,6 +353,7 @@ class DesignReport:
                 "peak_von_mises_Pa": c.peak_von_mises.tolist(),
                 "strain_energy_J": c.strain_energy.tolist(),
             },
+            "nonlinearity": _nonlinearity(a, self.stress),
             "resonance": res,
             **self._operating(),
             "tolerance": None if self.tolerance is None else self.tolerance.as_dict(),
@@ -382,12 +386,35 @@ def _stress_verdict(stress: StressEstimate | None, limit: float) -> str:
         judge_below(stress, limit)]
 
 
+def claimed_stiffness(analysis: PivotAnalysis) -> tuple[float, str]:
+    """(k_t, which) judged against the paper's k_t: the secant T(max) / max of the
+    nonlinear path where it differs from the small-angle k_t by more than
+    :data:`NONLINEAR_THRESHOLD` (issue 11, item 3), else the small-angle one."""
+    lin, sec = analysis.stiffness_linear, analysis.stiffness_secant
+    if analysis.nonlinear and abs(sec / lin - 1) > NONLINEAR_THRESHOLD:
+        return sec, "secant"
+    return lin, "linear"
+
+
+def _nonlinearity(analysis: PivotAnalysis, stress: StressEstimate | None) -> dict[str, Any]:
+    """The measured linear-to-nonlinear differences and which figure each verdict uses."""
+    ratio = nonlinear_stress_ratio(analysis)
+    return {
+        "threshold": NONLINEAR_THRESHOLD,
+        "stiffness_secant_over_linear": (analysis.stiffness_secant / analysis.stiffness_linear
+                                         if analysis.nonlinear else None),
+        "stiffness_claim_uses": claimed_stiffness(analysis)[1],
+        "stress_nonlinear_over_linear": ratio,
+        "stress_scale_applied": None if stress is None else stress.nonlinear_scale,
+    }
+
+
 def _compare(analysis: PivotAnalysis, res: ResonanceSummary | None,
              stress: StressEstimate | None = None) -> tuple[dict[str, Any], ...]:
     at_60 = math.isclose(analysis.max_rotation, math.radians(60.0), rel_tol=1e-9)
     peak = analysis.peak_von_mises if stress is None else stress.value
     computed = {
-        "stiffness": analysis.stiffness_linear,
+        "stiffness": claimed_stiffness(analysis)[0],
         "torque_at_60deg": analysis.torque_at_max if at_60 else None,
         "peak_stress": peak if at_60 else None,
         "stroke": None if res is None else res.stroke_amplitude,
@@ -414,6 +441,8 @@ def _compare(analysis: PivotAnalysis, res: ResonanceSummary | None,
                            else f"differs by {diff:+.1%}")
                 if abs(diff) <= claim.tolerance:
                     verdict += f" ({diff:+.1%})"
+                if claim.key == "stiffness" and claimed_stiffness(analysis)[1] == "secant":
+                    verdict += " (secant k_t at the design angle: nonlinear by > 1 %)"
         rows.append({"claim": claim.text, "paper": claim.value * s,
                      "computed": None if value is None else value * s,
                      "computed_lower": band[0], "computed_upper": band[1],
@@ -527,6 +556,11 @@ def report(design: PivotDesign, model: ModelOptions | None = None,
         studies.append(solid_stress_study(design, aopt, sopt, analysis=analysis))
     if models is not None:
         studies.append(models.solid_stress)
+    if analysis.model == "beam":
+        # The studies are linear (plate, --compare's solid): judged at the design angle
+        # with the nonlinear beam network's stress ratio where it differs by > 1 %.
+        ratio = nonlinear_stress_ratio(analysis)
+        studies = [with_nonlinear_scale(e, ratio) for e in studies]
     stress = max(studies, key=lambda e: e.upper) if studies else None
     return DesignReport(design=design, summary=summarize(design), analysis=analysis,
                         resonance=res, comparisons=_compare(analysis, res, stress),

@@ -619,3 +619,31 @@ def test_operating_loads_section(paper_report: flexure.DesignReport,
     md = (folder / "report.md").read_text()
     assert "## Under the operating loads" in md and "Mount the drive" in md
     assert (folder / "axis_orbit.png").stat().st_size > 0
+
+
+def test_nonlinear_figures_where_the_difference_exceeds_one_percent(
+        paper_report: flexure.DesignReport) -> None:
+    # Issue 11, item 3.  A leaf across the axis stretches as it turns: at 60 deg its
+    # nonlinear beam network is several times stiffer than its small-angle k_t (the
+    # stretching term of a clamped strip, independent of the plate study).  The report
+    # judges k_t by the secant and scales the linear fillet study by the beam network's
+    # nonlinear / linear peak ratio, and says so; on the paper's pivot both differ by
+    # less than 1 % and nothing is scaled.
+    leaf = flexure.LeafPivot(orientation="across")
+    rep = flexure.report(leaf, with_resonance=False)
+    a, st = rep.analysis, rep.stress
+    assert st is not None and a.stiffness_secant > 1.5 * a.stiffness_linear
+    ratio = a.peak_von_mises / (a.details["stress_per_rad_linear_Pa"] * a.max_rotation)
+    assert abs(ratio - 1) > 0.01
+    assert st.nonlinear_scale == pytest.approx(ratio, rel=1e-12)
+    assert st.upper == pytest.approx(st.uncertainty.upper * ratio, rel=1e-12)
+    row = next(c for c in rep.comparisons if c["claim"].startswith("k_t"))
+    assert row["computed"] == pytest.approx(a.stiffness_secant * 1e6) and "secant" in row["verdict"]
+    data = json.loads(report_json(rep))
+    assert data["nonlinearity"]["stiffness_claim_uses"] == "secant"
+    assert data["stress"]["upper_Pa"] == pytest.approx(st.upper)
+    p = paper_report.analysis
+    assert abs(p.stiffness_secant / p.stiffness_linear - 1) < 0.01
+    assert paper_report.stress is not None and paper_report.stress.nonlinear_scale == 1.0
+    paper_row = next(c for c in paper_report.comparisons if c["claim"].startswith("k_t"))
+    assert paper_row["computed"] == pytest.approx(p.stiffness_linear * 1e6)
