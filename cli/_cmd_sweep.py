@@ -77,6 +77,9 @@ def _sweep_arguments(p: argparse.ArgumentParser) -> None:
                    help="also the steady-state stroke (paper eq. 1-2, paper set-up)")
     p.add_argument("--target-amplitude", metavar="ANGLE",
                    help="with --resonance: also the resonant mass for this amplitude")
+    p.add_argument("--fillet-stress", action="store_true",
+                   help="also the plate model's peak stress at the fillets per point "
+                        "(~1-2 s a point; the beam network's stress cannot see them)")
     p.add_argument("--geometry", default="outline", choices=("outline", "layout"),
                    help="mass and footprint from the exact outline (default) or the layout")
     add_quiet_argument(p)
@@ -223,7 +226,8 @@ def _sweep(args: argparse.Namespace) -> int:
     with progress_for(args) as progress:
         result = sweep(design, variations, sample=args.sample, n_samples=args.samples,
                        seed=args.seed, options=options, resonance=res_opts,
-                       geometry=args.geometry, jobs=args.jobs, cache_dir=args.cache,
+                       geometry=args.geometry, fillet_stress=args.fillet_stress,
+                       jobs=args.jobs, cache_dir=args.cache,
                        progress=progress, scheduler=args.scheduler)
     if args.out:
         out = Path(args.out)
@@ -259,7 +263,10 @@ def _num(value: float | None, scale: float, fmt: str) -> str:
 def _print_sweep(result: SweepResult) -> None:
     names = list(result.variations)
     heads = [f"{n} (mm)" if result.kinds[n] == "length" else n for n in names]
-    cols = ["k_t uNm/rad", "k_sec uNm/rad", "sigma MPa", "SF fat", "mass mg", "footprint mm"]
+    fillets = result.settings.fillet_stress
+    cols = ["k_t uNm/rad", "k_sec uNm/rad", "sigma beam MPa", "SF fat beam",
+            *(["sigma fillet MPa", "SF fat fillet"] if fillets else []), "mass mg",
+            "footprint mm"]
     res = result.settings.resonance is not None
     if res:
         cols += ["stroke deg", "freq Hz"]
@@ -272,6 +279,8 @@ def _print_sweep(result: SweepResult) -> None:
               f"{r.footprint_width * 1e3:.3g}x{r.footprint_height * 1e3:.3g}")
         vals = [_num(r.stiffness_linear, 1e6, ".4g"), _num(r.stiffness_secant, 1e6, ".4g"),
                 _num(r.peak_von_mises, 1e-6, ".4g"), _num(r.fatigue_safety_factor, 1, ".3g"),
+                *([_num(r.fillet_peak_von_mises, 1e-6, ".4g"),
+                   _num(r.fillet_fatigue_safety_factor, 1, ".3g")] if fillets else []),
                 _num(r.mass, 1e6, ".4g"), fp]
         if res:
             vals += [_num(r.stroke_amplitude, 180 / math.pi, ".4g"),

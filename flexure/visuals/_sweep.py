@@ -93,7 +93,11 @@ def plot_sweep(result: SweepLike, path: str | os.PathLike[str]) -> Path:
     names = list(result.variations)
     k_lin = result.column("stiffness_linear") * 1e6
     k_sec = result.column("stiffness_secant") * 1e6
-    stress = result.column("peak_von_mises") / 1e6
+    fillet = result.column("fillet_peak_von_mises") / 1e6
+    on_fillets = bool(np.any(np.isfinite(fillet)))
+    stress = fillet if on_fillets else result.column("peak_von_mises") / 1e6
+    model = ("plate model at the fillets, one mesh" if on_fillets
+             else "beam network: no fillet concentration")
     fig = Figure(figsize=(4.6 * len(names), 7.2), layout="constrained")
     axes = fig.subplots(2, len(names), squeeze=False, sharey="row")
     mat = result.base_design.material
@@ -135,7 +139,7 @@ def plot_sweep(result: SweepLike, path: str | os.PathLike[str]) -> Path:
         top.grid(alpha=0.3)
         bottom.grid(alpha=0.3)
     axes[0, 0].set_ylabel("k_t (uN*m/rad): linear o, secant at max x")
-    axes[1, 0].set_ylabel(f"peak von Mises to {angle:.4g} deg (MPa)")
+    axes[1, 0].set_ylabel(f"peak von Mises to {angle:.4g} deg (MPa)\n({model})")
     axes[1, 0].legend(fontsize="x-small", loc="best")
     n_bad = len(result.rows) - len(result.ok_rows)
     fig.suptitle(f"sweep of {result.base_design.kind} pivot: {len(result.rows)} points"

@@ -143,14 +143,14 @@ def test_csv_json_and_plot_files(tmp_path) -> None:
     with csv_path.open(newline="") as fh:
         rows = list(csv.DictReader(fh))
     header = list(rows[0])
-    for name in ("length_m", "temper", "stiffness_linear_Nm_per_rad", "peak_von_mises_Pa",
+    for name in ("length_m", "temper", "stiffness_linear_Nm_per_rad", "peak_von_mises_beam_Pa",
                  "torque_at_max_Nm", "mass_kg", "footprint_width_m", "status", "error"):
         assert name in header
     assert len(rows) == 4 and float(rows[2]["length_m"]) == 3e-3
     # Full precision in the file: the float read back is the float computed.
     assert float(rows[0]["stiffness_linear_Nm_per_rad"]) == result.rows[0].stiffness_linear
     # Annealed 301 has no fatigue data: the column is empty, not invented.
-    assert rows[1]["temper"] == "annealed" and rows[1]["fatigue_safety_factor"] == ""
+    assert rows[1]["temper"] == "annealed" and rows[1]["fatigue_safety_factor_beam"] == ""
     # Torsion bar k_t = G J / L within the beam model's Saint-Venant J (0.5 %).
     from flexure.design._summary import rectangle_torsion_constant
 

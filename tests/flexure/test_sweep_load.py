@@ -60,3 +60,45 @@ def test_unknown_keys_and_wrong_files_are_refused(written, tmp_path) -> None:
     broken.write_text(path.read_text()[:100])
     with pytest.raises(flexure.DesignError, match="not valid JSON"):
         flexure.load_sweep(broken)
+
+
+def test_files_from_before_the_stress_columns_named_their_model(written, tmp_path) -> None:
+    # Sweep files written before issue 11 had "peak_von_mises_Pa" etc. for the beam
+    # network's stress; they still read back into the same rows.
+    result, path = written
+    data = json.loads(path.read_text())
+    for row in data["rows"]:
+        for new, old in (("peak_von_mises_beam_Pa", "peak_von_mises_Pa"),
+                         ("fatigue_safety_factor_beam", "fatigue_safety_factor")):
+            row[old] = row.pop(new)
+    old_file = tmp_path / "old.json"
+    old_file.write_text(json.dumps(data))
+    back = flexure.load_sweep(old_file)
+    np.testing.assert_array_equal(back.column("peak_von_mises"),
+                                  result.column("peak_von_mises"))
+    np.testing.assert_array_equal(back.column("fatigue_safety_factor"),
+                                  result.column("fatigue_safety_factor"))
+
+
+def test_fillet_stress_per_point_and_named_columns(tmp_path) -> None:
+    # Issue 11, item 5: the beam network cannot see the fillets; with fillet_stress each
+    # point also gets the plate's peak at the fillets.  On the paper's pivot that is the
+    # report's r/4 level, inside the report's governing band (the three-level study, an
+    # independent run of the plate) and well above the beam network's peak (the fillet
+    # concentration, ~1.7x in the README).
+    paper = flexure.bhushan_tomlin()
+    result = flexure.sweep(paper, {"beam_length": [paper.beam_length]},
+                           options=CHEAP, geometry="layout", fillet_stress=True)
+    row = result.rows[0]
+    assert row.ok and row.fillet_peak_von_mises is not None and row.peak_von_mises
+    rep = flexure.report(paper, with_resonance=False)
+    assert rep.stress is not None
+    assert rep.stress.lower <= row.fillet_peak_von_mises <= rep.stress.upper
+    assert row.fillet_peak_von_mises > 1.4 * row.peak_von_mises
+    m = paper.material
+    assert row.fillet_fatigue_safety_factor == pytest.approx(
+        m.fatigue_strength / row.fillet_peak_von_mises)
+    header = result.to_csv(tmp_path / "s.csv").read_text().splitlines()[0].split(",")
+    assert {"peak_von_mises_beam_Pa", "peak_von_mises_plate_fillets_Pa",
+            "fatigue_safety_factor_plate_fillets"} <= set(header)
+    assert "peak_von_mises_Pa" not in header  # every stress column names its model

@@ -23,7 +23,7 @@ from typing import Any
 from flexure._errors import DesignError
 from flexure.design._file import design_from_dict
 from flexure.io._files import strip_unit_keys
-from flexure.studies.sweeps._point import METRICS, PointSettings
+from flexure.studies.sweeps._point import LEGACY_HEADERS, METRICS, PointSettings
 from flexure.studies.sweeps._space import field_kinds
 from flexure.studies.sweeps._sweep import SweepResult, SweepRow, value_column
 
@@ -100,7 +100,8 @@ def sweep_from_dict(data: Mapping[str, Any]) -> SweepResult:
         if not isinstance(r, Mapping):
             raise DesignError(f"sweep file: row {i} is not a table", field="rows")
         values = {n: r[value_column(n, kinds[n])] for n in variations}
-        metrics = {attr: r.get(col) for attr, col in METRICS.items()}
+        metrics = {attr: r.get(col, r.get(LEGACY_HEADERS.get(col, col)))
+                   for attr, col in METRICS.items()}
         rows.append(SweepRow(index=int(r["index"]), values=values, status=str(r["status"]),
                              error=str(r.get("error") or ""), design=r.get("design"),
                              **metrics))

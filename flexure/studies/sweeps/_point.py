@@ -34,16 +34,22 @@ from flexure.models._dispatch import analyze
 from flexure.models._options import AnalysisOptions, BeamModelOptions
 from flexure.studies.sweeps._space import point_design
 
-__all__ = ["METRICS", "PointSettings", "PointTask", "code_version", "point_key", "run_point"]
+__all__ = ["LEGACY_HEADERS", "METRICS", "PointSettings", "PointTask", "code_version",
+           "point_key", "run_point"]
 
 #: Metric name -> column header with its unit (the CSV and JSON keys).
 METRICS: dict[str, str] = {
     "stiffness_linear": "stiffness_linear_Nm_per_rad",
     "stiffness_secant": "stiffness_secant_Nm_per_rad",
     "torque_at_max": "torque_at_max_Nm",
-    "peak_von_mises": "peak_von_mises_Pa",
-    "yield_safety_factor": "yield_safety_factor",
-    "fatigue_safety_factor": "fatigue_safety_factor",
+    # The beam network's stress (beam centre lines: no fillet concentration; the
+    # headers name the model), and with ``fillet_stress`` the plate's at the fillets.
+    "peak_von_mises": "peak_von_mises_beam_Pa",
+    "yield_safety_factor": "yield_safety_factor_beam",
+    "fatigue_safety_factor": "fatigue_safety_factor_beam",
+    "fillet_peak_von_mises": "peak_von_mises_plate_fillets_Pa",
+    "fillet_yield_safety_factor": "yield_safety_factor_plate_fillets",
+    "fillet_fatigue_safety_factor": "fatigue_safety_factor_plate_fillets",
     "mass": "mass_kg",
     "footprint_width": "footprint_width_m",
     "footprint_height": "footprint_height_m",
@@ -55,6 +61,11 @@ METRICS: dict[str, str] = {
     "resonant_mass": "resonant_mass_kg",
     "mass_for_target": "mass_for_target_kg",
 }
+
+#: Headers of files written before the stress columns named their model.
+LEGACY_HEADERS = {"peak_von_mises_beam_Pa": "peak_von_mises_Pa",
+                  "yield_safety_factor_beam": "yield_safety_factor",
+                  "fatigue_safety_factor_beam": "fatigue_safety_factor"}
 
 Geometry = Literal["outline", "layout"]
 
@@ -74,12 +85,18 @@ class PointSettings:
         minimum-feature check) for the mass and footprint, as the report does;
         ``"layout"``: take them from the layout rectangles (about 0.1 % low in
         area: no fillets; about 0.4 s per design cheaper, no outline check).
+    fillet_stress : bool
+        Also the peak von Mises at the fillets from the linear plate model with the
+        fillets refined (the report's middle level, fillet elements a quarter of the
+        radius: one mesh, no uncertainty band), scaled by the beam network's nonlinear
+        / linear stress ratio where it differs by more than 1 %; about 1-2 s a point.
     """
 
     options: AnalysisOptions
     model: BeamModelOptions
     resonance: ResonanceOptions | None = None
     geometry: Geometry = "outline"
+    fillet_stress: bool = False
 
 
 @dataclass(frozen=True)
@@ -153,6 +170,25 @@ def _record(status: str, error: str, design: dict[str, Any] | None,
             "metrics": {k: _finite(metrics.get(k)) for k in METRICS}}
 
 
+def _fillet_metrics(design: PivotDesign, options: AnalysisOptions,
+                    beam: Any) -> dict[str, float | None]:
+    """The plate's fillet peak (nonlinear-scaled as the report does) and its factors."""
+    from flexure.models._options import PlateModelOptions
+    from flexure.models._stress import NONLINEAR_THRESHOLD, nonlinear_stress_ratio
+
+    plate = analyze(design, PlateModelOptions(),
+                    dataclasses.replace(options, drift=False, n_modes=0))
+    ratio = nonlinear_stress_ratio(beam)
+    scale = ratio if ratio is not None and abs(ratio - 1) > NONLINEAR_THRESHOLD else 1.0
+    peak = plate.peak_von_mises * scale
+    m = design.material
+    return {"fillet_peak_von_mises": peak,
+            "fillet_yield_safety_factor": (None if m.design_yield_strength is None
+                                           else m.design_yield_strength / peak),
+            "fillet_fatigue_safety_factor": (None if m.fatigue_strength is None
+                                             else m.fatigue_strength / peak)}
+
+
 def run_point(task: PointTask) -> dict[str, Any]:
     """Analyse one point; return ``{"status", "error", "design", "metrics"}`` (JSON-ready).
 
@@ -184,6 +220,9 @@ def run_point(task: PointTask) -> dict[str, Any]:
             yield_safety_factor=a.yield_safety_factor,
             fatigue_safety_factor=a.fatigue_safety_factor, axis_drift=a.axis_drift,
             first_mode=a.modes_hz[0] if a.modes_hz else None)
+        if s.fillet_stress and design.fillet_radius > 0:
+            stage = "fillet stress"
+            metrics.update(_fillet_metrics(design, s.options, a))
         if s.resonance is not None:
             stage = "resonance"
             r = resonance(a, s.resonance)

@@ -79,7 +79,13 @@ class SweepRow:
         Small-angle k_t and T(max) / max.
     torque_at_max : float, N*m
     peak_von_mises : float, Pa
+        The beam network's (beam centre lines: no fillet concentration).
     yield_safety_factor, fatigue_safety_factor : float
+        From ``peak_von_mises``.
+    fillet_peak_von_mises : float, Pa
+        With ``fillet_stress``: the linear plate's peak at the fillets (one mesh,
+        fillet elements r/4), scaled for nonlinearity where it exceeds 1 %.
+    fillet_yield_safety_factor, fillet_fatigue_safety_factor : float
     mass : float, kg
         Mass of the pivot.
     footprint_width, footprint_height : float, m
@@ -105,6 +111,9 @@ class SweepRow:
     peak_von_mises: float | None = None
     yield_safety_factor: float | None = None
     fatigue_safety_factor: float | None = None
+    fillet_peak_von_mises: float | None = None
+    fillet_yield_safety_factor: float | None = None
+    fillet_fatigue_safety_factor: float | None = None
     mass: float | None = None
     footprint_width: float | None = None
     footprint_height: float | None = None
@@ -254,7 +263,7 @@ def sweep(base_design: PivotDesign, variations: Mapping[str, Any], *, sample: st
           options: AnalysisOptions = SWEEP_OPTIONS,
           model: BeamModelOptions | None = None,
           resonance: ResonanceOptions | None = None,
-          geometry: Geometry = "outline",
+          geometry: Geometry = "outline", fillet_stress: bool = False,
           jobs: int = 1, cache_dir: str | os.PathLike[str] | None = None,
           progress: Progress | None = None, scheduler: Any = None) -> SweepResult:
     """Analyse a family of designs obtained by varying fields of a base design.
@@ -283,6 +292,9 @@ def sweep(base_design: PivotDesign, variations: Mapping[str, Any], *, sample: st
     geometry : {"outline", "layout"}
         Mass and footprint from the exact outline (default; also checks the
         minimum feature) or from the layout rectangles (faster).
+    fillet_stress : bool
+        Also the plate model's peak stress at the fillets per point
+        (:class:`PointSettings`; the beam network's columns cannot see the fillets).
     jobs : int
         Worker processes (``concurrent.futures.ProcessPoolExecutor``); 1 runs
         in this process.
@@ -319,7 +331,8 @@ def sweep(base_design: PivotDesign, variations: Mapping[str, Any], *, sample: st
     kinds = {n: field_kinds(base_design)[n] for n in varied}
     points = make_points(base_design, varied, sample, n_samples, seed)
     settings = PointSettings(options=options, model=model or BeamModelOptions(),
-                             resonance=resonance, geometry=geometry)
+                             resonance=resonance, geometry=geometry,
+                             fillet_stress=bool(fillet_stress))
     tasks = [PointTask(base_design, p, settings) for p in points]
     cache = PointCache(cache_dir) if cache_dir is not None else None
     keys = [point_key(t) for t in tasks] if cache is not None else []
