@@ -26,6 +26,7 @@ _EXPORTS = {
         "AnalysisOptions", "BeamModelOptions", "ContinuumModelOptions", "ModelOptions",
         "PlateModelOptions", "SolidModelOptions"
     ),
+    "flexure.models._pad_spring": ("PARASITIC_DOFS", "PadSpring", "pad_spring"),
     "flexure.models._results": ("PivotAnalysis", "StressField", "StrokeCurve"),
 }
 
@@ -49,6 +50,7 @@ if TYPE_CHECKING:
         PlateModelOptions,
         SolidModelOptions,
     )
+    from flexure.models._pad_spring import PARASITIC_DOFS, PadSpring, pad_spring
     from flexure.models._results import PivotAnalysis, StressField, StrokeCurve
 else:
     __all__, __getattr__, __dir__ = lazy_exports(globals(), _EXPORTS)

@@ -1,0 +1,163 @@
+"""Reduced-order stroke model (flexure.dynamics.reduced_stroke, flexure.models.pad_spring).
+
+References: (1) paper eq. (1) (Bhushan & Tomlin), the ideal hinge, as solved by
+``steady_state`` (itself checked against an independent transcription of eq. 1 in
+tests/dynamics/test_paper_stroke.py); (2) the closed-form steady-state frequency response
+of the linearised eq. (1), and of the linear two-degree-of-freedom system (θ, u_z) written
+out by hand below (Lagrange's equations of a point mass on an arm of a translating, spring-
+mounted pad; e.g. Meirovitch, *Fundamentals of Vibrations*, §4, harmonic response
+X = (K − ω²M + iωC)⁻¹ F); (3) the quasi-static beam network of
+``flexure.models.operating_response`` under the pad loads of the same stroke; (4) the work
+theorem: on a periodic orbit of a system with a conservative spring the drive's work
+equals the dissipated work; (5) the implicit-function theorem on the free rotation path,
+S_wθ = −K dw₀/dθ.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from flexure import DesignError
+from flexure.design import preset
+from flexure.dynamics import (
+    StrokeParameters,
+    pad_loads,
+    reduced_stroke,
+    steady_state,
+    torque_curve,
+)
+from flexure.models import PadSpring, analyze, operating_response, pad_spring
+from flexure.models._operating import OperatingCheckOptions
+from flexure.models._options import BeamModelOptions
+
+MOUNTINGS = ("drive-normal", "drive-in-plane")
+
+
+@pytest.fixture(scope="module")
+def paper():
+    """The paper's pivot: design, stroke parameters with its T(θ), its pad spring (±75°)."""
+    d = preset("bhushan-tomlin")
+    a = analyze(d)
+    params = StrokeParameters(stiffness=torque_curve(a), extra_inertia=a.rotary_inertia or 0.0)
+    return d, params, pad_spring(d, math.radians(75.0))
+
+
+def test_pad_spring_obeys_the_tangent(paper):
+    """The tabulated drift and the tangent agree: S_wθ = −K dw₀/dθ (implicit-function
+    theorem on the free path) to 1e-5 of |S_wθ| (measured 3e-8 with 13 Chebyshev angles)."""
+    _, _, spring = paper
+    assert spring.consistency() < 1e-5
+
+
+@pytest.mark.parametrize("mounting", MOUNTINGS)
+def test_rigid_hinge_is_eq1(paper, mounting):
+    """Axis held (no drift), parasitic stiffness x 1e6: eq. (1)'s amplitude to 1e-6
+    (measured 3e-9 / 3e-8), the axis fixed to 1 nm, the drive's work to 1e-6."""
+    _, params, spring = paper
+    ref = steady_state(params)
+    r = reduced_stroke(None, params, mounting, spring=spring.rigid(1e6))
+    assert r.stroke_amplitude == pytest.approx(ref.amplitude, rel=1e-6, abs=0.0)
+    assert r.peak_wander < 1e-9
+    assert r.input_work == pytest.approx(ref.input_work, rel=1e-6, abs=0.0)
+
+
+def _stiff_spring(k_z: float = 1e9) -> PadSpring:
+    """Uniform pad tangent: stiff in every parasitic direction but u_z (N/m, N m/rad)."""
+    return PadSpring.uniform(np.diag([1e9, 1e9, k_z, 0.0, 1e3, 1e3]))
+
+
+@pytest.mark.parametrize("ratio", [0.6, 1.0, 1.4])
+def test_linear_single_dof_frequency_response(ratio):
+    """Small drive (z_max = 10 nm), linear T = k θ, rigid pad: the amplitude is the closed
+    form |Z (m L ω² − i b L_w ω) / (k − I ω² + i b L_w² ω)| to 1e-6 (θ ~ 1e-5 rad: the
+    cos θ and centripetal terms are O(θ²); measured 7e-10)."""
+    k, m, arm, lw, b, z0, i_x = 20e-6, 2e-6, 2.5e-3, 4.4e-3, 4e-3, 1e-8, 3e-13
+    inertia = m * arm**2 + i_x
+    f = ratio * math.sqrt(k / inertia) / (2 * math.pi)
+    params = StrokeParameters(z_max=z0, mass=m, arm=arm, stiffness=k, wing_arm=lw, damping=b,
+                              frequency=f, extra_inertia=i_x)
+    w = 2 * math.pi * f
+    closed = abs(z0 * complex(m * arm * w**2, -b * lw * w)
+                 / complex(k - inertia * w**2, b * lw**2 * w))
+    r = reduced_stroke(None, params, "drive-normal", spring=_stiff_spring())
+    assert r.stroke_amplitude == pytest.approx(closed, rel=1e-6, abs=0.0)
+    assert r.frequency == pytest.approx(f, rel=1e-14)
+
+
+@pytest.mark.parametrize("ratio", [0.7, 1.0, 1.3])
+def test_linear_two_dof_frequency_response(ratio):
+    """Drive normal to the sheet, pad soft along the drive (u_z, k_z with the parasitic
+    resonance ~2.4x the stroke's): linearised at θ = 0 the mass sits at z = u_z + L θ, so
+    M = m [[L², L], [L, 1]] + diag(I_x, 0), C = b [[L_w², L_w], [L_w, 1]], K = diag(k, k_z),
+    F = Z (m ω² L − i b ω L_w, m ω² − i b ω); θ and u_z first-harmonic amplitudes to 1e-5
+    (measured 1e-12 and 1e-9)."""
+    k, m, arm, lw, b, z0, i_x = 20e-6, 2e-6, 2.5e-3, 4.4e-3, 4e-3, 1e-8, 3e-13
+    k_z = 20.0  # N/m
+    inertia = m * arm**2 + i_x
+    f = ratio * math.sqrt(k / inertia) / (2 * math.pi)
+    w = 2 * math.pi * f
+    mm = m * np.array([[arm**2, arm], [arm, 1.0]]) + np.diag([i_x, 0.0])
+    cc = b * np.array([[lw**2, lw], [lw, 1.0]])
+    kk = np.diag([k, k_z])
+    force = z0 * (m * w**2 * np.array([arm, 1.0]) - 1j * w * b * np.array([lw, 1.0]))
+    x = np.linalg.solve(kk - w**2 * mm + 1j * w * cc, force)
+    params = StrokeParameters(z_max=z0, mass=m, arm=arm, stiffness=k, wing_arm=lw, damping=b,
+                              frequency=f, extra_inertia=i_x)
+    r = reduced_stroke(None, params, "drive-normal", spring=_stiff_spring(k_z))
+    assert r.stroke_amplitude == pytest.approx(abs(x[0]), rel=1e-5, abs=0.0)
+    first = 2.0 * abs(np.fft.rfft(r.orbit[:, 2])[1]) / r.orbit.shape[0]  # first harmonic
+    assert first == pytest.approx(abs(x[1]), rel=1e-5, abs=0.0)
+    # without the coupling (eq. 1) the amplitude would be off by more than the tolerance
+    assert abs(r.ideal_pivot_amplitude_error) > 1e-3
+
+
+@pytest.mark.parametrize("mounting", MOUNTINGS)
+def test_energy_balance(paper, mounting):
+    """Paper's pivot, full coupling: input work = dissipated work to 1e-8 (measured 9e-13)."""
+    _, params, spring = paper
+    r = reduced_stroke(None, params, mounting, spring=spring)
+    assert r.dissipated_work > 0
+    assert r.input_work == pytest.approx(r.dissipated_work, rel=1e-8, abs=0.0)
+
+
+@pytest.mark.parametrize("mounting", MOUNTINGS)
+def test_quasi_static_limit_is_operating_response(paper, mounting):
+    """Parasitic inertia dropped: the orbit is the beam network's quasi-static wander under
+    the pad loads of the same stroke (operating_response, 16 phases), to 5 % of the peak
+    wander (the spring is quadratic in the wander about the free path, the network
+    stiffens under load: ~2.5 % at 90 um; measured 1.6 % drive-normal, 3.7 % in-plane)."""
+    d, params, spring = paper
+    r = reduced_stroke(None, params, mounting, spring=spring, quasi_static=True)
+    idx = np.arange(0, r.time.size, r.time.size // 16)
+    loads = pad_loads(r.parameters, r.time[idx], r.angle[idx], r.rate[idx],
+                      r.acceleration[idx], mounting=mounting)
+    ref = operating_response(d, loads.angle, loads.force, loads.moment,
+                             options=OperatingCheckOptions(phases=None, unloaded=False),
+                             model_options=BeamModelOptions(elements_per_beam=4))
+    err = np.max(np.linalg.norm(r.orbit[idx] - ref.pad_displacement, axis=1))
+    assert ref.peak_wander > 50e-6
+    assert err <= 0.05 * ref.peak_wander
+
+
+def test_orbit_beyond_the_table_is_refused():
+    """A spring tabulated to ±20° does not answer for a ±57° stroke."""
+    params = StrokeParameters()
+    spring = PadSpring.uniform(np.diag([1e9, 1e9, 1e9, 0.0, 1e3, 1e3]), math.radians(20.0))
+    with pytest.raises(DesignError, match="table"):
+        reduced_stroke(None, params, spring=spring)
+
+
+def test_bad_inputs():
+    params = StrokeParameters()
+    with pytest.raises(DesignError) as exc:
+        reduced_stroke(None, params, "sideways", spring=_stiff_spring())
+    assert exc.value.field == "mounting"
+    with pytest.raises(DesignError) as exc:
+        reduced_stroke(None, params)
+    assert exc.value.field == "design"
+    with pytest.raises(DesignError) as exc:
+        pad_spring(preset("bhushan-tomlin"), max_angle=2.0)
+    assert exc.value.field == "max_angle"
