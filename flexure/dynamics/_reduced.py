@@ -77,8 +77,10 @@ TWO_PI = 2.0 * math.pi
 #: Collocation points of the first and of the finest resolution.
 FIRST_POINTS, MAX_POINTS = 64, 256
 #: Resolution: the harmonics above n/4 of every scaled coordinate (θ, φ in rad, u / L)
-#: sum below this (with L = 2.5 mm, 0.25 nm of wander).
-RESOLUTION_TOL = 1e-7
+#: sum below this (with L = 2.5 mm, 2.5 nm of wander; 1e-6 rad of stroke).
+RESOLUTION_TOL = 1e-6
+#: Peak tilt (rad) and peak wander (in units of L) beyond which a result carries a note.
+TILT_LIMIT, WANDER_LIMIT = 0.1, 0.1
 #: Default table range: the eq. (1) amplitude times this, at least 30°, at most 90°.
 RANGE_MARGIN = 1.3
 
@@ -122,6 +124,12 @@ class ReducedStroke:
     points : int
         Collocation points of the converged orbit.
     spring : PadSpring
+    note : str
+        Empty, or why the figures are doubtful: a peak tilt above :data:`TILT_LIMIT`
+        (the tilt kinematics are first order) or a peak wander above
+        :data:`WANDER_LIMIT` times L (the spring is quadratic about the free path: on
+        the paper's pivot the beam network's quasi-static wander differs by 3.7 % at
+        0.05 L).
     """
 
     model: str
@@ -144,6 +152,7 @@ class ReducedStroke:
     iterations: int
     points: int
     spring: PadSpring
+    note: str = ""
 
 
 class _System:
@@ -426,6 +435,15 @@ def reduced_stroke(design: PivotDesign | None, params: StrokeParameters,
     p_in, p_d = sys.powers(np.arange(mw) * (TWO_PI / mw), yf, ydf, yddf)
     period = TWO_PI / omega
     orbit = q[:, 1:4]
+    wander = float(np.max(np.linalg.norm(orbit, axis=1)))
+    tilt = float(np.max(np.abs(q[:, 4:6])))
+    notes = []
+    if tilt > TILT_LIMIT:
+        notes.append(f"peak tilt {tilt:.3g} rad > {TILT_LIMIT:g} rad: the tilt kinematics are "
+                     "first order")
+    if wander > WANDER_LIMIT * p.arm:
+        notes.append(f"peak wander {wander * 1e6:.4g} um > {WANDER_LIMIT:g} L: the spring is "
+                     "quadratic about the free rotation path; check with the frame model")
     return ReducedStroke(
         model="reduced-quasi-static" if quasi_static else "reduced", mounting=mounting,
         parameters=p, frequency=p.drive_frequency, stroke_amplitude=amp,
@@ -433,6 +451,7 @@ def reduced_stroke(design: PivotDesign | None, params: StrokeParameters,
         ideal_pivot_amplitude_error=ideal.amplitude / amp - 1.0,
         time=np.arange(ms, dtype=np.float64) * (period / ms), angle=q[:, 0].copy(),
         rate=th_d[1] * omega, acceleration=th_d[2] * omega**2, orbit=orbit.copy(),
-        tilt=q[:, 4:6].copy(), peak_wander=float(np.max(np.linalg.norm(orbit, axis=1))),
+        tilt=q[:, 4:6].copy(), peak_wander=wander,
         input_work=float(np.mean(p_in)) * period, dissipated_work=float(np.mean(p_d)) * period,
-        residual=max(step, tail), iterations=total, points=int(y.shape[0]), spring=spring)
+        residual=max(step, tail), iterations=total, points=int(y.shape[0]), spring=spring,
+        note="; ".join(notes))
