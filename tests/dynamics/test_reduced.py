@@ -161,3 +161,57 @@ def test_bad_inputs():
     with pytest.raises(DesignError) as exc:
         pad_spring(preset("bhushan-tomlin"), max_angle=2.0)
     assert exc.value.field == "max_angle"
+
+
+def _spectral_derivatives(x: np.ndarray, period: float) -> tuple[np.ndarray, np.ndarray]:
+    """First and second time derivatives of periodic samples x (m, ...) over one period."""
+    m = x.shape[0]
+    k = np.fft.rfftfreq(m, d=1.0 / m) * (2 * math.pi / period)
+    spec = np.fft.rfft(x, axis=0)
+    shape = (-1,) + (1,) * (x.ndim - 1)
+    kk = k.reshape(shape)
+    d1 = 1j * kk * spec
+    d1[-1] = 0.0  # Nyquist
+    return np.fft.irfft(d1, m, axis=0), np.fft.irfft(-(kk**2) * spec, m, axis=0)
+
+
+@pytest.mark.parametrize("mounting", MOUNTINGS)
+def test_large_stroke_obeys_newton_euler(mounting):
+    """±60°-class stroke on a soft, coupled, uniform pad spring (no drift): the orbit obeys
+    the Newton-Euler equations of the pad + point mass written independently here,
+    m a = −K_uu u + F_wing and (L ê_r × m a)_x + I_x θ̈ = −k θ + (L_w ê_r × F_wing)_x,
+    with a = ü + L (θ̈ ê_θ − θ̇² ê_r) + z̈ ê_d and F_wing = −b (v_w · ê_θ) ê_θ, to 3e-6 of
+    m L ω² (force) and k (torque per rad), the orbit's resolution (harmonics above n/4
+    below 1e-6; measured 4e-7 / 1e-8; the pad's own acceleration m ü is 7 / 16 % of
+    m L ω²); the tilts are held stiff."""
+    k_uu = np.array([[1500.0, 0.0, 0.0], [0.0, 1000.0, 250.0], [0.0, 250.0, 300.0]])  # N/m
+    stiff = np.zeros((6, 6))
+    stiff[:3, :3] = k_uu
+    stiff[4, 4] = stiff[5, 5] = 1e3
+    i_x = 3e-13
+    params = StrokeParameters(extra_inertia=i_x).resolved()
+    r = reduced_stroke(None, params, mounting, spring=PadSpring.uniform(stiff))
+    assert r.stroke_amplitude > math.radians(45.0)
+    assert np.max(np.abs(r.tilt)) < 1e-9
+    period = 1.0 / r.frequency
+    th, u = r.angle, r.orbit
+    th_d, th_dd = _spectral_derivatives(th, period)
+    u_d, u_dd = _spectral_derivatives(u, period)
+    if mounting == "drive-normal":
+        e0, d = np.array([0.0, 1.0, 0.0]), np.array([0.0, 0.0, 1.0])
+    else:
+        e0, d = np.array([0.0, 0.0, -1.0]), np.array([0.0, 1.0, 0.0])
+    c, s = np.cos(th)[:, None], np.sin(th)[:, None]
+    e_r, e_t = c * e0 + s * d, -s * e0 + c * d
+    w = 2 * math.pi * r.frequency
+    z_d = params.z_max * w * np.cos(w * r.time)
+    z_dd = -params.z_max * w**2 * np.sin(w * r.time)
+    m, arm, lw, b, k = params.mass, params.arm, params.wing_arm, params.damping, params.stiffness
+    a = u_dd + arm * (th_dd[:, None] * e_t - th_d[:, None] ** 2 * e_r) + z_dd[:, None] * d
+    v_w = u_d + lw * th_d[:, None] * e_t + z_d[:, None] * d
+    f_w = -b * np.sum(v_w * e_t, axis=1)[:, None] * e_t
+    force = m * a + u @ k_uu.T - f_w
+    torque = (np.cross(arm * e_r, m * a)[:, 0] + i_x * th_dd + k * th
+              - np.cross(lw * e_r, f_w)[:, 0])
+    assert np.max(np.abs(force)) < 3e-6 * m * arm * w**2
+    assert np.max(np.abs(torque)) < 3e-6 * k
