@@ -114,6 +114,11 @@ class ReducedStroke:
         φ_y, φ_z at ``time``.
     peak_wander : float, m
         max |u| over the samples.
+    force, moment : (m, 3) float, N and N·m
+        Load of the mass and the wing on the pad at ``time`` (pivot frame, moment about
+        the pad's reference point), the pad's own acceleration included: what the
+        pivot carries; e.g. for the stresses by :func:`~flexure.models.operating_response`
+        with ``angle``.  ``moment[:, 0]`` is the axis torque.
     input_work, dissipated_work : float, J
         Over one period (module docstring); equal on a periodic orbit of the dynamic model.
     residual : float
@@ -146,6 +151,8 @@ class ReducedStroke:
     orbit: _F
     tilt: _F
     peak_wander: float
+    force: _F
+    moment: _F
     input_work: float
     dissipated_work: float
     residual: float
@@ -234,6 +241,24 @@ class _System:
         r[..., 0] += (self._torque(p["th"]) - np.sum(kd * dw0, axis=-1)
                       + 0.5 * np.einsum("...a,...ab,...b->...", delta, dk, delta))
         return r * self.scale / self.ref
+
+    def pad_loads(self, tau: _F, y: _F, yd: _F, ydd: _F) -> tuple[_F, _F]:
+        """(force (…, 3) N, moment (…, 3) N·m) the mass and the wing exert on the pad.
+
+        The mass's absolute acceleration includes the pad's own motion (unless
+        quasi-static); moments about the pad's reference point, with the arms turned by
+        the tilts (first order), as in :func:`~flexure.dynamics.pad_loads`.
+        """
+        p = self.parts(tau, y, yd, ydd)
+        f_mass = -self.m * p["a_abs"]
+        vn = p["v_rel"] + p["zd"] * p["cos"]
+        f_wing = -(self.b * vn)[..., None] * p["t"]
+        q = y * self.scale
+        a_e = q[..., 4] * p["e"][..., 2] - q[..., 5] * p["e"][..., 1]
+        arm = p["e"].copy()
+        arm[..., 0] += a_e
+        moment = np.cross(self.big_l * arm, f_mass) + np.cross(self.lw * arm, f_wing)
+        return f_mass + f_wing, moment
 
     def powers(self, tau: _F, y: _F, yd: _F, ydd: _F) -> tuple[_F, _F]:
         """(input power, dissipated power) in W at phases τ (module docstring)."""
@@ -427,6 +452,10 @@ def reduced_stroke(design: PivotDesign | None, params: StrokeParameters,
     grid = np.stack([FourierOrbit(omega, y[:, a]).grid(ms, 0)[0] for a in range(6)], axis=1)
     q = grid * sys.scale
     th_d = FourierOrbit(omega, y[:, 0]).grid(ms, 2)
+    samples = [FourierOrbit(omega, y[:, a]).grid(ms, 2) for a in range(6)]
+    ys, yds, ydds = (np.stack([f[i] for f in samples], axis=1) * omega**i for i in range(3))
+    force, moment = sys.pad_loads(np.arange(ms, dtype=np.float64) * (TWO_PI / ms), ys, yds,
+                                  ydds)
     mw = 4 * y.shape[0]
     fine = [FourierOrbit(omega, y[:, a]).grid(mw, 2) for a in range(6)]
     yf = np.stack([f[0] for f in fine], axis=1)
@@ -451,7 +480,7 @@ def reduced_stroke(design: PivotDesign | None, params: StrokeParameters,
         ideal_pivot_amplitude_error=ideal.amplitude / amp - 1.0,
         time=np.arange(ms, dtype=np.float64) * (period / ms), angle=q[:, 0].copy(),
         rate=th_d[1] * omega, acceleration=th_d[2] * omega**2, orbit=orbit.copy(),
-        tilt=q[:, 4:6].copy(), peak_wander=wander,
+        tilt=q[:, 4:6].copy(), peak_wander=wander, force=force, moment=moment,
         input_work=float(np.mean(p_in)) * period, dissipated_work=float(np.mean(p_d)) * period,
         residual=max(step, tail), iterations=total, points=int(y.shape[0]), spring=spring,
         note="; ".join(notes))

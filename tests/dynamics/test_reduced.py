@@ -215,3 +215,22 @@ def test_large_stroke_obeys_newton_euler(mounting):
               - np.cross(lw * e_r, f_w)[:, 0])
     assert np.max(np.abs(force)) < 3e-6 * m * arm * w**2
     assert np.max(np.abs(torque)) < 3e-6 * k
+
+
+@pytest.mark.parametrize("mounting", MOUNTINGS)
+def test_dynamic_pad_loads_give_the_orbit(paper, mounting):
+    """The pad is massless, so at each instant the pivot carries the mass's and the wing's
+    dynamic load (force, moment) quasi-statically: the beam network under the ROM's loads
+    at the ROM's angles (operating_response, 16 phases) wanders as the ROM does, to 5 % of
+    the peak wander (the quadratic spring, as in the quasi-static test; measured 1.5 / 4.0 %),
+    and its axis moment is the ROM's axis torque to 1 % of the peak (measured 0.4 %)."""
+    d, params, spring = paper
+    r = reduced_stroke(None, params, mounting, spring=spring)
+    idx = np.arange(0, r.time.size, r.time.size // 16)
+    ref = operating_response(d, r.angle[idx], r.force[idx], r.moment[idx],
+                             options=OperatingCheckOptions(phases=None, unloaded=False),
+                             model_options=BeamModelOptions(elements_per_beam=4))
+    err = np.max(np.linalg.norm(r.orbit[idx] - ref.pad_displacement, axis=1))
+    assert err <= 0.05 * ref.peak_wander
+    peak = np.max(np.abs(r.moment[:, 0]))
+    assert np.max(np.abs(ref.axis_torque - r.moment[idx, 0])) <= 0.01 * peak
