@@ -12,7 +12,8 @@ T(θ) of the analysis), the pad spring tabulated once (``pad_spring``, ±75°, 1
 ``--repeats`` solves after a warm-up; each solve includes eq. 1's steady state, the
 reference) with its amplitude against eq. 1, the peak axis wander, the quasi-static
 wander of the same model (parasitic inertia dropped), the orbit's extent, the collocation
-points and the Newton iterations.
+points and the Newton iterations; then the beam network under the ROM's dynamic pad
+loads (``reduced_pad_response``, 32 phases): peak von Mises stress, wander, k_t.
 """
 
 from __future__ import annotations
@@ -26,7 +27,13 @@ import time
 import numpy as np
 
 from flexure.design import preset
-from flexure.dynamics import MOUNTINGS, StrokeParameters, reduced_stroke, torque_curve
+from flexure.dynamics import (
+    MOUNTINGS,
+    StrokeParameters,
+    reduced_pad_response,
+    reduced_stroke,
+    torque_curve,
+)
 from flexure.models import analyze, pad_spring
 
 
@@ -67,6 +74,13 @@ def main() -> None:
                   f"{np.max(np.abs(r.tilt)):.1e} rad  n = {r.points}, {r.iterations} it, "
                   f"energy {r.input_work / r.dissipated_work - 1:+.1e}"
                   + (f"\n      note: {r.note}" if r.note else ""))
+            t0 = time.perf_counter()
+            net = reduced_pad_response(design, r, phases=32)
+            print(f"      beam network under the dynamic pad loads (32 phases, "
+                  f"{time.perf_counter() - t0:.2f} s): peak von Mises "
+                  f"{net.peak_stress / 1e6:.1f} MPa, wander {net.peak_wander * 1e6:.1f} um, "
+                  f"k_t {np.min(net.torsional_stiffness):.4g}-"
+                  f"{np.max(net.torsional_stiffness):.4g} N m/rad")
 
 
 if __name__ == "__main__":

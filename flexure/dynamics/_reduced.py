@@ -68,9 +68,11 @@ from flexure.dynamics._options import IntegrationOptions
 from flexure.dynamics._shooting import steady_state
 from flexure.dynamics._stroke import StrokeParameters
 from flexure.fem import ConvergenceError
+from flexure.models._operating import OperatingCheckOptions, OperatingResponse
+from flexure.models._options import BeamModelOptions
 from flexure.models._pad_spring import PadSpring
 
-__all__ = ["ReducedStroke", "reduced_stroke"]
+__all__ = ["ReducedStroke", "reduced_pad_response", "reduced_stroke"]
 
 _F = NDArray[np.float64]
 TWO_PI = 2.0 * math.pi
@@ -484,3 +486,39 @@ def reduced_stroke(design: PivotDesign | None, params: StrokeParameters,
         input_work=float(np.mean(p_in)) * period, dissipated_work=float(np.mean(p_d)) * period,
         residual=max(step, tail), iterations=total, points=int(y.shape[0]), spring=spring,
         note="; ".join(notes))
+
+
+def reduced_pad_response(design: PivotDesign, stroke: ReducedStroke, phases: int = 32, *,
+                         model_options: BeamModelOptions | None = None) -> OperatingResponse:
+    """The pivot's beam network under the reduced model's dynamic pad loads (stresses).
+
+    The pad is massless in the reduced model, so at each instant the pivot carries the
+    load of the mass and the wing (:attr:`ReducedStroke.force`, ``moment``)
+    quasi-statically; :func:`~flexure.models.operating_response` at ``phases`` of the
+    period (rotation prescribed, the other five pad DOFs free and loaded) gives the
+    peak von Mises stress, the network's own wander (which reproduces the ROM's orbit to a
+    few %, tests/dynamics/test_reduced.py) and k_t under load.
+
+    Parameters
+    ----------
+    design : PivotDesign
+        The pivot whose pad spring ``stroke`` used.
+    stroke : ReducedStroke
+    phases : int
+        Phases picked evenly from the result's samples.
+    model_options : BeamModelOptions, optional
+        Default 4 elements per beam (as :func:`~flexure.models.pad_spring`).
+
+    Raises
+    ------
+    fem.ConvergenceError
+        A phase of the beam network did not converge.
+    """
+    from flexure.models._operating import operating_response
+
+    if not isinstance(stroke, ReducedStroke):
+        raise DesignError(f"stroke must be a ReducedStroke, got {stroke!r}", field="stroke")
+    return operating_response(
+        design, stroke.angle, stroke.force, stroke.moment, time=stroke.time,
+        options=OperatingCheckOptions(phases=phases, unloaded=False),
+        model_options=model_options or BeamModelOptions(elements_per_beam=4))

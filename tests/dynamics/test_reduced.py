@@ -25,6 +25,7 @@ from flexure.design import preset
 from flexure.dynamics import (
     StrokeParameters,
     pad_loads,
+    reduced_pad_response,
     reduced_stroke,
     steady_state,
     torque_curve,
@@ -227,9 +228,8 @@ def test_dynamic_pad_loads_give_the_orbit(paper, mounting):
     d, params, spring = paper
     r = reduced_stroke(None, params, mounting, spring=spring)
     idx = np.arange(0, r.time.size, r.time.size // 16)
-    ref = operating_response(d, r.angle[idx], r.force[idx], r.moment[idx],
-                             options=OperatingCheckOptions(phases=None, unloaded=False),
-                             model_options=BeamModelOptions(elements_per_beam=4))
+    ref = reduced_pad_response(d, r, phases=16)
+    np.testing.assert_array_equal(ref.index, idx)
     err = np.max(np.linalg.norm(r.orbit[idx] - ref.pad_displacement, axis=1))
     assert err <= 0.05 * ref.peak_wander
     peak = np.max(np.abs(r.moment[:, 0]))
