@@ -23,7 +23,10 @@ _EXPORTS = {
         "MOUNTINGS", "OperatingLoads", "mounting_directions", "operating_loads", "pad_loads"
     ),
     "flexure.dynamics._options": ("IntegrationOptions",),
-    "flexure.dynamics._reduced": ("ReducedStroke", "reduced_pad_response", "reduced_stroke"),
+    "flexure.dynamics._reduced": (
+        "ReducedFrequencyResponse", "ReducedStroke", "reduced_frequency_response",
+        "reduced_pad_response", "reduced_stroke"
+    ),
     "flexure.dynamics._pitch": ("PitchParameters",),
     "flexure.dynamics._pitch_magnitudes": ("PitchMagnitudes", "pitch_magnitudes"),
     "flexure.dynamics._resonance": (
@@ -60,7 +63,13 @@ if TYPE_CHECKING:
     from flexure.dynamics._options import IntegrationOptions
     from flexure.dynamics._pitch import PitchParameters
     from flexure.dynamics._pitch_magnitudes import PitchMagnitudes, pitch_magnitudes
-    from flexure.dynamics._reduced import ReducedStroke, reduced_pad_response, reduced_stroke
+    from flexure.dynamics._reduced import (
+        ReducedFrequencyResponse,
+        ReducedStroke,
+        reduced_frequency_response,
+        reduced_pad_response,
+        reduced_stroke,
+    )
     from flexure.dynamics._resonance import (
         ResonanceOptions,
         ResonanceSummary,

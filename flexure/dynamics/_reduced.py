@@ -54,6 +54,7 @@ Energy (dynamic model): with the drive split as eq. (1) splits it, the input wor
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
@@ -72,7 +73,8 @@ from flexure.models._operating import OperatingCheckOptions, OperatingResponse
 from flexure.models._options import BeamModelOptions
 from flexure.models._pad_spring import PadSpring
 
-__all__ = ["ReducedStroke", "reduced_pad_response", "reduced_stroke"]
+__all__ = ["ReducedFrequencyResponse", "ReducedStroke", "reduced_frequency_response",
+           "reduced_pad_response", "reduced_stroke"]
 
 _F = NDArray[np.float64]
 TWO_PI = 2.0 * math.pi
@@ -375,7 +377,8 @@ def _peak(orbit: FourierOrbit) -> float:
 def reduced_stroke(design: PivotDesign | None, params: StrokeParameters,
                    mounting: str = "drive-normal", *, spring: PadSpring | None = None,
                    quasi_static: bool = False,
-                   options: IntegrationOptions | None = None) -> ReducedStroke:
+                   options: IntegrationOptions | None = None,
+                   guess: ReducedStroke | None = None) -> ReducedStroke:
     """Periodic steady state of the reduced-order stroke model (module docstring).
 
     Parameters
@@ -394,6 +397,8 @@ def reduced_stroke(design: PivotDesign | None, params: StrokeParameters,
         Drop the parasitic motion from the inertia and wing kinematics (module docstring).
     options : IntegrationOptions, optional
         ``newton_tol`` (on the scaled coordinates), ``max_newton`` and ``samples``.
+    guess : ReducedStroke, optional
+        Start from this orbit (e.g. the neighbour in a sweep) instead of eq. (1)'s.
 
     Returns
     -------
@@ -426,10 +431,16 @@ def reduced_stroke(design: PivotDesign | None, params: StrokeParameters,
         raise DesignError(f"spring must be a PadSpring, got {spring!r}", field="spring")
     sys = _System(p, spring, mounting, quasi_static)
     omega = sys.omega
-    # start: eq. (1)'s orbit with the parasitic coordinates on the drift path
-    theta = FourierOrbit(omega, ideal.angle).resampled(FIRST_POINTS).samples
-    w0 = spring.evaluate(theta)[0]
-    y = np.concatenate([theta[:, None], w0 / sys.scale[1:]], axis=1)
+    if guess is not None:
+        if not isinstance(guess, ReducedStroke):
+            raise DesignError(f"guess must be a ReducedStroke, got {guess!r}", field="guess")
+        start = np.concatenate([guess.angle[:, None], guess.orbit, guess.tilt], axis=1)
+        y = _resample(start / sys.scale, omega, FIRST_POINTS)
+    else:
+        # start: eq. (1)'s orbit with the parasitic coordinates on the drift path
+        theta = FourierOrbit(omega, ideal.angle).resampled(FIRST_POINTS).samples
+        w0 = spring.evaluate(theta)[0]
+        y = np.concatenate([theta[:, None], w0 / sys.scale[1:]], axis=1)
     total = 0
     while True:
         y, it, step = _newton(sys, y, opts)
@@ -522,3 +533,100 @@ def reduced_pad_response(design: PivotDesign, stroke: ReducedStroke, phases: int
         design, stroke.angle, stroke.force, stroke.moment, time=stroke.time,
         options=OperatingCheckOptions(phases=phases, unloaded=False),
         model_options=model_options or BeamModelOptions(elements_per_beam=4))
+
+
+@dataclass(frozen=True, eq=False)
+class ReducedFrequencyResponse:
+    """Stroke against drive frequency, reduced model and eq. (1) (ideal hinge), SI.
+
+    Attributes
+    ----------
+    mounting : str
+    frequencies : (k,) float, Hz
+    stroke_amplitude, ideal_pivot_amplitude : (k,) float, rad
+        Reduced model and eq. (1) at each frequency.
+    peak_wander : (k,) float, m
+    peak_frequency, peak_amplitude : float, Hz and rad
+        Maximum of the reduced model's stroke (Brent's bounded search between the grid
+        neighbours of the largest sample, to ``xtol`` Hz).
+    ideal_peak_frequency, ideal_peak_amplitude : float, Hz and rad
+        The same for eq. (1).
+    solutions : tuple of ReducedStroke
+        At ``frequencies``.
+    """
+
+    mounting: str
+    frequencies: _F
+    stroke_amplitude: _F
+    ideal_pivot_amplitude: _F
+    peak_wander: _F
+    peak_frequency: float
+    peak_amplitude: float
+    ideal_peak_frequency: float
+    ideal_peak_amplitude: float
+    solutions: tuple[ReducedStroke, ...]
+
+
+def reduced_frequency_response(spring: PadSpring, params: StrokeParameters,
+                               frequencies: NDArray[np.float64] | list[float],
+                               mounting: str = "drive-normal", *, xtol: float = 1e-3,
+                               options: IntegrationOptions | None = None
+                               ) -> ReducedFrequencyResponse:
+    """Sweep the drive frequency (b held, as :meth:`StrokeParameters.with_frequency`).
+
+    Each solve starts from its neighbour's orbit; the peaks of the reduced model and of
+    eq. (1) are refined by Brent's bounded search (``scipy.optimize.minimize_scalar``)
+    between the neighbours of the largest sample.  ``frequencies`` (k >= 3, Hz) must be
+    increasing and the peak must lie inside them.
+
+    Raises
+    ------
+    DesignError
+        Bad frequencies, or the largest stroke at an end of the sweep.
+    fem.ConvergenceError
+        A steady state failed.
+    """
+    from scipy.optimize import minimize_scalar
+
+    f = np.asarray(frequencies, dtype=float)
+    if f.ndim != 1 or f.size < 3 or not np.all(np.isfinite(f)) or np.any(f <= 0) \
+            or np.any(np.diff(f) <= 0):
+        raise DesignError("frequencies must be >= 3 increasing positive values in Hz",
+                          field="frequencies")
+    opts = options or IntegrationOptions()
+    base = params.resolved()
+    sols: list[ReducedStroke] = []
+    for fi in f:
+        sols.append(reduced_stroke(None, base.with_frequency(float(fi)), mounting,
+                                   spring=spring, options=opts,
+                                   guess=sols[-1] if sols else None))
+    amp = np.array([s.stroke_amplitude for s in sols])
+    ideal = np.array([s.ideal_pivot_amplitude for s in sols])
+
+    def refine(values: _F, solve: Callable[[float], float]) -> tuple[float, float]:
+        i = int(np.argmax(values))
+        if i in (0, f.size - 1):
+            raise DesignError("the largest stroke lies at an end of the sweep: widen it",
+                              field="frequencies")
+        res = minimize_scalar(solve, bounds=(f[i - 1], f[i + 1]), method="bounded",
+                              options={"xatol": xtol})
+        return float(res.x), float(-res.fun)
+
+    nearest = {"sol": sols[int(np.argmax(amp))]}
+
+    def rom(fr: float) -> float:
+        s = reduced_stroke(None, base.with_frequency(float(fr)), mounting, spring=spring,
+                           options=opts, guess=nearest["sol"])
+        nearest["sol"] = s
+        return -s.stroke_amplitude
+
+    def eq1(fr: float) -> float:
+        return -steady_state(base.with_frequency(float(fr)), opts).amplitude
+
+    pf, pa = refine(amp, rom)
+    qf, qa = refine(ideal, eq1)
+    return ReducedFrequencyResponse(
+        mounting=mounting, frequencies=f, stroke_amplitude=amp, ideal_pivot_amplitude=ideal,
+        peak_wander=np.array([s.peak_wander for s in sols]), peak_frequency=pf,
+        peak_amplitude=pa, ideal_peak_frequency=qf, ideal_peak_amplitude=qa,
+        solutions=tuple(sols))

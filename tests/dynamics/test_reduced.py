@@ -25,6 +25,7 @@ from flexure.design import preset
 from flexure.dynamics import (
     StrokeParameters,
     pad_loads,
+    reduced_frequency_response,
     reduced_pad_response,
     reduced_stroke,
     steady_state,
@@ -234,3 +235,38 @@ def test_dynamic_pad_loads_give_the_orbit(paper, mounting):
     assert err <= 0.05 * ref.peak_wander
     peak = np.max(np.abs(r.moment[:, 0]))
     assert np.max(np.abs(ref.axis_torque - r.moment[idx, 0])) <= 0.01 * peak
+
+
+def test_frequency_response_peak_is_the_closed_form_peak():
+    """The linear two-DOF system of test_linear_two_dof_frequency_response, lightly damped
+    (b = 0.4 mN s/m): the swept peak of the stroke lies at the closed form's peak
+    frequency (Brent on |X_θ(ω)|) to 1e-5, its amplitude to 1e-6, and eq. (1)'s peak at the
+    single-DOF closed form's (measured 2e-9, 3e-14, 5e-8); the pad's compliance moves the
+    peak by far more than that (−7 %)."""
+    from scipy.optimize import minimize_scalar
+
+    k, m, arm, lw, b, z0, i_x, k_z = 20e-6, 2e-6, 2.5e-3, 4.4e-3, 4e-4, 1e-8, 3e-13, 20.0
+    inertia = m * arm**2 + i_x
+    f_n = math.sqrt(k / inertia) / (2 * math.pi)
+
+    def closed(f: float, two_dof: bool) -> float:
+        w = 2 * math.pi * f
+        if not two_dof:
+            return abs(z0 * complex(m * arm * w**2, -b * lw * w)
+                       / complex(k - inertia * w**2, b * lw**2 * w))
+        mm = m * np.array([[arm**2, arm], [arm, 1.0]]) + np.diag([i_x, 0.0])
+        cc = b * np.array([[lw**2, lw], [lw, 1.0]])
+        force = z0 * (m * w**2 * np.array([arm, 1.0]) - 1j * w * b * np.array([lw, 1.0]))
+        return float(abs(np.linalg.solve(np.diag([k, k_z]) - w**2 * mm + 1j * w * cc,
+                                         force)[0]))
+
+    peaks = [minimize_scalar(lambda f, t=t: -closed(f, t), bounds=(0.7 * f_n, 1.3 * f_n),
+                             method="bounded", options={"xatol": 1e-8}) for t in (True, False)]
+    params = StrokeParameters(z_max=z0, mass=m, arm=arm, stiffness=k, wing_arm=lw, damping=b,
+                              frequency=f_n, extra_inertia=i_x)
+    fr = reduced_frequency_response(_stiff_spring(k_z), params,
+                                    np.linspace(0.8, 1.2, 9) * f_n, xtol=1e-5)
+    assert fr.peak_frequency == pytest.approx(peaks[0].x, rel=1e-5, abs=0.0)
+    assert fr.peak_amplitude == pytest.approx(-peaks[0].fun, rel=1e-6, abs=0.0)
+    assert fr.ideal_peak_frequency == pytest.approx(peaks[1].x, rel=1e-5, abs=0.0)
+    assert abs(peaks[0].x / peaks[1].x - 1.0) > 1e-3
