@@ -30,6 +30,7 @@ from flexure.design import preset
 from flexure.dynamics import (
     MOUNTINGS,
     StrokeParameters,
+    reduced_frequency_response,
     reduced_pad_response,
     reduced_stroke,
     torque_curve,
@@ -41,6 +42,9 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--repeats", type=int, default=10)
     ap.add_argument("--designs", nargs="+", default=["bhushan-tomlin", "bending-leaf"])
+    ap.add_argument("--sweep", nargs=3, type=float, metavar=("F0", "F1", "N"),
+                    help="also sweep the drive frequency F0..F1 Hz at N points and refine "
+                         "the peaks of the ROM and eq. 1 (reduced_frequency_response)")
     args = ap.parse_args()
     print(f"OPENBLAS_NUM_THREADS={os.environ.get('OPENBLAS_NUM_THREADS', '(unset)')}")
     for name in args.designs:
@@ -81,6 +85,15 @@ def main() -> None:
                   f"{net.peak_stress / 1e6:.1f} MPa, wander {net.peak_wander * 1e6:.1f} um, "
                   f"k_t {np.min(net.torsional_stiffness):.4g}-"
                   f"{np.max(net.torsional_stiffness):.4g} N m/rad")
+            if args.sweep:
+                freqs = np.linspace(args.sweep[0], args.sweep[1], int(args.sweep[2]))
+                t0 = time.perf_counter()
+                fr = reduced_frequency_response(spring, params, freqs, mounting, xtol=0.01)
+                print(f"      sweep {freqs[0]:g}-{freqs[-1]:g} Hz x {freqs.size} "
+                      f"({time.perf_counter() - t0:.2f} s): ROM peak {fr.peak_frequency:.2f} Hz "
+                      f"{math.degrees(fr.peak_amplitude):.3f} deg, eq. 1 peak "
+                      f"{fr.ideal_peak_frequency:.2f} Hz "
+                      f"{math.degrees(fr.ideal_peak_amplitude):.3f} deg")
 
 
 if __name__ == "__main__":
