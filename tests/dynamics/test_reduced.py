@@ -38,13 +38,27 @@ from flexure.models._options import BeamModelOptions
 MOUNTINGS = ("drive-normal", "drive-in-plane")
 
 
+_SETUPS: dict[str, tuple] = {}
+
+
+def _setup(name: str) -> tuple:
+    """A preset: design, stroke parameters with its T(θ) and inertia, pad spring (±75°)."""
+    if name not in _SETUPS:
+        d = preset(name)
+        a = analyze(d)
+        params = StrokeParameters(stiffness=torque_curve(a),
+                                  extra_inertia=a.rotary_inertia or 0.0)
+        _SETUPS[name] = (d, params, pad_spring(d, math.radians(75.0)))
+    return _SETUPS[name]
+
+
 @pytest.fixture(scope="module")
 def paper():
     """The paper's pivot: design, stroke parameters with its T(θ), its pad spring (±75°)."""
-    d = preset("bhushan-tomlin")
-    a = analyze(d)
-    params = StrokeParameters(stiffness=torque_curve(a), extra_inertia=a.rotary_inertia or 0.0)
-    return d, params, pad_spring(d, math.radians(75.0))
+    return _setup("bhushan-tomlin")
+
+
+DESIGNS = ("bhushan-tomlin", "bending-leaf")
 
 
 def test_pad_spring_obeys_the_tangent(paper):
@@ -54,11 +68,13 @@ def test_pad_spring_obeys_the_tangent(paper):
     assert spring.consistency() < 1e-5
 
 
+@pytest.mark.parametrize("design", DESIGNS)
 @pytest.mark.parametrize("mounting", MOUNTINGS)
-def test_rigid_hinge_is_eq1(paper, mounting):
+def test_rigid_hinge_is_eq1(design, mounting):
     """Axis held (no drift), parasitic stiffness x 1e6: eq. (1)'s amplitude to 1e-6
-    (measured 3e-9 / 3e-8), the axis fixed to 1 nm, the drive's work to 1e-6."""
-    _, params, spring = paper
+    (measured 3e-9 / 3e-8 on the paper's pivot), the axis fixed to 1 nm, the drive's work
+    to 1e-6; the paper's pivot (±57°) and the bending leaf (±12°)."""
+    _, params, spring = _setup(design)
     ref = steady_state(params)
     r = reduced_stroke(None, params, mounting, spring=spring.rigid(1e6))
     assert r.stroke_amplitude == pytest.approx(ref.amplitude, rel=1e-6, abs=0.0)
@@ -116,13 +132,15 @@ def test_linear_two_dof_frequency_response(ratio):
     assert abs(r.ideal_pivot_amplitude_error) > 1e-3
 
 
+@pytest.mark.parametrize("design", DESIGNS)
 @pytest.mark.parametrize("mounting", MOUNTINGS)
-def test_energy_balance(paper, mounting):
-    """Paper's pivot, full coupling: input work = dissipated work to 1e-8 (measured 9e-13)."""
-    _, params, spring = paper
+def test_energy_balance(design, mounting):
+    """Full coupling: input work = dissipated work to 1e-7 (measured 9e-13 on the paper's
+    pivot, 1.5e-8 on the bending leaf, whose orbit is resolved to 1e-6 only)."""
+    _, params, spring = _setup(design)
     r = reduced_stroke(None, params, mounting, spring=spring)
     assert r.dissipated_work > 0
-    assert r.input_work == pytest.approx(r.dissipated_work, rel=1e-8, abs=0.0)
+    assert r.input_work == pytest.approx(r.dissipated_work, rel=1e-7, abs=0.0)
 
 
 @pytest.mark.parametrize("mounting", MOUNTINGS)
