@@ -399,6 +399,9 @@ def reduced_stroke(design: PivotDesign | None, params: StrokeParameters,
         ``newton_tol`` (on the scaled coordinates), ``max_newton`` and ``samples``.
     guess : ReducedStroke, optional
         Start from this orbit (e.g. the neighbour in a sweep) instead of eq. (1)'s.
+        Without one, where Newton from eq. (1)'s orbit fails, the drive amplitude is
+        raised in steps (:data:`CONTINUATION` × z_max, then z_max), each solve starting
+        from the last.
 
     Returns
     -------
@@ -443,7 +446,12 @@ def reduced_stroke(design: PivotDesign | None, params: StrokeParameters,
         y = np.concatenate([theta[:, None], w0 / sys.scale[1:]], axis=1)
     total = 0
     while True:
-        y, it, step = _newton(sys, y, opts)
+        try:
+            y, it, step = _newton(sys, y, opts)
+        except ConvergenceError as exc:
+            if guess is not None or y.shape[0] > FIRST_POINTS:
+                raise
+            return _continued(p, spring, mounting, quasi_static, opts, exc)
         total += it
         tail = _tail(y, omega)
         if tail <= max(opts.newton_tol, RESOLUTION_TOL):
@@ -533,6 +541,28 @@ def reduced_pad_response(design: PivotDesign, stroke: ReducedStroke, phases: int
         design, stroke.angle, stroke.force, stroke.moment, time=stroke.time,
         options=OperatingCheckOptions(phases=phases, unloaded=False),
         model_options=model_options or BeamModelOptions(elements_per_beam=4))
+
+
+#: Fractions of z_max of the continuation where Newton from eq. (1)'s orbit fails.
+CONTINUATION = (0.25, 0.5, 0.75)
+
+
+def _continued(params: StrokeParameters, spring: PadSpring, mounting: str, quasi_static: bool,
+               options: IntegrationOptions, first: ConvergenceError) -> ReducedStroke:
+    """Natural-parameter continuation in the drive amplitude z_max (b held), warm-started."""
+    from dataclasses import replace
+
+    guess: ReducedStroke | None = None
+    for frac in (*CONTINUATION, 1.0):
+        try:
+            guess = reduced_stroke(None, replace(params, z_max=frac * params.z_max), mounting,
+                                   spring=spring, quasi_static=quasi_static, options=options,
+                                   guess=guess)
+        except ConvergenceError as exc:
+            raise ConvergenceError(
+                f"{first}; the continuation in z_max failed at {frac:g} z_max: {exc}") from exc
+    assert guess is not None
+    return guess
 
 
 @dataclass(frozen=True, eq=False)
