@@ -49,6 +49,12 @@ depends only on q, q̇, q̈ there), the convergence test on the Newton correctio
 Energy (dynamic model): with the drive split as eq. (1) splits it, the input work
 ∮ (−m_r z̈ ê_d·ṙ − b ż cos θ (v_n − ż cos θ)) dt equals the dissipated work
 ∮ b (v_n − ż cos θ)² dt on a periodic orbit (the spring is conservative).
+
+Limits: the pivot's own mass enters only as ``extra_inertia`` about the axis (the pad and
+the beams carry no translational or tilt inertia); m_r is a point mass (a rotary inertia
+of it about the axis belongs in ``extra_inertia``); no Floquet stability is computed;
+the spring is quadratic in the parasitic coordinates about the free rotation path and
+the tilt kinematics are first order, which the result's ``note`` flags when stretched.
 """
 
 from __future__ import annotations
