@@ -139,9 +139,33 @@ def _operating_text(rep: DesignReport, pictures: Sequence[str] = ()) -> list[str
             f"{_f(float(np.max(r.torsional_stiffness)), 1e6)} uN*m/rad | {buck} |")
     orbit = (" The axis orbit is in `axis_orbit.png`." if "axis_orbit.png" in pictures
              else "")
-    lines += ["", t.recommendation() + orbit + " The full dynamics of the transmission as "
-              "built (the pivot's compliance in the stroke) is not computed yet, so the "
-              "stroke amplitude above assumes the ideal hinge."]
+    lines += ["", t.recommendation() + orbit]
+    if any(m.dynamics is not None or m.dynamics_note for m in t.mountings):
+        lines += ["", "The transmission as built, by the reduced-order model: the pivot as a "
+                  "6-DOF nonlinear spring at the output pad (its condensed stiffness along "
+                  "the rotation, tabulated from the beam network) carrying the rigid mass, "
+                  "the wing damping and the drive; periodic steady state by harmonic "
+                  "balance, beside eq. 1's ideal hinge with the same T(theta).", "",
+                  "| mounting | stroke amplitude | eq. 1 (ideal hinge) | ideal-hinge error | "
+                  "peak axis wander | peak von Mises (dynamic pad loads) |",
+                  "|---|---|---|---|---|---|"]
+        for m in t.mountings:
+            d = m.dynamics
+            if d is None:
+                lines.append(f"| {m.mounting} | {m.dynamics_note or 'not computed'} "
+                             "| | | | |")
+                continue
+            dr = m.dynamic_response
+            lines.append(
+                f"| {m.mounting} | +-{_f(d.stroke_amplitude, 180 / math.pi)} deg | "
+                f"+-{_f(d.ideal_pivot_amplitude, 180 / math.pi)} deg | "
+                f"{d.ideal_pivot_amplitude_error:+.1%} | {_f(d.peak_wander, 1e6, 3)} um | "
+                f"{_f(None if dr is None else dr.peak_stress, 1e-6, 4)} MPa |"
+                + (f" ({d.note})" if d.note else ""))
+        lines += ["", "The ideal-hinge error is eq. 1's amplitude over the reduced model's, "
+                  "minus 1 (positive: eq. 1 promises more stroke than the pivot gives). The "
+                  "reduced model is not yet checked against a time integration of the full "
+                  "frame model."]
     return lines
 
 

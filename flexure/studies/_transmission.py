@@ -27,10 +27,13 @@ from typing import Any
 import numpy as np
 
 from flexure import fem
+from flexure._errors import DesignError
 from flexure._progress import Progress, notify
 from flexure.design._pivots import PivotDesign
 from flexure.dynamics._loads import MOUNTINGS, OperatingLoads, operating_loads
+from flexure.dynamics._reduced import ReducedStroke, reduced_pad_response, reduced_stroke
 from flexure.dynamics._results import PeriodicSolution
+from flexure.dynamics._stroke import StrokeParameters
 from flexure.models._buckling import pivot_buckling
 from flexure.models._operating import (
     OperatingCheckOptions,
@@ -38,6 +41,7 @@ from flexure.models._operating import (
     operating_response,
 )
 from flexure.models._options import BeamModelOptions
+from flexure.models._pad_spring import pad_spring
 
 __all__ = ["MountingCheck", "TransmissionCheck", "transmission_check"]
 
@@ -72,6 +76,24 @@ class MountingCheck:
     buckling_load_factor: float | None
     buckling_angle: float
     buckling_note: str
+    dynamics: ReducedStroke | None = None
+    dynamic_response: OperatingResponse | None = None
+    dynamics_note: str = ""
+
+    def _dynamics_dict(self) -> dict[str, Any] | None:
+        d = self.dynamics
+        if d is None:
+            return None
+        dr = self.dynamic_response
+        return {"model": "reduced (6-DOF pad spring from the beam network, rigid mass, "
+                         "harmonic balance)",
+                "stroke_amplitude_deg": math.degrees(d.stroke_amplitude),
+                "ideal_pivot_stroke_amplitude_deg": math.degrees(d.ideal_pivot_amplitude),
+                "frequency_Hz": d.frequency,
+                "peak_von_mises_Pa": None if dr is None else dr.peak_stress,
+                "peak_wander_m": d.peak_wander,
+                "ideal_pivot_amplitude_error_pct": 100.0 * d.ideal_pivot_amplitude_error,
+                "note": d.note}
 
     def as_dict(self) -> dict[str, Any]:
         r = self.response
@@ -97,6 +119,8 @@ class MountingCheck:
             "buckling_note": self.buckling_note,
             "stress_model": f"beam network, {r.mesh.get('elements_per_beam')} elements per "
                             "beam, no fillet concentration",
+            "dynamics": self._dynamics_dict(),
+            "dynamics_note": self.dynamics_note,
         }
 
 
@@ -159,6 +183,7 @@ def transmission_check(design: PivotDesign, solution: PeriodicSolution, *,
                        mountings: Sequence[str] = MOUNTINGS,
                        options: OperatingCheckOptions = CHECK_OPTIONS,
                        model_options: BeamModelOptions = CHECK_MODEL,
+                       dynamics: bool = True,
                        progress: Progress | None = None) -> TransmissionCheck:
     """The pivot under the operating loads of ``solution`` in each mounting.
 
@@ -173,6 +198,13 @@ def transmission_check(design: PivotDesign, solution: PeriodicSolution, *,
     options : OperatingCheckOptions
         Phases sampled (16 by default) and the unloaded reference solve.
     model_options : BeamModelOptions
+    dynamics : bool
+        Also the reduced-order dynamics of the transmission as built
+        (:func:`flexure.dynamics.reduced_stroke`: the pivot as a 6-DOF spring at the pad,
+        tabulated from the beam network, carrying the rigid mass): its stroke amplitude
+        against eq. 1's ideal hinge, the axis orbit, and the beam network's peak stress
+        under its dynamic pad loads.  A reduced model that does not converge is reported
+        as not computed, with the reason.
     progress : Progress, optional
         Stage ``"operating loads: <mounting>"`` counting phases, and ``"buckling"``.
 
@@ -186,6 +218,15 @@ def transmission_check(design: PivotDesign, solution: PeriodicSolution, *,
         A phase of the beam network did not converge.
     """
     out = []
+    spring = None
+    spring_note = ""
+    if dynamics:
+        notify(progress, "pad spring", 0, None)
+        amp = max(math.radians(30.0), 1.3 * float(np.max(np.abs(solution.angle))))
+        try:
+            spring = pad_spring(design, min(amp, math.radians(90.0)))
+        except fem.ConvergenceError as exc:
+            spring_note = f"not computed: the pad spring's path did not converge ({exc})"
     for mounting in mountings:
         loads = operating_loads(solution, mounting)
 
@@ -198,5 +239,18 @@ def transmission_check(design: PivotDesign, solution: PeriodicSolution, *,
                                   progress=None if progress is None else phase)
         notify(progress, "buckling", 0, None)
         factor, angle, note = _buckling(design, resp, loads)
-        out.append(MountingCheck(mounting, loads, resp, factor, angle, note))
+        dyn, dyn_resp, dyn_note = None, None, spring_note
+        if spring is not None:
+            notify(progress, f"reduced dynamics: {mounting}", 0, None)
+            params = solution.parameters
+            assert isinstance(params, StrokeParameters)
+            try:
+                dyn = reduced_stroke(design, params, mounting, spring=spring)
+                dyn_resp = reduced_pad_response(design, dyn, phases=options.phases or 16,
+                                                model_options=model_options)
+            except (fem.ConvergenceError, DesignError) as exc:
+                dyn, dyn_resp = None, None
+                dyn_note = f"not computed: {exc}"
+        out.append(MountingCheck(mounting, loads, resp, factor, angle, note, dyn, dyn_resp,
+                                 dyn_note))
     return TransmissionCheck(tuple(out))
