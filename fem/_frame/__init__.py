@@ -20,6 +20,9 @@ local axes from an orientation vector per element (local z = its part normal to 
   linear prebuckling or a reference increment on a nonlinear state) -> :class:`BucklingResult`;
   the critical factor of the nonlinear path (prebuckling deformation included):
   :func:`frame_critical_load` -> :class:`FrameCriticalLoad`.
+* Transient dynamics: :class:`FrameTransient` (generalized-alpha, Chung & Hulbert 1993, with
+  Newton per step; :class:`FramePointMass`, :class:`FrameDashpot`, prescribed base motion
+  ``values * g(t)``), :class:`TransientOptions`.
 """
 
 from __future__ import annotations
@@ -45,6 +48,9 @@ _EXPORTS = {
         "GeneralSection", "RectangularSection", "rectangular_torsion_coefficients"
     ),
     "flexure.fem._frame._stress": ("FRAME_SECTION_POINTS", "FrameStressResult", "frame_stresses"),
+    "flexure.fem._frame._transient": (
+        "FrameDashpot", "FrameTransient", "TransientOptions", "generalized_alpha", "sine_history"
+    ),
 }
 
 if TYPE_CHECKING:
@@ -67,5 +73,12 @@ if TYPE_CHECKING:
         rectangular_torsion_coefficients,
     )
     from flexure.fem._frame._stress import FRAME_SECTION_POINTS, FrameStressResult, frame_stresses
+    from flexure.fem._frame._transient import (
+        FrameDashpot,
+        FrameTransient,
+        TransientOptions,
+        generalized_alpha,
+        sine_history,
+    )
 else:
     __all__, __getattr__, __dir__ = lazy_exports(globals(), _EXPORTS)

@@ -22,6 +22,9 @@ _EXPORTS = {
     "flexure.dynamics._loads": (
         "MOUNTINGS", "OperatingLoads", "mounting_directions", "operating_loads", "pad_loads"
     ),
+    "flexure.dynamics._frame_stroke": (
+        "FrameStroke", "FrameStrokeOptions", "frame_stroke", "frame_stroke_response"
+    ),
     "flexure.dynamics._options": ("IntegrationOptions",),
     "flexure.dynamics._pitch": ("PitchParameters",),
     "flexure.dynamics._pitch_magnitudes": ("PitchMagnitudes", "pitch_magnitudes"),
@@ -55,6 +58,12 @@ if TYPE_CHECKING:
         mounting_directions,
         operating_loads,
         pad_loads,
+    )
+    from flexure.dynamics._frame_stroke import (
+        FrameStroke,
+        FrameStrokeOptions,
+        frame_stroke,
+        frame_stroke_response,
     )
     from flexure.dynamics._options import IntegrationOptions
     from flexure.dynamics._pitch import PitchParameters
