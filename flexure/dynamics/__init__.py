@@ -19,11 +19,11 @@ _EXPORTS = {
     "flexure.dynamics._curve": (
         "Spring", "TorqueCurve", "backbone_frequency", "equivalent_stiffness"
     ),
-    "flexure.dynamics._loads": (
-        "MOUNTINGS", "OperatingLoads", "mounting_directions", "operating_loads", "pad_loads"
-    ),
     "flexure.dynamics._frame_stroke": (
         "FrameStroke", "FrameStrokeOptions", "frame_stroke", "frame_stroke_response"
+    ),
+    "flexure.dynamics._loads": (
+        "MOUNTINGS", "OperatingLoads", "mounting_directions", "operating_loads", "pad_loads"
     ),
     "flexure.dynamics._options": ("IntegrationOptions",),
     "flexure.dynamics._pitch": ("PitchParameters",),
@@ -52,18 +52,18 @@ if TYPE_CHECKING:
         backbone_frequency,
         equivalent_stiffness,
     )
+    from flexure.dynamics._frame_stroke import (
+        FrameStroke,
+        FrameStrokeOptions,
+        frame_stroke,
+        frame_stroke_response,
+    )
     from flexure.dynamics._loads import (
         MOUNTINGS,
         OperatingLoads,
         mounting_directions,
         operating_loads,
         pad_loads,
-    )
-    from flexure.dynamics._frame_stroke import (
-        FrameStroke,
-        FrameStrokeOptions,
-        frame_stroke,
-        frame_stroke_response,
     )
     from flexure.dynamics._options import IntegrationOptions
     from flexure.dynamics._pitch import PitchParameters
