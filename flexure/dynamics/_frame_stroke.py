@@ -34,6 +34,7 @@ difference of the amplitudes is the error of the ideal-pivot assumption.
 from __future__ import annotations
 
 import math
+import time
 from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
@@ -76,7 +77,8 @@ class FrameStrokeOptions:
     spectral_radius : float
         ρ∞ of the generalized-α scheme (default 0.9).
     stress_samples : int
-        Phases of the final cycle at which the von Mises stress is evaluated.
+        Phases of the final cycle at which the von Mises stress is evaluated (0: none;
+        needs rectangular sections).
     mass_inertia : float
         Rotary inertia of m_r about its own centre and the axis direction, kg·m²
         (0: a point mass).
@@ -94,7 +96,7 @@ class FrameStrokeOptions:
         check_int("steps_per_cycle", self.steps_per_cycle, minimum=8, maximum=100_000)
         check_int("max_cycles", self.max_cycles, minimum=2, maximum=100_000)
         check_int("min_cycles", self.min_cycles, minimum=2, maximum=self.max_cycles)
-        check_int("stress_samples", self.stress_samples, minimum=1,
+        check_int("stress_samples", self.stress_samples, minimum=0,
                   maximum=self.steps_per_cycle)
         check_positive(self.tolerance, "tolerance", "")
         check_positive(self.mass_inertia, "mass_inertia", "kg*m^2", allow_zero=True)
@@ -131,8 +133,9 @@ class FrameStroke:
         base, ``x - X - z(t) ê_d``.
     peak_wander : float, m
         max |axis_orbit|.
-    peak_von_mises : float, Pa
-        Largest von Mises stress at the ``stress_samples`` phases of the final cycle.
+    peak_von_mises : float or None, Pa
+        Largest von Mises stress at the ``stress_samples`` phases of the final cycle
+        (None when ``stress_samples`` is 0).
     stress_time : (k,) float, s
         Those phases; ``stress_peaks`` (k,) float, Pa, the peak at each.
     input_work, dissipated_work : float, J
@@ -145,6 +148,8 @@ class FrameStroke:
         off the frame model's.
     newton_iterations : float
         Mean Newton iterations per step over the run.
+    wall_time : float, s
+        Wall-clock time of the integration (stresses included), for benchmarks.
     """
 
     model: str
@@ -159,7 +164,7 @@ class FrameStroke:
     stroke_amplitude: float
     axis_orbit: _F
     peak_wander: float
-    peak_von_mises: float
+    peak_von_mises: float | None
     stress_time: _F
     stress_peaks: _F
     input_work: float
@@ -167,6 +172,7 @@ class FrameStroke:
     ideal_amplitude: float | None
     ideal_amplitude_error: float | None
     newton_iterations: float
+    wall_time: float
 
 
 def _amplitude(theta: _F) -> float:
@@ -257,7 +263,8 @@ def frame_stroke_response(bm: BeamModel, params: StrokeParameters,
         time_step=h, spectral_radius=opt.spectral_radius), motion=fem.sine_history(1.0, omega),
         point_masses=masses, dashpots=[dashpot],
         initial_velocity=np.tile(np.r_[params.z_max * omega * ed, np.zeros(3)], (n, 1)))
-    every = max(1, nstep // opt.stress_samples)
+    clock = time.perf_counter()
+    every = max(1, nstep // opt.stress_samples) if opt.stress_samples else 0
     out = bm.output_node
     prev = math.nan
     total_iters = 0
@@ -277,7 +284,7 @@ def frame_stroke_response(bm: BeamModel, params: StrokeParameters,
             orbit[k] = tr.positions[out] - x_out - z * ed
             p_in[k] = tr.support_power()
             p_d[k] = tr.dissipated_power()
-            if (k + 1) % every == 0:
+            if every and (k + 1) % every == 0:
                 states.append((tr.time - t_start, tr.state()))
         amp = _amplitude(th)
         change = abs(amp - prev) / amp if amp > 0 else math.inf
@@ -297,10 +304,12 @@ def frame_stroke_response(bm: BeamModel, params: StrokeParameters,
         cycles=cycle, amplitude_change=change, time=np.arange(1, nstep + 1, dtype=float) * h,
         angle=th,
         stroke_amplitude=amp, axis_orbit=orbit, peak_wander=float(np.max(wander)),
-        peak_von_mises=float(np.max(peaks)), stress_time=np.array([t for t, _ in states]),
+        peak_von_mises=float(np.max(peaks)) if peaks.size else None,
+        stress_time=np.array([t for t, _ in states]),
         stress_peaks=peaks, input_work=float(np.sum(p_in) * h),
         dissipated_work=float(np.sum(p_d) * h), ideal_amplitude=ideal_amplitude,
         ideal_amplitude_error=err, newton_iterations=total_iters / (cycle * nstep),
+        wall_time=time.perf_counter() - clock,
     )
 
 
