@@ -20,7 +20,8 @@ _EXPORTS = {
         "Spring", "TorqueCurve", "backbone_frequency", "equivalent_stiffness"
     ),
     "flexure.dynamics._frame_stroke": (
-        "FrameStroke", "FrameStrokeOptions", "frame_stroke", "frame_stroke_response"
+        "FramePeak", "FrameStroke", "FrameStrokeOptions", "frame_peak", "frame_peak_response",
+        "frame_stroke", "frame_stroke_response", "parabola_vertex"
     ),
     "flexure.dynamics._loads": (
         "MOUNTINGS", "OperatingLoads", "mounting_directions", "operating_loads", "pad_loads"
@@ -53,10 +54,14 @@ if TYPE_CHECKING:
         equivalent_stiffness,
     )
     from flexure.dynamics._frame_stroke import (
+        FramePeak,
         FrameStroke,
         FrameStrokeOptions,
+        frame_peak,
+        frame_peak_response,
         frame_stroke,
         frame_stroke_response,
+        parabola_vertex,
     )
     from flexure.dynamics._loads import (
         MOUNTINGS,

@@ -39,7 +39,7 @@ from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
 import numpy as np
-from numpy.typing import NDArray
+from numpy.typing import ArrayLike, NDArray
 
 from flexure import fem
 from flexure._errors import DesignError
@@ -54,7 +54,8 @@ if TYPE_CHECKING:
     from flexure.dynamics._resonance import ResonanceOptions
     from flexure.models._options import BeamModelOptions
 
-__all__ = ["FrameStroke", "FrameStrokeOptions", "frame_stroke", "frame_stroke_response"]
+__all__ = ["FramePeak", "FrameStroke", "FrameStrokeOptions", "frame_peak", "frame_peak_response",
+           "frame_stroke", "frame_stroke_response", "parabola_vertex"]
 
 _F = NDArray[np.float64]
 
@@ -313,6 +314,112 @@ def frame_stroke_response(bm: BeamModel, params: StrokeParameters,
     )
 
 
+@dataclass(frozen=True, eq=False)
+class FramePeak:
+    """Frequency of peak response of the frame model, from a few drive frequencies.
+
+    Attributes
+    ----------
+    frequencies : (k,) float, Hz
+        Drive frequencies run (m_r, b and z_max held).
+    amplitudes : (k,) float, rad
+        Steady stroke amplitude at each (:func:`frame_stroke_response`).
+    peak_frequency : float, Hz
+        Vertex of the parabola through the largest amplitude and its two neighbours
+        (an estimate: its error is of the order of the asymmetry of the peak over the
+        sampled interval).
+    peak_amplitude : float, rad
+        The parabola's value there.
+    ideal_frequency, ideal_amplitude : float or None
+        Eq. 1's resonance peak (:func:`~flexure.dynamics.resonant_frequency`), when given.
+    runs : tuple of FrameStroke
+    """
+
+    frequencies: _F
+    amplitudes: _F
+    peak_frequency: float
+    peak_amplitude: float
+    ideal_frequency: float | None
+    ideal_amplitude: float | None
+    runs: tuple[FrameStroke, ...]
+
+
+def parabola_vertex(x: _F, y: _F) -> tuple[float, float]:
+    """Vertex ``(x, y)`` of the parabola through three points ``x`` (3,), ``y`` (3,)."""
+    a, b, c = np.polyfit(np.asarray(x, dtype=float), np.asarray(y, dtype=float), 2)
+    if not a < 0.0:
+        raise fem.ConvergenceError("the three amplitudes around the largest one are not "
+                                   "concave: no peak estimate")
+    xv = -b / (2.0 * a)
+    return float(xv), float(c - b * b / (4.0 * a))
+
+
+def frame_peak_response(bm: BeamModel, params: StrokeParameters, frequencies: ArrayLike,
+                        mounting: str = "drive-normal",
+                        options: FrameStrokeOptions | None = None, *,
+                        pad_inertia: float = 0.0, ideal: tuple[float, float] | None = None
+                        ) -> FramePeak:
+    """Steady amplitude at each drive frequency and the frequency of the peak response.
+
+    Parameters
+    ----------
+    bm, params, mounting, options, pad_inertia
+        As :func:`frame_stroke_response`; ``params`` is driven at each of ``frequencies``
+        with its damping b held (:meth:`StrokeParameters.with_frequency`).
+    frequencies : (k,) float, Hz, k >= 3, increasing
+    ideal : (frequency Hz, amplitude rad), optional
+        Eq. 1's resonance peak, kept in the result.
+
+    Raises
+    ------
+    fem.ConvergenceError
+        A run did not reach its steady state, or the largest amplitude is at an end of
+        ``frequencies`` (widen the range).
+    """
+    f = np.asarray(frequencies, dtype=float)
+    if f.ndim != 1 or f.size < 3 or not np.all(np.diff(f) > 0) or not np.all(f > 0):
+        raise DesignError("frequencies must be >= 3 increasing positive values in Hz",
+                          field="frequencies")
+    runs = tuple(frame_stroke_response(bm, params.with_frequency(float(fi)), mounting, options,
+                                       pad_inertia=pad_inertia) for fi in f)
+    amps = np.array([r.stroke_amplitude for r in runs])
+    k = int(np.argmax(amps))
+    if k in (0, f.size - 1):
+        raise fem.ConvergenceError(
+            f"largest amplitude at the end of the range ({f[k]:.6g} Hz): widen frequencies")
+    fv, av = parabola_vertex(f[k - 1:k + 2], amps[k - 1:k + 2])
+    return FramePeak(frequencies=f, amplitudes=amps, peak_frequency=fv, peak_amplitude=av,
+                     ideal_frequency=None if ideal is None else float(ideal[0]),
+                     ideal_amplitude=None if ideal is None else float(ideal[1]), runs=runs)
+
+
+def _pivot_setup(design: PivotDesign, resonance_options: ResonanceOptions | None,
+                 model_options: BeamModelOptions | None
+                 ) -> tuple[BeamModel, StrokeParameters, float, float]:
+    """(beam model, eq. 1 parameters, output-pad inertia, eq. 1's amplitude) of a pivot."""
+    from dataclasses import replace
+
+    from flexure.dynamics._resonance import ResonanceOptions, resonance, torque_curve
+    from flexure.models._beam import analyze_beam
+    from flexure.models._beam_model import build_beam_model
+    from flexure.models._options import AnalysisOptions, BeamModelOptions
+
+    ropt = replace(resonance_options or ResonanceOptions(), target_amplitude=None)
+    mopt = model_options or BeamModelOptions(elements_per_beam=4)
+    analysis = analyze_beam(design, AnalysisOptions(resonant_arm=ropt.arm, n_modes=0,
+                                                    drift=False), mopt)
+    summary = resonance(analysis, ropt)
+    extra = (analysis.rotary_inertia or 0.0) if ropt.include_pivot_inertia else 0.0
+    params = StrokeParameters(z_max=ropt.z_max, mass=summary.resonant_mass, arm=ropt.arm,
+                              stiffness=torque_curve(analysis), wing_arm=ropt.wing_arm,
+                              frequency=summary.frequency, extra_inertia=extra)
+    # b from eq. 2 at the natural frequency, as resonance() has it.
+    params = replace(params, damping=replace(params, frequency=None).damping_coefficient)
+    bm = build_beam_model(design, mopt, mass_arm=ropt.arm)
+    pad = float(analysis.details.get("output_pad_inertia_kg_m2", 0.0))
+    return bm, params, pad, summary.stroke_amplitude
+
+
 def frame_stroke(design: PivotDesign, mounting: str = "drive-normal",
                  options: FrameStrokeOptions | None = None, *,
                  resonance_options: ResonanceOptions | None = None,
@@ -341,26 +448,25 @@ def frame_stroke(design: PivotDesign, mounting: str = "drive-normal",
     FrameStroke
         With ``ideal_amplitude`` and ``ideal_amplitude_error`` filled in.
     """
-    from dataclasses import replace
-
-    from flexure.dynamics._resonance import ResonanceOptions, resonance, torque_curve
-    from flexure.models._beam import analyze_beam
-    from flexure.models._beam_model import build_beam_model
-    from flexure.models._options import AnalysisOptions, BeamModelOptions
-
-    ropt = replace(resonance_options or ResonanceOptions(), target_amplitude=None)
-    mopt = model_options or BeamModelOptions(elements_per_beam=4)
-    analysis = analyze_beam(design, AnalysisOptions(resonant_arm=ropt.arm, n_modes=0,
-                                                    drift=False), mopt)
-    summary = resonance(analysis, ropt)
-    extra = (analysis.rotary_inertia or 0.0) if ropt.include_pivot_inertia else 0.0
-    params = StrokeParameters(z_max=ropt.z_max, mass=summary.resonant_mass, arm=ropt.arm,
-                              stiffness=torque_curve(analysis), wing_arm=ropt.wing_arm,
-                              frequency=summary.frequency, extra_inertia=extra)
-    # b from eq. 2 at the natural frequency, as resonance() has it.
-    params = replace(params, damping=replace(params, frequency=None).damping_coefficient)
-    bm = build_beam_model(design, mopt, mass_arm=ropt.arm)
-    pad = float(analysis.details.get("output_pad_inertia_kg_m2", 0.0))
+    bm, params, pad, ideal = _pivot_setup(design, resonance_options, model_options)
     return frame_stroke_response(bm, params, mounting, options, pad_inertia=pad,
-                                 ideal_amplitude=summary.stroke_amplitude)
+                                 ideal_amplitude=ideal)
 
+
+def frame_peak(design: PivotDesign, mounting: str = "drive-normal",
+               ratios: ArrayLike = (0.94, 0.97, 1.0, 1.03), options: FrameStrokeOptions
+               | None = None, *, resonance_options: ResonanceOptions | None = None,
+               model_options: BeamModelOptions | None = None) -> FramePeak:
+    """Frequency of peak response of the pivot as built, beside eq. 1's resonance peak.
+
+    The set-up of :func:`frame_stroke`; the drive frequency is swept over ``ratios`` times
+    eq. 1's drive frequency (m_r and b held) and eq. 1's own peak is found by continuation
+    (:func:`~flexure.dynamics.resonant_frequency`) with the same parameters.
+    """
+    from flexure.dynamics._continuation import resonant_frequency
+
+    bm, params, pad, _ = _pivot_setup(design, resonance_options, model_options)
+    peak = resonant_frequency(params)
+    f = params.drive_frequency * np.asarray(ratios, dtype=float)
+    return frame_peak_response(bm, params, f, mounting, options, pad_inertia=pad,
+                               ideal=(peak.frequency, peak.amplitude))

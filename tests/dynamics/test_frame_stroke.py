@@ -100,3 +100,49 @@ def test_options_validated():
     assert e.value.field == "steps_per_cycle"
     with pytest.raises(DesignError):
         frame_stroke_response(_hinge(), PARAMS, "sideways")
+
+
+def test_parabola_vertex_closed_form():
+    """Vertex of y = 3 - 2 (x - 1.3)^2 from three samples: (1.3, 3) to round-off."""
+    from flexure.dynamics import parabola_vertex
+
+    x = np.array([1.0, 1.2, 1.5])
+    xv, yv = parabola_vertex(x, 3.0 - 2.0 * (x - 1.3) ** 2)
+    assert xv == pytest.approx(1.3, rel=1e-12) and yv == pytest.approx(3.0, rel=1e-12)
+    with pytest.raises(fem.ConvergenceError):
+        parabola_vertex(x, x**2)
+
+
+@pytest.mark.slow
+def test_paper_pivot_against_eq1_and_the_quasi_static_check():
+    """The paper's pivot as built (50 steps per cycle, 4 elements per beam), drive-normal.
+
+    References: eq. 1 with the pivot's own T(theta) (resonance()); the independent
+    quasi-static check of the beam network along eq. 1's orbit (operating_response, item 2
+    of issue 12), whose axis wander must agree within 10 % (the parasitic modes are far
+    above the drive, so the axis motion is quasi-static; the orbits differ by the 3 % of
+    amplitude); energy balance of the final period within 1 %.
+    """
+    from flexure.design import preset
+    from flexure.dynamics import ResonanceOptions, frame_stroke, operating_loads, resonance
+    from flexure.models import (
+        BeamModelOptions,
+        OperatingCheckOptions,
+        analyze_beam,
+        operating_response,
+    )
+
+    design = preset("bhushan-tomlin")
+    res = frame_stroke(design, "drive-normal", FrameStrokeOptions(steps_per_cycle=50))
+    assert res.ideal_amplitude is not None and res.ideal_amplitude_error is not None
+    assert res.stroke_amplitude == pytest.approx(res.ideal_amplitude, rel=0.05)
+    assert res.input_work == pytest.approx(res.dissipated_work, rel=1e-2)
+    mopt = BeamModelOptions(elements_per_beam=4)
+    sol = resonance(analyze_beam(design, model_options=mopt),
+                    ResonanceOptions(target_amplitude=None)).solution
+    loads = operating_loads(sol, mounting="drive-normal")
+    qs = operating_response(design, loads.angle, loads.force, loads.moment,
+                            options=OperatingCheckOptions(phases=16, unloaded=False),
+                            model_options=mopt)
+    assert res.peak_wander == pytest.approx(qs.peak_wander, rel=0.10)
+    assert res.peak_von_mises == pytest.approx(qs.peak_stress, rel=0.10)
