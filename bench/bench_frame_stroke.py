@@ -1,7 +1,7 @@
 """The paper's pivot in the transmission as built: frame dynamics vs eq. 1 (issue 12, item 4).
 
 Run: ``python bench/bench_frame_stroke.py [--steps 50 100 200] [--meshes 4 8]
-[--mountings drive-normal drive-in-plane]``.
+[--mountings drive-normal drive-in-plane] [--peak 0.94 0.97 1.0 1.03]``.
 
 Pivot ``bhushan-tomlin``, its beam network (``elements_per_beam`` from ``--meshes``), in
 the paper's set-up (:class:`flexure.dynamics.ResonanceOptions` defaults: m_r = 2 mg at
@@ -12,6 +12,9 @@ stroke amplitude, eq. 1's with the same pivot's T(theta), the relative error of 
 ideal-pivot assumption, the peak axis wander (relative to the moving base) and von Mises
 stress, the energy balance over the last cycle, cycles to steady state, mean Newton
 iterations per step and wall time per cycle (the beam analysis and eq. 1 excluded).
+With ``--peak`` it also sweeps the drive frequency over those ratios (first mounting, mesh
+and step; m_r and b held) and prints the frame's frequency of peak response beside eq. 1's
+(:func:`flexure.dynamics.frame_peak`).
 """
 
 from __future__ import annotations
@@ -21,7 +24,7 @@ import math
 import time
 
 from flexure.design import preset
-from flexure.dynamics import FrameStrokeOptions, frame_stroke
+from flexure.dynamics import FrameStrokeOptions, frame_peak, frame_stroke
 from flexure.models import BeamModelOptions
 
 
@@ -30,11 +33,13 @@ def main() -> None:
     ap.add_argument("--steps", type=int, nargs="+", default=[50, 100, 200])
     ap.add_argument("--meshes", type=int, nargs="+", default=[4])
     ap.add_argument("--mountings", nargs="+", default=["drive-normal", "drive-in-plane"])
+    ap.add_argument("--peak", type=float, nargs="*", default=None)
+    ap.add_argument("--no-runs", action="store_true", help="only the --peak sweep")
     args = ap.parse_args()
     design = preset("bhushan-tomlin")
     print("mounting        el/beam steps  cycles  amp_deg  eq1_deg  ideal_err_%  "
           "wander_um  vm_MPa  W_in/W_d-1  newton  s/cycle  total_s")
-    for mounting in args.mountings:
+    for mounting in [] if args.no_runs else args.mountings:
         for mesh in args.meshes:
             for steps in args.steps:
                 t0 = time.perf_counter()
@@ -50,6 +55,21 @@ def main() -> None:
                       f"{vm:7.1f} {r.input_work / r.dissipated_work - 1:11.2e} "
                       f"{r.newton_iterations:7.2f} {r.wall_time / r.cycles:8.2f} "
                       f"{total:8.1f}", flush=True)
+
+    if args.peak:
+        t0 = time.perf_counter()
+        pk = frame_peak(design, args.mountings[0], args.peak,
+                        FrameStrokeOptions(steps_per_cycle=args.steps[0]),
+                        model_options=BeamModelOptions(elements_per_beam=args.meshes[0]))
+        amps = ", ".join(f"{fi:.2f} Hz: {math.degrees(a):.3f} deg"
+                         for fi, a in zip(pk.frequencies, pk.amplitudes, strict=True))
+        assert pk.ideal_frequency is not None and pk.ideal_amplitude is not None
+        print(f"peak sweep ({args.mountings[0]}, {args.meshes[0]} el/beam, {args.steps[0]} "
+              f"steps): {amps}")
+        print(f"frame peak {pk.peak_frequency:.2f} Hz, {math.degrees(pk.peak_amplitude):.3f} "
+              f"deg; eq. 1 peak {pk.ideal_frequency:.2f} Hz, "
+              f"{math.degrees(pk.ideal_amplitude):.3f} deg; "
+              f"{time.perf_counter() - t0:.0f} s")
 
 
 if __name__ == "__main__":

@@ -125,12 +125,8 @@ def test_paper_pivot_against_eq1_and_the_quasi_static_check():
     """
     from flexure.design import preset
     from flexure.dynamics import ResonanceOptions, frame_stroke, operating_loads, resonance
-    from flexure.models import (
-        BeamModelOptions,
-        OperatingCheckOptions,
-        analyze_beam,
-        operating_response,
-    )
+    from flexure.models import BeamModelOptions, OperatingCheckOptions, operating_response
+    from flexure.models._beam import analyze_beam
 
     design = preset("bhushan-tomlin")
     res = frame_stroke(design, "drive-normal", FrameStrokeOptions(steps_per_cycle=50))
