@@ -134,3 +134,25 @@ def test_bad_inputs():
         fem.FrameDashpot(0, -1.0)
     with pytest.raises(fem.ModelError):  # g(t0) = 1 with a non-zero prescribed motion
         fem.FrameTransient(model, loads, fem.TransientOptions(time_step=1e-4))
+
+
+def test_step_load_critically_damped():
+    """Tip force F applied at t = 0 on the critically damped oscillator (zeta = 1): the
+    closed form x(t) = F/k [1 - (1 + w_n t) exp(-w_n t)] (step response of a critically
+    damped oscillator, e.g. Rao, Mechanical Vibrations, ch. 4) within
+    1 % of F/k at every step (200 steps per natural period)."""
+    model, _ = _cantilever()
+    f = 1e-3
+    loads = fem.FrameLoadCase.create(N_EL + 1, clamped=[0], forces={N_EL: [0, 0, f, 0, 0, 0]})
+    c = 2.0 * math.sqrt(K * M)
+    h = 2 * math.pi / WN / 200
+    tr = fem.FrameTransient(model, loads, fem.TransientOptions(time_step=h),
+                            point_masses=[fem.FramePointMass(N_EL, M)],
+                            dashpots=[fem.FrameDashpot(N_EL, c, [0.0, 0.0, 1.0])])
+    worst = 0.0
+    for _ in range(400):
+        tr.step()
+        t = tr.time
+        ref = f / K * (1.0 - (1.0 + WN * t) * math.exp(-WN * t))
+        worst = max(worst, abs(tr.positions[N_EL, 2] - ref) / (f / K))
+    assert worst < 1e-2
