@@ -61,9 +61,10 @@ acceptance test does not depend on the matrix. A step is accepted when both
 * the Newton correction computed *at* the accepted state is below ``disp_tol``
   (translations relative to the model size ``L_ref``, rotations in rad);
 
-``W`` weights forces by ``L_ref``. Otherwise :class:`ConvergenceError` is raised after
-``max_iterations``: no unconverged step is ever taken (the time step is fixed; no
-step cutting).
+``W`` weights forces by ``L_ref``. A step that fails after ``max_iterations`` is retried
+as two half steps (recursively, ``max_cuts`` deep; the recorded steps stay on the fixed
+grid ``t0 + k h``); then :class:`ConvergenceError` is raised: no unconverged step is ever
+taken.
 
 Start
 -----
@@ -150,7 +151,10 @@ class TransientOptions:
     force_tol, disp_tol : float
         Acceptance tolerances (module docstring).
     max_iterations : int
-        Newton iterations per step before :class:`ConvergenceError`.
+        Newton iterations per step before the step is cut.
+    max_cuts : int
+        A failed step is retried as two half steps, at most this many halvings deep
+        (0: no cutting), before :class:`ConvergenceError`.
     """
 
     time_step: float
@@ -158,6 +162,7 @@ class TransientOptions:
     force_tol: float = 1e-8
     disp_tol: float = 1e-10
     max_iterations: int = 40
+    max_cuts: int = 4
 
     def __post_init__(self) -> None:
         if not (math.isfinite(self.time_step) and self.time_step > 0.0):
@@ -165,6 +170,8 @@ class TransientOptions:
         generalized_alpha(self.spectral_radius)
         if self.max_iterations < 1:
             raise ModelError("max_iterations must be >= 1")
+        if not 0 <= self.max_cuts <= 20:
+            raise ModelError("max_cuts must be in [0, 20]")
 
 
 def _constant(t: float) -> tuple[float, float, float]:
@@ -216,7 +223,7 @@ class FrameTransient:
         Support forces at fixed DOFs (independent nodes; elastic, inertial and damping),
         zero elsewhere.
     iterations : int
-        Newton iterations of the last step.
+        Newton iterations of the last step (with its cut substeps and failed attempts).
     """
 
     def __init__(self, model: FrameModel, loads: FrameLoadCase, options: TransientOptions, *,
@@ -280,9 +287,9 @@ class FrameTransient:
         self._sc = np.tile([1.0 / self.ev.l_ref] * 3 + [1.0] * 3, s.ndof // 6)
 
     # -- kinematics -----------------------------------------------------------------
-    def _kinematics(self, x: _F, rot: _F) -> tuple[_F, _F]:
+    def _kinematics(self, x: _F, rot: _F, h: float) -> tuple[_F, _F]:
         """Velocities and accelerations (n, 6) of all nodes at the trial state."""
-        h, b, g = self.options.time_step, self.beta, self.gamma
+        b, g = self.beta, self.gamma
         dq = np.empty_like(self.velocities)
         dq[:, :3] = x - self.positions
         dq[:, 3:] = rotation_vector(rot @ np.swapaxes(self.rotations, 1, 2))
@@ -360,9 +367,41 @@ class FrameTransient:
 
     # -- one step ---------------------------------------------------------------------
     def step(self) -> None:
-        """Advance one time step (raises :class:`ConvergenceError`, state unchanged)."""
+        """Advance one time step ``time_step``.
+
+        A step whose Newton iteration fails is retried as two half steps, recursively down
+        to ``time_step / 2**max_cuts`` (the scheme stays consistent with variable steps);
+        then :class:`ConvergenceError` is raised with the state unchanged.
+        """
+        saved = self._snapshot()
+        try:
+            its = self._advance_by(self.options.time_step, self.options.max_cuts)
+        except ConvergenceError:
+            self._restore(saved)
+            raise
+        self.iterations = its
+        self.steps += 1
+
+    def _snapshot(self) -> tuple[object, ...]:
+        return (self.time, self.positions, self.rotations, self.velocities,
+                self.accelerations, self._pseudo, self.reactions, self.iterations)
+
+    def _restore(self, saved: tuple[object, ...]) -> None:
+        (self.time, self.positions, self.rotations, self.velocities, self.accelerations,
+         self._pseudo, self.reactions, self.iterations) = saved  # type: ignore[assignment]
+
+    def _advance_by(self, h: float, cuts: int) -> int:
+        """Advance by h (cutting on failure); returns the Newton iterations spent."""
+        try:
+            return self._step(h)
+        except ConvergenceError:
+            if cuts <= 0:
+                raise
+            first = self._advance_by(0.5 * h, cuts - 1)
+            return self.options.max_iterations + first + self._advance_by(0.5 * h, cuts - 1)
+
+    def _step(self, h: float) -> int:
         opt, s, ev, m = self.options, self.sys, self.ev, self.model
-        h = opt.time_step
         t1 = self.time + h
         g1 = self.motion(t1)[0]
         fext = self.forces * self.force_history(t1)
@@ -382,7 +421,7 @@ class FrameTransient:
         wf, scf = w[free], self._sc[free]
         rn = math.inf
         for it in range(1, opt.max_iterations + 1):
-            vel, acc = self._kinematics(x, rot)
+            vel, acc = self._kinematics(x, rot, h)
             f_in, f_d, me = self._extra_forces(x, rot, vel, acc)
             fi, _, kdat, _ = ev.evaluate(x, rot, g1)
             assert kdat is not None
@@ -428,9 +467,7 @@ class FrameTransient:
                 self.velocities, self.accelerations = vel, acc
                 self._pseudo = self._trial_pseudo
                 self.time = t1
-                self.iterations = it
-                self.steps += 1
-                return
+                return it
             full = np.zeros(s.ndof)
             full[free] = corr
             ev.apply(x, rot, full, g1)
