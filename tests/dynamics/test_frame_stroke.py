@@ -142,3 +142,18 @@ def test_paper_pivot_against_eq1_and_the_quasi_static_check():
                             model_options=mopt)
     assert res.peak_wander == pytest.approx(qs.peak_wander, rel=0.10)
     assert res.peak_von_mises == pytest.approx(qs.peak_stress, rel=0.10)
+
+
+@pytest.mark.slow
+def test_rigid_hinge_peak_frequency_matches_eq1():
+    """Frequency of peak response of the rigid-hinge frame vs eq. 1's resonance peak
+    (pseudo-arclength continuation, resonant_frequency): within 0.5 % in frequency (the
+    parabola through samples 2 % apart) and 0.5 % in amplitude."""
+    from flexure.dynamics import frame_peak_response, resonant_frequency
+
+    peak = resonant_frequency(PARAMS)
+    f = peak.frequency * np.array([0.98, 1.0, 1.02])
+    res = frame_peak_response(_hinge(), PARAMS, f, "drive-normal",
+                              FrameStrokeOptions(steps_per_cycle=50, stress_samples=0))
+    assert res.peak_frequency == pytest.approx(peak.frequency, rel=5e-3)
+    assert res.peak_amplitude == pytest.approx(peak.amplitude, rel=5e-3)
