@@ -157,3 +157,22 @@ def test_rigid_hinge_peak_frequency_matches_eq1():
                               FrameStrokeOptions(steps_per_cycle=50, stress_samples=0))
     assert res.peak_frequency == pytest.approx(peak.frequency, rel=5e-3)
     assert res.peak_amplitude == pytest.approx(peak.amplitude, rel=5e-3)
+
+
+@pytest.mark.slow
+def test_paper_pivot_mesh_convergence():
+    """Mesh convergence of the steady amplitude on the paper's pivot (2, 4, 8 elements per
+    beam, 50 steps per cycle, drive-normal): 2 and 4 agree with 8 within 5e-3 and 1e-3
+    relative (the beams carry end loads only, so the mesh enters through the distributed
+    mass and the co-rotational kinematics; the steady-state criterion itself leaves ~2e-4)."""
+    from flexure.design import preset
+    from flexure.dynamics import frame_stroke
+    from flexure.models import BeamModelOptions
+
+    design = preset("bhushan-tomlin")
+    opt = FrameStrokeOptions(steps_per_cycle=50, stress_samples=0)
+    amp = {n: frame_stroke(design, "drive-normal", opt,
+                           model_options=BeamModelOptions(elements_per_beam=n)).stroke_amplitude
+           for n in (2, 4, 8)}
+    assert amp[2] == pytest.approx(amp[8], rel=5e-3)
+    assert amp[4] == pytest.approx(amp[8], rel=1e-3)
