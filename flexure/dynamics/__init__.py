@@ -19,6 +19,10 @@ _EXPORTS = {
     "flexure.dynamics._curve": (
         "Spring", "TorqueCurve", "backbone_frequency", "equivalent_stiffness"
     ),
+    "flexure.dynamics._frame_stroke": (
+        "FramePeak", "FrameStroke", "FrameStrokeOptions", "frame_peak", "frame_peak_response",
+        "frame_stroke", "frame_stroke_response", "parabola_vertex"
+    ),
     "flexure.dynamics._loads": (
         "MOUNTINGS", "OperatingLoads", "mounting_directions", "operating_loads", "pad_loads"
     ),
@@ -52,6 +56,16 @@ if TYPE_CHECKING:
         TorqueCurve,
         backbone_frequency,
         equivalent_stiffness,
+    )
+    from flexure.dynamics._frame_stroke import (
+        FramePeak,
+        FrameStroke,
+        FrameStrokeOptions,
+        frame_peak,
+        frame_peak_response,
+        frame_stroke,
+        frame_stroke_response,
+        parabola_vertex,
     )
     from flexure.dynamics._loads import (
         MOUNTINGS,
