@@ -234,10 +234,65 @@ def _out_dir(args: argparse.Namespace) -> Path | None:
 
 
 # -- stroke --------------------------------------------------------------------------------
+def _as_built(args: argparse.Namespace, freq: float | str,
+              progress: flexure.Progress | None) -> tuple[dict[str, Any], list[str]]:
+    """``--model reduced|frame``: the pivot as built beside eq. 1 (JSON block, lines)."""
+    from flexure.dynamics._as_built import as_built_stroke
+
+    design = flexure.load_design(args.pivot) if args.pivot else flexure.preset(args.pivot_preset)
+    ropt = flexure.ResonanceOptions(
+        z_max=parse_quantity(args.z_max, "length", field="--z-max"),
+        resonant_mass=parse_quantity(args.mass, "mass", field="--mass"),
+        arm=parse_quantity(args.arm, "length", field="--arm"),
+        wing_arm=parse_quantity(args.wing_arm, "length", field="--wing-arm"),
+        drive_frequency=None if freq == "natural" else float(freq), target_amplitude=None)
+    if progress is not None:
+        progress(f"stroke: {args.model} model, {args.mounting}", 0, None)
+    r = as_built_stroke(design, args.model, args.mounting, ropt)
+    return _as_built_result(r)
+
+
+def _check_as_built(args: argparse.Namespace, freq: float | str) -> None:
+    """Refuse a ``--model reduced|frame`` command line before any work (exit 2)."""
+    if args.model == "ideal":
+        return
+    if not (args.pivot or args.pivot_preset):
+        raise DesignError(f"--model {args.model} needs the pivot: give --pivot DESIGN or "
+                          "--pivot-preset NAME", field="model")
+    if freq == "resonance":
+        raise DesignError(f"--model {args.model}: give the drive --frequency as a value or "
+                          "'natural' ('resonance' is eq. 1's peak)", field="frequency")
+    if args.damping.strip().lower() != "paper":
+        raise DesignError(f"--model {args.model} takes the paper's damping (eq. 2) only",
+                          field="damping")
+
+
+def _as_built_result(r: Any) -> tuple[dict[str, Any], list[str]]:
+    data = {"model": r.model, "mounting": r.mounting, "frequency_Hz": r.frequency,
+            "stroke_amplitude_deg": math.degrees(r.stroke_amplitude),
+            "ideal_pivot_stroke_amplitude_deg": math.degrees(r.ideal_amplitude),
+            "ideal_pivot_amplitude_error_pct": 100 * r.ideal_pivot_amplitude_error,
+            "peak_wander_m": r.peak_wander, "peak_von_mises_Pa": r.peak_von_mises,
+            "note": r.note}
+    lines = [f"the pivot as built ({r.model} model, {r.mounting}):",
+             f"  stroke amplitude   ±{math.degrees(r.stroke_amplitude):.4f} deg at "
+             f"{r.frequency:.4f} Hz (eq. 1 with the same pivot: "
+             f"±{math.degrees(r.ideal_amplitude):.4f} deg, "
+             f"{r.ideal_pivot_amplitude_error:+.2%} over)"]
+    if r.peak_wander is not None:
+        lines.append(f"  peak axis wander   {r.peak_wander * 1e6:.4g} um")
+    if r.peak_von_mises is not None:
+        lines.append(f"  peak von Mises     {r.peak_von_mises / 1e6:.4g} MPa (beam network)")
+    if r.note:
+        lines.append(f"  {r.note}")
+    return data, lines
+
+
 def _stroke(args: argparse.Namespace, progress: flexure.Progress | None) -> Results:
     opts = _options(args)
-    params = _stroke_params(args)
     freq = _frequency(args.frequency)
+    _check_as_built(args, freq)
+    params = _stroke_params(args)
     peak = None
     if freq == "resonance":
         peak = resonant_frequency(params, opts, progress=progress)
@@ -290,6 +345,9 @@ def _stroke(args: argparse.Namespace, progress: flexure.Progress | None) -> Resu
         f"  damping force             {to_unit(mag.damping_force, 'mN'):.4g} mN, torque "
         f"{to_unit(mag.damping_torque, 'uN*m'):.4g} uN*m  (ratio {mag.torque_ratio:.3g})",
     ]
+    if args.model != "ideal":
+        data["as_built"], more = _as_built(args, freq, progress)
+        lines += more
     out = _out_dir(args)
     if out is not None:
         resp = frequency_response(p, 0.6 * p.natural_frequency, 1.4 * p.natural_frequency,
@@ -471,6 +529,13 @@ def _stroke_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--frequency", default="natural",
                    help="drive frequency: a value (201Hz), 'natural' = sqrt(k_t/I)/2pi "
                         "(default, the paper's), or 'resonance' = the response peak")
+    p.add_argument("--model", default="ideal", choices=("ideal", "reduced", "frame"),
+                   help="also the pivot as built (needs --pivot/--pivot-preset): 'reduced' "
+                        "6-DOF pad spring (< 1 s), 'frame' the beam network in time (tens "
+                        "of s); 'ideal' eq. 1 only (default)")
+    p.add_argument("--mounting", default="drive-normal",
+                   choices=("drive-normal", "drive-in-plane"),
+                   help="drive direction: normal to the sheet or in its plane (with --model)")
     _common(p)
     p.set_defaults(func=_shown(_stroke))
 

@@ -86,3 +86,26 @@ def test_bad_input_exits_2_with_one_line(capsys, argv):
     assert code == 2
     assert out == ""
     assert len(err.strip().splitlines()) == 1
+
+
+def test_stroke_as_built_reduced_beside_eq1(capsys):
+    # `flexure stroke --model reduced` (issue 12, item 6): the pivot as built beside the
+    # ideal hinge.  Its eq. 1 amplitude comes from a separate analysis of the same pivot
+    # (4 elements per beam, the natural frequency with its inertia) and must match the
+    # command's own eq. 1 steady state (8 elements per beam) within the beam network's
+    # mesh difference (< 1e-3); the reduced model's stroke is below eq. 1's on the paper's
+    # pivot (its compliance takes part of the drive: +2.2 % by the frame model,
+    # bench/RESULTS.md), by less than 10 %.
+    code, out, err = _run(capsys, ["stroke", "--pivot-preset", "bhushan-tomlin", "--model",
+                                   "reduced", "--json"])
+    assert code == 0, err
+    data = json.loads(out)
+    ab = data["as_built"]
+    assert ab["model"] == "reduced" and ab["mounting"] == "drive-normal"
+    assert ab["ideal_pivot_stroke_amplitude_deg"] == pytest.approx(
+        data["steady_state"]["amplitude_deg"], rel=1e-3)
+    assert 0 < ab["ideal_pivot_amplitude_error_pct"] < 10
+    assert ab["stroke_amplitude_deg"] == pytest.approx(
+        ab["ideal_pivot_stroke_amplitude_deg"] / (1 + ab["ideal_pivot_amplitude_error_pct"]
+                                                  / 100), rel=1e-12)
+    assert ab["peak_wander_m"] > 0
