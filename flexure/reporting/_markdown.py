@@ -163,9 +163,11 @@ def _operating_text(rep: DesignReport, pictures: Sequence[str] = ()) -> list[str
                 f"{_f(None if dr is None else dr.peak_stress, 1e-6, 4)} MPa |"
                 + (f" ({d.note})" if d.note else ""))
         lines += ["", "The ideal-hinge error is eq. 1's amplitude over the reduced model's, "
-                  "minus 1 (positive: eq. 1 promises more stroke than the pivot gives). The "
-                  "reduced model is not yet checked against a time integration of the full "
-                  "frame model."]
+                  "minus 1 (positive: eq. 1 promises more stroke than the pivot gives). On the "
+                  "paper's pivot the reduced model agrees with the time integration of the "
+                  "full beam network within 0.6 % in amplitude and 2 % in axis wander "
+                  "(bench/RESULTS.md); `flexure stroke --model frame` runs that reference "
+                  "for this design."]
     return lines
 
 
