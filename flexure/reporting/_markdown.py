@@ -147,21 +147,26 @@ def _operating_text(rep: DesignReport, pictures: Sequence[str] = ()) -> list[str
                   "the wing damping and the drive; periodic steady state by harmonic "
                   "balance, beside eq. 1's ideal hinge with the same T(theta).", "",
                   "| mounting | stroke amplitude | eq. 1 (ideal hinge) | ideal-hinge error | "
-                  "peak axis wander | peak von Mises (dynamic pad loads) |",
-                  "|---|---|---|---|---|---|"]
+                  "peak axis wander | peak von Mises (dynamic pad loads) | resonance "
+                  "(eq. 1's) |",
+                  "|---|---|---|---|---|---|---|"]
         for m in t.mountings:
             d = m.dynamics
             if d is None:
                 lines.append(f"| {m.mounting} | {m.dynamics_note or 'not computed'} "
-                             "| | | | |")
+                             "| | | | | |")
                 continue
             dr = m.dynamic_response
             lines.append(
                 f"| {m.mounting} | +-{_f(d.stroke_amplitude, 180 / math.pi)} deg | "
                 f"+-{_f(d.ideal_pivot_amplitude, 180 / math.pi)} deg | "
                 f"{d.ideal_pivot_amplitude_error:+.1%} | {_f(d.peak_wander, 1e6, 3)} um | "
-                f"{_f(None if dr is None else dr.peak_stress, 1e-6, 4)} MPa |"
-                + (f" ({d.note})" if d.note else ""))
+                f"{_f(None if dr is None else dr.peak_stress, 1e-6, 4)} MPa | "
+                + (f"{_f(m.peak.peak_frequency)} Hz, +-"
+                   f"{_f(m.peak.peak_amplitude, 180 / math.pi)} deg "
+                   f"({_f(m.peak.ideal_peak_frequency)} Hz)" if m.peak is not None
+                   else m.peak_note or "not computed")
+                + " |" + (f" ({d.note})" if d.note else ""))
         lines += ["", "The ideal-hinge error is eq. 1's amplitude over the reduced model's, "
                   "minus 1 (positive: eq. 1 promises more stroke than the pivot gives). On the "
                   "paper's pivot the reduced model agrees with the time integration of the "

@@ -251,13 +251,17 @@ class DesignReport:
         t = self.transmission
         if t is None:
             return {"operating_loads": None, "axis_wander_m": None,
-                    "buckling_load_factor": None}
+                    "buckling_load_factor": None, "dynamics": None}
         best = t.recommended
+        dyn = best.as_dict()["dynamics"]
         return {"operating_loads": t.as_dict(),
                 "axis_wander_m": {"mounting": best.mounting,
                                   "peak": best.response.peak_wander,
                                   "orbit": best.response.pad_displacement.tolist()},
-                "buckling_load_factor": best.buckling_load_factor}
+                "buckling_load_factor": best.buckling_load_factor,
+                # the transmission as built in the recommended mounting (all mountings
+                # under operating_loads.mountings[].dynamics)
+                "dynamics": None if dyn is None else {"mounting": best.mounting, **dyn}}
 
     def _governing_stress(self) -> dict[str, Any]:
         """The top-level stress keys: the governing figure the verdicts use.

@@ -31,7 +31,13 @@ from flexure._errors import DesignError
 from flexure._progress import Progress, notify
 from flexure.design._pivots import PivotDesign
 from flexure.dynamics._loads import MOUNTINGS, OperatingLoads, operating_loads
-from flexure.dynamics._reduced import ReducedStroke, reduced_pad_response, reduced_stroke
+from flexure.dynamics._reduced import (
+    ReducedFrequencyResponse,
+    ReducedStroke,
+    reduced_frequency_response,
+    reduced_pad_response,
+    reduced_stroke,
+)
 from flexure.dynamics._results import PeriodicSolution
 from flexure.dynamics._stroke import StrokeParameters
 from flexure.models._buckling import pivot_buckling
@@ -49,6 +55,8 @@ __all__ = ["MountingCheck", "TransmissionCheck", "transmission_check"]
 #: the printed digits (bench/RESULTS.md, "operating loads").
 CHECK_MODEL = BeamModelOptions(elements_per_beam=4)
 CHECK_OPTIONS = OperatingCheckOptions(phases=16, unloaded=True)
+#: Drive frequencies (x the stroke's) searched for the reduced model's resonance peak.
+PEAK_SWEEP = (0.9, 0.94, 0.97, 1.0, 1.03, 1.06)
 
 
 @dataclass(frozen=True, eq=False)
@@ -79,6 +87,8 @@ class MountingCheck:
     dynamics: ReducedStroke | None = None
     dynamic_response: OperatingResponse | None = None
     dynamics_note: str = ""
+    peak: ReducedFrequencyResponse | None = None
+    peak_note: str = ""
 
     def _dynamics_dict(self) -> dict[str, Any] | None:
         d = self.dynamics
@@ -93,6 +103,13 @@ class MountingCheck:
                 "peak_von_mises_Pa": None if dr is None else dr.peak_stress,
                 "peak_wander_m": d.peak_wander,
                 "ideal_pivot_amplitude_error_pct": 100.0 * d.ideal_pivot_amplitude_error,
+                "resonance_frequency_Hz": None if self.peak is None
+                else self.peak.peak_frequency,
+                "resonance_amplitude_deg": None if self.peak is None
+                else math.degrees(self.peak.peak_amplitude),
+                "ideal_pivot_resonance_frequency_Hz": None if self.peak is None
+                else self.peak.ideal_peak_frequency,
+                "resonance_note": self.peak_note,
                 "note": d.note}
 
     def as_dict(self) -> dict[str, Any]:
@@ -251,6 +268,16 @@ def transmission_check(design: PivotDesign, solution: PeriodicSolution, *,
             except (fem.ConvergenceError, DesignError) as exc:
                 dyn, dyn_resp = None, None
                 dyn_note = f"not computed: {exc}"
+        peak, peak_note = None, ""
+        if dyn is not None and spring is not None:
+            notify(progress, f"reduced dynamics: {mounting}, resonance", 0, None)
+            f0 = solution.frequency
+            try:
+                assert isinstance(solution.parameters, StrokeParameters)
+                peak = reduced_frequency_response(spring, solution.parameters,
+                                                  [f0 * r for r in PEAK_SWEEP], mounting)
+            except (fem.ConvergenceError, DesignError) as exc:
+                peak_note = f"not computed: {exc}"
         out.append(MountingCheck(mounting, loads, resp, factor, angle, note, dyn, dyn_resp,
-                                 dyn_note))
+                                 dyn_note, peak, peak_note))
     return TransmissionCheck(tuple(out))

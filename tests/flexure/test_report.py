@@ -615,6 +615,21 @@ def test_operating_loads_section(paper_report: flexure.DesignReport,
     assert orbit.shape[1] == 3
     assert np.max(np.linalg.norm(orbit, axis=1)) == pytest.approx(data["axis_wander_m"]["peak"])
     assert data["buckling_load_factor"] == best["buckling_load_factor"]
+    # The transmission as built (reduced model): its stroke below eq. 1's on this pivot
+    # (the frame model's time integration: 2.2 % and 6.6 % over, bench/RESULTS.md), its
+    # eq. 1 figure the report's own resonance, and a resonance below eq. 1's (the pivot's
+    # compliance softens the transmission: 190.6 vs 196.2 Hz by the frame model).
+    dyn = data["dynamics"]
+    assert dyn["mounting"] == best["mounting"]
+    assert dyn["ideal_pivot_stroke_amplitude_deg"] == pytest.approx(
+        data["resonance"]["stroke_amplitude_deg"], rel=1e-6)
+    for m in by.values():
+        d = m["dynamics"]
+        assert 0 < d["ideal_pivot_amplitude_error_pct"] < 10
+        assert d["stroke_amplitude_deg"] < d["ideal_pivot_stroke_amplitude_deg"]
+        assert d["resonance_frequency_Hz"] < d["ideal_pivot_resonance_frequency_Hz"]
+        assert d["peak_von_mises_Pa"] > 0 and d["frequency_Hz"] == pytest.approx(
+            data["resonance"]["frequency_Hz"])
     folder, _ = written_report
     md = (folder / "report.md").read_text()
     assert "## Under the operating loads" in md and "Mount the drive" in md
