@@ -7,6 +7,7 @@ import itertools
 import json
 import os
 import queue
+import re
 import signal
 import subprocess
 import sys
@@ -82,7 +83,7 @@ def test_report_progress_is_on_stderr_and_json_on_stdout(
         monkeypatch: pytest.MonkeyPatch) -> None:
     # The real analysis and stroke model; the pictures and cut files are another test's.
     monkeypatch.setattr(_progress, "DELAY", 0.0)
-    monkeypatch.setattr(flexure, "write_report", lambda report, folder: [])
+    monkeypatch.setattr(flexure, "write_report", lambda report, folder, **kw: [])
     code = main(["report", "--no-fillet-check", "--steps", "4", "--out", str(tmp_path / "r"),
                  "--json"])
     out, err = capsys.readouterr()
@@ -90,7 +91,8 @@ def test_report_progress_is_on_stderr_and_json_on_stdout(
     assert json.loads(out)["model"] == "beam"
     lines = err.splitlines()
     assert lines and all(PROGRESS_LINE.match(line) for line in lines), err
-    stages = {line.split("] ", 1)[1].rsplit(" ", 1)[0] for line in lines if "/" in line}
+    # "stage done/total", or "stage done" where the total is not known in advance
+    stages = {re.sub(r" \d+(/\d+)?$", "", line.split("] ", 1)[1]) for line in lines}
     assert {"beam model", "stroke model", "stroke model: tuning the mass"} <= stages, err
     assert lines[-1].endswith("] writing the report"), err
 
