@@ -110,7 +110,8 @@ def test_report_json_and_files(tmp_path: Path, capsys: pytest.CaptureFixture[str
     # user gets (0o666 & ~umask = 0o640), not mkstemp's 0o600 or a fixed 0o644.
     mask = os.umask(0o027)
     try:
-        code, out, _ = run(["report", "--out", str(tmp_path / "a"), "--json"], capsys)
+        code, out, _ = run(["report", "--out", str(tmp_path / "a"), "--json",
+                            "--no-operating-loads"], capsys)
     finally:
         os.umask(mask)
     assert code == 0
@@ -178,7 +179,7 @@ def _find(data: object, key: str) -> float:
 
 def test_report_tolerance_option(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     code, out, _ = run(["report", "--out", str(tmp_path), "--json", "--tolerance",
-                        "thickness=2um"], capsys)
+                        "thickness=2um", "--no-operating-loads"], capsys)
     assert code == 0
     tol = json.loads(out)["tolerance"]
     # k ~ t^3: sigma_k / k = 3 sigma_t / t (to first order), 3 * 2 / 38 = 15.8 %.

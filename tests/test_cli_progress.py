@@ -84,8 +84,8 @@ def test_report_progress_is_on_stderr_and_json_on_stdout(
     # The real analysis and stroke model; the pictures and cut files are another test's.
     monkeypatch.setattr(_progress, "DELAY", 0.0)
     monkeypatch.setattr(flexure, "write_report", lambda report, folder, **kw: [])
-    code = main(["report", "--no-fillet-check", "--steps", "4", "--out", str(tmp_path / "r"),
-                 "--json"])
+    code = main(["report", "--no-fillet-check", "--no-operating-loads", "--steps", "4",
+                 "--out", str(tmp_path / "r"), "--json"])
     out, err = capsys.readouterr()
     assert code == 0
     assert json.loads(out)["model"] == "beam"

@@ -282,7 +282,10 @@ def _eig(
         if symmetric:
             mu, vec = sla.eigh(gd, kd)
             return mu, vec, float(np.max(np.abs(mu), initial=0.0))
-        w, v = sla.eig(gd, kd)
+        # K is symmetric positive definite (checked above): the standard eigenproblem of
+        # K^-1 G has the same eigenpairs as the pencil, and Hessenberg QR on it is several
+        # times faster than the generalised QZ.
+        w, v = sla.eig(sla.cho_solve(sla.cho_factor(kd), gd))
         real = np.abs(w.imag) <= 1e-8 * np.maximum(np.abs(w.real), np.finfo(float).tiny)
         return (np.where(real, w.real, -np.inf), np.real(v),
                 float(np.max(np.abs(w), initial=0.0)))

@@ -123,7 +123,8 @@ def _operating_text(rep: DesignReport, pictures: Sequence[str] = ()) -> list[str
              "concentration), k_t under load and the linear buckling factor of the pad load. "
              "Quasi-static and one-way: the wander's feedback on the stroke is not in it.", "",
              "| mounting | peak pad force (y, z) | peak axis wander | peak von Mises "
-             "(unloaded) | k_t under load | buckling load factor |",
+             + ("(unloaded) " if m0.response.unloaded_peak_von_mises is not None else "")
+             + "| k_t under load | buckling load factor |",
              "|---|---|---|---|---|---|"]
     for m in t.mountings:
         r, f = m.response, m.loads.peak_force
@@ -134,7 +135,8 @@ def _operating_text(rep: DesignReport, pictures: Sequence[str] = ()) -> list[str
         lines.append(
             f"| {m.mounting} | {_f(f[1], 1e3, 3)}, {_f(f[2], 1e3, 3)} mN | "
             f"{_f(r.peak_wander, 1e6, 3)} um | {_f(r.peak_stress, 1e-6, 4)} MPa "
-            f"({_f(None if unloaded is None else float(unloaded), 1e-6, 4)}) | "
+            + ("" if unloaded is None else f"({_f(float(unloaded), 1e-6, 4)}) ")
+            + "| "
             f"{_f(float(np.min(r.torsional_stiffness)), 1e6)}-"
             f"{_f(float(np.max(r.torsional_stiffness)), 1e6)} uN*m/rad | {buck} |")
     orbit = (" The axis orbit is in `axis_orbit.png`." if "axis_orbit.png" in pictures

@@ -54,7 +54,7 @@ __all__ = ["MountingCheck", "TransmissionCheck", "transmission_check"]
 #: The beam network of the check: the figures agree with 8 and 16 elements per beam to
 #: the printed digits (bench/RESULTS.md, "operating loads").
 CHECK_MODEL = BeamModelOptions(elements_per_beam=4)
-CHECK_OPTIONS = OperatingCheckOptions(phases=16, unloaded=True)
+CHECK_OPTIONS = OperatingCheckOptions(phases=16, unloaded=False)
 #: Drive frequencies (x the stroke's) searched for the reduced model's resonance peak.
 PEAK_SWEEP = (0.9, 0.94, 0.97, 1.0, 1.03, 1.06)
 
