@@ -46,8 +46,8 @@ import scipy.sparse.linalg as spla
 from numpy.typing import NDArray
 
 from flexure.fem._errors import ConvergenceError, ModelError
-from flexure.fem._frame._assembly import System
 from flexure.fem._frame._corotational import corotational, local_rates, local_response
+from flexure.fem._frame._dynamics import _expand_at
 from flexure.fem._frame._model import FrameLoadCase, FrameModel
 from flexure.fem._frame._nonlinear import Evaluator, FrameState
 
@@ -77,16 +77,6 @@ class BucklingResult:
     load_factors: _F
     modes: _F
     element_forces: _F
-
-
-def _expand(sys: System, u: _F, offsets: _F) -> _F:
-    """(6 n_i,) reduced increment to (n, 6), slaves by the linearised rigid motion."""
-    out = sys.to_nodal(u)
-    if sys.slaves.size:
-        um = out[sys.slave_master]
-        out[sys.slaves, :3] = um[:, :3] + np.cross(um[:, 3:], offsets)
-        out[sys.slaves, 3:] = um[:, 3:]
-    return out
 
 
 def frame_buckling(
@@ -190,7 +180,7 @@ def _buckle(
     du[sys.fixed] = dp[sys.fixed]
     rhs = fe[sys.free] - sys.matrix(kdat, "fp") @ du[sys.fixed]
     du[sys.free] = sys.solver.solve(kdat, rhs)  # ModelError if singular
-    dn = _expand(sys, du, off)
+    dn = _expand_at(sys, du, off)
     due = dn[el].reshape(-1, 12)
     dd = local_rates(x1, x2, re, model.frames, model.lengths, due)
     _, kl, _ = local_response(
@@ -237,7 +227,7 @@ def _buckle(
     for i, j in enumerate(pos):
         u = np.zeros(sys.ndof)
         u[free] = vec[:, j]
-        nod = _expand(sys, u, off)
+        nod = _expand_at(sys, u, off)
         ref = nod[:, :3] if np.any(nod[:, :3]) else nod[:, 3:]
         big = ref.flat[int(np.argmax(np.abs(ref)))]
         modes[i] = nod / big

@@ -274,6 +274,7 @@ def frame_modes(
 
 
 def _expand_at(sys: System, u: _F, offsets: _F) -> _F:
+    """(6 n_i,) reduced increment to (n, 6), slaves by the linearised rigid motion."""
     out = sys.to_nodal(u)
     if sys.slaves.size:
         um = out[sys.slave_master]

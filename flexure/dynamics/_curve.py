@@ -254,6 +254,14 @@ def small_angle_stiffness(spring: Spring) -> float:
     return spring.small_angle_stiffness if isinstance(spring, TorqueCurve) else float(spring)
 
 
+def spring_torque_and_slope(spring: Spring, angle: NDArray[np.float64]
+                            ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """T(θ) (N·m) and dT/dθ (N·m/rad) of a spring at angles ``angle`` (n,) rad."""
+    if isinstance(spring, TorqueCurve):
+        return spring.torque_and_slope_array(angle)
+    return spring * angle, np.full_like(angle, spring)
+
+
 def check_spring(spring: object, field: str = "stiffness") -> Spring:
     """Validate a spring argument (positive float or TorqueCurve)."""
     if isinstance(spring, TorqueCurve):

@@ -18,7 +18,13 @@ from dataclasses import dataclass, replace
 import numpy as np
 from numpy.typing import NDArray
 
-from flexure.dynamics._curve import Spring, TorqueCurve, check_spring, small_angle_stiffness
+from flexure.dynamics._curve import (
+    Spring,
+    TorqueCurve,
+    check_spring,
+    small_angle_stiffness,
+    spring_torque_and_slope,
+)
 from flexure.dynamics._options import check_frequency, check_positive
 
 __all__ = ["PAPER_PEAK_FORCE", "StrokeMagnitudes", "StrokeParameters", "paper_damping",
@@ -163,10 +169,7 @@ class StrokeOscillator:
 
         All arrays share one shape (n,); returns three arrays of that shape (s⁻², s⁻², s⁻¹).
         """
-        if isinstance(self.spring, TorqueCurve):
-            torque, slope = self.spring.torque_and_slope_array(th)
-        else:
-            torque, slope = self.spring * th, np.full_like(th, self.spring)
+        torque, slope = spring_torque_and_slope(self.spring, th)
         ct, st = np.cos(th), np.sin(th)
         drive = -self.bl * omega * np.cos(tau) + self.ml * omega * omega * np.sin(tau)
         inv = 1.0 / self.inertia

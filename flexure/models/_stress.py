@@ -189,13 +189,20 @@ def nonlinear_stress_ratio(analysis: PivotAnalysis) -> float | None:
     return analysis.peak_von_mises / (per_rad * analysis.max_rotation)
 
 
-def with_nonlinear_scale(estimate: StressEstimate, ratio: float | None) -> StressEstimate:
-    """``estimate`` scaled by ``ratio`` where it differs from 1 by more than
-    :data:`NONLINEAR_THRESHOLD` (a linear fillet study judged at a large angle), else
-    unchanged."""
+def nonlinear_scale(ratio: float | None) -> float:
+    """The factor a linear stress is judged with: ``ratio`` (of
+    :func:`nonlinear_stress_ratio`) where it differs from 1 by more than
+    :data:`NONLINEAR_THRESHOLD`, else 1."""
     if ratio is None or not math.isfinite(ratio) or abs(ratio - 1) <= NONLINEAR_THRESHOLD:
-        return estimate
-    return replace(estimate, nonlinear_scale=float(ratio))
+        return 1.0
+    return float(ratio)
+
+
+def with_nonlinear_scale(estimate: StressEstimate, ratio: float | None) -> StressEstimate:
+    """``estimate`` scaled by :func:`nonlinear_scale` of ``ratio`` (a linear fillet study
+    judged at a large angle); unchanged where that is 1."""
+    scale = nonlinear_scale(ratio)
+    return estimate if scale == 1.0 else replace(estimate, nonlinear_scale=scale)
 
 
 def judge_below(estimate: StressEstimate | None, limit: float) -> str:

@@ -253,7 +253,7 @@ class DesignReport:
             return {"operating_loads": None, "axis_wander_m": None,
                     "buckling_load_factor": None, "dynamics": None}
         best = t.recommended
-        dyn = best.as_dict()["dynamics"]
+        dyn = best.dynamics_dict()
         return {"operating_loads": t.as_dict(),
                 "axis_wander_m": {"mounting": best.mounting,
                                   "peak": best.response.peak_wander,

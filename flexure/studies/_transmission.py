@@ -90,7 +90,8 @@ class MountingCheck:
     peak: ReducedFrequencyResponse | None = None
     peak_note: str = ""
 
-    def _dynamics_dict(self) -> dict[str, Any] | None:
+    def dynamics_dict(self) -> dict[str, Any] | None:
+        """The reduced dynamics' JSON block (None without it)."""
         d = self.dynamics
         if d is None:
             return None
@@ -136,7 +137,7 @@ class MountingCheck:
             "buckling_note": self.buckling_note,
             "stress_model": f"beam network, {r.mesh.get('elements_per_beam')} elements per "
                             "beam, no fillet concentration",
-            "dynamics": self._dynamics_dict(),
+            "dynamics": self.dynamics_dict(),
             "dynamics_note": self.dynamics_note,
         }
 

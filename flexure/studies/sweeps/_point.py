@@ -174,13 +174,11 @@ def _fillet_metrics(design: PivotDesign, options: AnalysisOptions,
                     beam: Any) -> dict[str, float | None]:
     """The plate's fillet peak (nonlinear-scaled as the report does) and its factors."""
     from flexure.models._options import PlateModelOptions
-    from flexure.models._stress import NONLINEAR_THRESHOLD, nonlinear_stress_ratio
+    from flexure.models._stress import nonlinear_scale, nonlinear_stress_ratio
 
     plate = analyze(design, PlateModelOptions(),
                     dataclasses.replace(options, drift=False, n_modes=0))
-    ratio = nonlinear_stress_ratio(beam)
-    scale = ratio if ratio is not None and abs(ratio - 1) > NONLINEAR_THRESHOLD else 1.0
-    peak = plate.peak_von_mises * scale
+    peak = plate.peak_von_mises * nonlinear_scale(nonlinear_stress_ratio(beam))
     m = design.material
     return {"fillet_peak_von_mises": peak,
             "fillet_yield_safety_factor": (None if m.design_yield_strength is None

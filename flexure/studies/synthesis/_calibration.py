@@ -117,10 +117,11 @@ def nonlinear_ratios(beam: PivotAnalysis, target: SynthesisTarget) -> tuple[floa
     target angle: the targeted k_t measure over the small-angle k_t, and the peak von
     Mises along the stroke over the linear one at the angle, at least 1 (a linear
     fillet stress is scaled by it, never reduced)."""
+    from flexure.models._stress import nonlinear_stress_ratio
+
     k = beam.stiffness_secant if target.measure == "secant" else beam.stiffness_linear
-    linear_peak = float(beam.details.get("stress_per_rad_linear_Pa", math.nan)) * target.angle
-    s = beam.peak_von_mises / linear_peak if linear_peak > 0 else math.nan
-    if not math.isfinite(s):
+    s = nonlinear_stress_ratio(beam) if beam.nonlinear else 1.0  # beam run to target.angle
+    if s is None or not math.isfinite(s):
         raise FlexureError("the beam network gave no linear stress to scale by")
     return k / beam.stiffness_linear, max(1.0, s)
 
