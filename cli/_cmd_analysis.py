@@ -61,6 +61,11 @@ def _report_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--tolerance", metavar="SPEC",
                    help="manufacturing tolerances (1 sigma) to propagate, e.g. "
                         "kerf=5um,thickness=2um,youngs_modulus=10GPa")
+    p.add_argument("--fillet-model", choices=("plate", "solid"), default="plate",
+                   help="model of the fillet stress the verdicts use: plate (fast estimate, "
+                        "its bias against 3D not measured) or solid (also 3D submodels of "
+                        "the hot fillets, refined in-plane and through the thickness on "
+                        "three levels; minutes; states the plate's bias)")
     p.add_argument("--no-fillet-check", action="store_true",
                    help="beam model: skip the plate model's check of the fillet stress (~2 s)")
     p.add_argument("--no-plots", action="store_true",
@@ -146,6 +151,7 @@ def _report(args: argparse.Namespace) -> int:
                              compare=args.compare, fillet_check=not args.no_fillet_check,
                              operating_loads=not args.no_operating_loads,
                              solid_study=args.stress_study,
+                             fillet_model=args.fillet_model,
                              progress=progress)
         if progress is not None:
             progress("writing the report", 0, None)
@@ -168,7 +174,7 @@ def _report(args: argparse.Namespace) -> int:
 
         words = {"below": "OK", "above": "NOT OK", "cannot tell": "cannot tell"}
         print(f"  governing stress    {st.value / 1e9:.4g} +- "
-              f"{st.uncertainty.uncertainty / 1e9:.2g} GPa ({st.model} study, "
+              f"{st.plus_minus / 1e9:.2g} GPa ({st.model} study, "
               f"{len(st.levels)} levels, band {st.lower / 1e9:.3g}-{st.upper / 1e9:.3g})")
         for name, strength in (("yield", design.material.design_yield_strength),
                                ("fatigue", design.material.fatigue_strength)):
@@ -176,7 +182,12 @@ def _report(args: argparse.Namespace) -> int:
             print(f"  {name + ' safety':20s}"
                   + ("unknown" if sfs is None else
                      f"{sfs[0]:.3g} (up to {sfs[1]:.3g}): "
-                     f"{words[judge_below(st, strength or 0.0)]}"))
+                     f"{words[judge_below(st, strength or 0.0)]}"
+                     + (" (plate estimate)" if st.model == "plate" else "")))
+        bias = rep.plate_bias
+        if bias is not None:
+            print(f"  plate estimate      {bias['plate_value_Pa'] / 1e9:.4g} GPa: "
+                  f"{bias['bias']:+.1%} against the 3D submodels")
     else:
         sf = a.yield_safety_factor, a.fatigue_safety_factor
         print("  safety (yield, fatigue)  "

@@ -180,6 +180,8 @@ CORPUS = [
     'report --model solid --stress-study --max-dof 100000',
     'report --model solid --stress-study --layers 3',
     'report --model plate --stress-study',
+    'report --fillet-model shell',
+    'report --fillet-model solid --model plate --max-dof 1000',
     'report --max-dof 0 --model plate',
     'report --max-dof -5 --model plate',
     'report --max-dof x --model plate',

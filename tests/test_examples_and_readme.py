@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 import re
 import shlex
 import subprocess
@@ -46,19 +47,72 @@ def test_readme_design_file_is_valid() -> None:
     assert design == flexure.bhushan_tomlin()
 
 
-@pytest.mark.long  # the README's synthesize line takes ~3 min
-def test_readme_cli_tour_runs(tmp_path: Path) -> None:
-    # The tour's commands (not the install lines), run in order in a scratch folder.
-    tour = _blocks("console")[2]
-    for line in tour.splitlines():
+@pytest.fixture(scope="module")
+def tour(tmp_path_factory: pytest.TempPathFactory) -> tuple[Path, list[tuple[str, int, str]]]:
+    """The README tour's commands (not the install lines), run in order in a scratch
+    folder: the folder and (command, exit status, stderr) of each."""
+    folder = tmp_path_factory.mktemp("tour")
+    runs = []
+    for line in _blocks("console")[2].splitlines():
         command = line.split("#", 1)[0].strip()
         if not command:
             continue
         args = shlex.split(command)
         assert args[0] == "flexure"
         done = subprocess.run([sys.executable, "-m", "flexure", *args[1:]], capture_output=True,
-                              text=True, timeout=900, cwd=tmp_path)  # a hang guard
-        assert done.returncode == 0, f"{command}: {done.stderr}"
+                              text=True, timeout=900, cwd=folder)  # a hang guard
+        runs.append((command, done.returncode, done.stderr))
+    return folder, runs
+
+
+@pytest.mark.long  # the README's synthesize line takes minutes
+def test_readme_cli_tour_runs(tour: tuple[Path, list[tuple[str, int, str]]]) -> None:
+    _, runs = tour
+    assert runs
+    for command, code, stderr in runs:
+        assert code == 0, f"{command}: {stderr}"
+
+
+@pytest.mark.long
+def test_readme_synthesized_design_meets_its_targets(
+        tour: tuple[Path, list[tuple[str, int, str]]]) -> None:
+    # The design the README's synthesize line writes to cut (20 uN m/rad at 60 deg, 0.8 GPa)
+    # against models that took no part in its search and calibration, with the tolerances
+    # of tests/flexure/test_synthesis.py::test_plate_verified_design_after_calibration
+    # (the library path of the same synthesis, run with -m slow):
+    import json
+
+    from flexure.models._options import SolidModelOptions
+    from flexure.models._stress import judge_below
+
+    folder, runs = tour
+    line = next(c for c, _, _ in runs if c.startswith("flexure synthesize"))
+    assert "--stiffness '20uN*m/rad'" in line and "--max-stress 0.8GPa" in line
+    target, limit, angle = 20e-6, 0.8e9, 60.0
+    result = json.loads((folder / "synth" / "synthesis.json").read_text())
+    tol = result["target"]["tolerance"]
+    best = result["candidates"][result["best"]]
+    assert best["accepted"] is True
+    design = flexure.load_design(folder / "synth" / "pivot.toml")
+    # - the linear quadratic-tet solid (h = 50 um, 2 layers), which agrees with the plate
+    #   on k_t to 0.5 % on the presets (tests/flexure/test_cross_model.py): the target
+    #   within the tolerance plus that model difference, times the nonlinear beam
+    #   network's secant / linear ratio the acceptance uses;
+    solid = flexure.analyze(design, SolidModelOptions(nonlinear=False, mesh_size=50e-6),
+                            flexure.AnalysisOptions(drift=False, n_modes=0, n_steps=2))
+    beam = flexure.analyze(design, options=flexure.AnalysisOptions(
+        max_rotation=math.radians(angle), drift=False, n_modes=0))
+    secant = solid.stiffness_linear * beam.stiffness_secant / beam.stiffness_linear
+    assert abs(secant / target - 1) <= tol + 0.005
+    # - the report's own checks (issue 11, item 4): its governing stress band below the
+    #   limit, the nonlinear beam network's secant k_t within the tolerance plus the
+    #   plate / beam difference on the paper's pivot (0.6 %, test_cross_model.py);
+    rep = flexure.report(design, with_resonance=False)
+    assert rep.stress is not None and judge_below(rep.stress, limit) == "below"
+    assert abs(rep.analysis.stiffness_secant / target - 1) <= tol + 0.01
+    # - the reason for the plate: the beam network, blind to the fillets, reads the peak
+    #   stress far lower than the fillet study (0.45 vs 0.78 GPa on the paper's pivot).
+    assert beam.peak_von_mises < rep.stress.value / 1.2
 
 
 def test_readme_test_command_is_the_ci_command() -> None:

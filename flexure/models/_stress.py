@@ -36,6 +36,7 @@ __all__ = [
     "FORMAL_STRESS_ORDER",
     "PLATE_BIAS_NOTE",
     "REFINEMENT_RATIO",
+    "SUBMODEL_MODEL",
     "StressEstimate",
     "StressLevel",
     "fillet_stress_study",
@@ -44,23 +45,28 @@ __all__ = [
     "solid_stress_study",
     "solid_study_levels",
     "stress_from_convergence",
+    "stress_levels_estimate",
 ]
 
 #: Formal order in h of the peak stress: the plate's surface stresses come from the
 #: gradient of its linear rotations (Arnold-Falk), one order below the displacement;
 #: the quadratic tetrahedra's from the gradient of quadratic displacements.
-FORMAL_STRESS_ORDER = {"plate": 1.0, "solid": 2.0}
+FORMAL_STRESS_ORDER = {"plate": 1.0, "solid": 2.0, "solid submodel": 2.0}
+
+#: The model name of the 3D submodel study's estimate
+#: (:func:`flexure.models._submodel_study.submodel_stress_study`).
+SUBMODEL_MODEL = "solid submodel"
 
 #: Ratio of successive fillet element sizes of the study.
 REFINEMENT_RATIO = 2.0
 
-#: What a plate-based stress cannot say (issue 11: the 3D submodel is not yet there).
+#: What a plate-based stress cannot say (issue 11).
 PLATE_BIAS_NOTE = (
     "The plate model is a fast estimate: at the fillets, whose radius is comparable to "
     "the sheet thickness, plate theory does not hold, and its bias against a 3D solid "
-    "there is not yet quantified; the band above is the plate's own discretisation "
-    "uncertainty only, so a plate-based stress says \"below the limit\" no more "
-    "strongly than that band allows.")
+    "is not measured for this design (`flexure report --fillet-model solid` measures it "
+    "with the 3D submodel study, which then governs); the band above is the plate's own "
+    "discretisation uncertainty only.")
 
 
 @dataclass(frozen=True)
@@ -111,6 +117,12 @@ class StressEstimate:
         (1: none): the nonlinear beam network's peak over its linear one at the same
         angle, applied where the two differ by more than :data:`NONLINEAR_THRESHOLD`
         (issue 11, item 3; :func:`with_nonlinear_scale`).
+    details : dict
+        What else the study has to say, JSON-ready (the submodel study's global solid
+        and fillets, :func:`flexure.models._submodel_study.submodel_stress_study`).
+    allowance : float
+        Relative widening of the band on both sides, for an error the levels do not
+        measure (the submodels' driver; 0: none), as a fraction of the value.
     """
 
     model: str
@@ -119,6 +131,8 @@ class StressEstimate:
     note: str
     finest: PivotAnalysis | None = field(default=None, repr=False)
     nonlinear_scale: float = 1.0
+    details: dict[str, Any] = field(default_factory=dict, repr=False)
+    allowance: float = 0.0
 
     @property
     def value(self) -> float:
@@ -127,14 +141,22 @@ class StressEstimate:
         return self.uncertainty.estimate * self.nonlinear_scale
 
     @property
+    def plus_minus(self) -> float:
+        """Half-width of the band about the value (with the :attr:`allowance`), Pa."""
+        u = self.uncertainty
+        return (u.uncertainty + self.allowance * abs(u.estimate)) * self.nonlinear_scale
+
+    @property
     def lower(self) -> float:
-        """Lower end of the band, Pa."""
-        return self.uncertainty.lower * self.nonlinear_scale
+        """Lower end of the band (with the :attr:`allowance`), Pa."""
+        u = self.uncertainty
+        return (u.lower - self.allowance * abs(u.estimate)) * self.nonlinear_scale
 
     @property
     def upper(self) -> float:
-        """Upper end of the band, Pa."""
-        return self.uncertainty.upper * self.nonlinear_scale
+        """Upper end of the band (with the :attr:`allowance`), Pa."""
+        u = self.uncertainty
+        return (u.upper + self.allowance * abs(u.estimate)) * self.nonlinear_scale
 
     @property
     def location(self) -> NDArray[np.float64]:
@@ -160,6 +182,7 @@ class StressEstimate:
             "uncertainty_Pa": u.uncertainty,
             "gci_safety_factor": u.safety_factor,
             "nonlinear_scale": self.nonlinear_scale,
+            "allowance": self.allowance,
             "value_Pa": self.value,
             "lower_Pa": self.lower,
             "upper_Pa": self.upper,
@@ -167,6 +190,8 @@ class StressEstimate:
             "convergence_note": u.note,
             "note": self.note,
         }
+        if self.details:
+            out["study"] = dict(self.details)
         for name, strength in (("yield", yield_strength), ("fatigue", fatigue_strength)):
             sf = safety_factor(self, strength)
             out[f"{name}_safety_factor"] = None if sf is None else sf[0]
@@ -278,7 +303,7 @@ def fillet_stress_study(design: PivotDesign, options: AnalysisOptions | None = N
         a = analysis if (h == f and analysis is not None) else analyze(
             design, replace(base, fillet_mesh_size=h), opt)
         levels.append(_level(a, h))
-    return replace(_estimate("plate", levels, 2 * design.fillet_radius), finest=a)
+    return replace(stress_levels_estimate("plate", levels, 2 * design.fillet_radius), finest=a)
 
 
 #: What the solid fillet study's band covers.
@@ -378,7 +403,7 @@ def solid_stress_study(design: PivotDesign, options: AnalysisOptions | None = No
         a = analysis if reuse else analyze(design, mo, opt)
         assert a is not None and mo.fillet_mesh_size is not None
         levels.append(_level(a, mo.fillet_mesh_size, mo.layers))
-    est = _estimate("solid", levels, 2 * design.fillet_radius, note=SOLID_STUDY_NOTE)
+    est = stress_levels_estimate("solid", levels, 2 * design.fillet_radius, note=SOLID_STUDY_NOTE)
     return replace(est, finest=a)
 
 
@@ -392,8 +417,9 @@ def _same_mesh(design: PivotDesign, analysis: PivotAnalysis, mo: SolidModelOptio
             and analysis.nonlinear == mo.nonlinear)
 
 
-def _estimate(model: str, levels: Sequence[StressLevel],
-              same_spot: float | None = None, note: str | None = None) -> StressEstimate:
+def stress_levels_estimate(model: str, levels: Sequence[StressLevel],
+                           same_spot: float | None = None, note: str | None = None
+                           ) -> StressEstimate:
     """The band of ``levels``; not asymptotic if the three finest peaks lie more than
     ``same_spot`` (m) apart: the peak then jumps between stress concentrations, each
     converging on its own, and the maximum is not a smooth function of h."""
@@ -427,4 +453,4 @@ def stress_from_convergence(conv: Any, same_spot: float | None = None) -> Stress
                                     else np.asarray(locs[i], dtype=float)))
               for i, (h, n, s) in enumerate(zip(conv.sizes, conv.dof, conv.peak_von_mises,
                                                 strict=True))]
-    return _estimate(conv.model, levels, same_spot)
+    return stress_levels_estimate(conv.model, levels, same_spot)

@@ -15,7 +15,8 @@ of the sheet around the fillet:
   rotation of the output pad); the rest of the outline is free;
 * the linear elastic problem on the disc is solved and its peak von Mises taken at
   least ``radius / 2`` from the cut (St Venant: the cut's interpolation error decays
-  away from it).
+  away from it), anywhere else in the disc (the disc's centre, a coarse global
+  model's peak, may be an element away from the fillet's).
 
 With the global model's own mesh (same fillet elements and layers) the submodel is the
 global model restricted to the disc and reproduces its field exactly (uniqueness of the
@@ -42,7 +43,8 @@ from flexure.models._continuum import (
 from flexure.models._results import PivotAnalysis
 from flexure.models._solid import build_solid
 
-__all__ = ["SubmodelResult", "solid_submodel"]
+__all__ = ["SubmodelDriver", "SubmodelResult", "disc_dof", "solid_submodel",
+           "submodel_driver", "submodel_sheet"]
 
 
 @dataclass(frozen=True, eq=False)
@@ -61,7 +63,8 @@ class SubmodelResult:
     dof : int
         Unknowns of the submodel (prescribed included).
     peak_von_mises : float, Pa
-        Largest nodal von Mises at least ``radius / 2`` inside the cut.
+        Largest nodal von Mises at least ``radius / 2`` (in the sheet plane) from the
+        cut.
     peak_location : (3,) float, m
     global_peak_von_mises : float, Pa
         The global model's peak (anywhere), for comparison.
@@ -81,10 +84,223 @@ class SubmodelResult:
     details: dict[str, Any] = field(default_factory=dict)
 
 
+def _probes(basis: Any, x: NDArray[np.float64]) -> Any:
+    """``basis.probes(x)`` (the matrix evaluating a field of ``basis`` at the points
+    ``x``, (3, n) m), also for points just outside the mesh: a fine submodel's nodes on
+    a curved edge (a fillet, a hole) lie on the true arc, up to a chord's sagitta outside
+    the coarser global mesh.  Those are evaluated in the nearest element, the element's
+    polynomial extended the sagitta's distance (its barycentric coordinates may be down
+    to -0.25); farther points raise DesignError."""
+    import scipy.sparse as sp
+
+    try:
+        return basis.probes(x)
+    except ValueError:
+        pass
+    mesh, mapping = basis.mesh, basis.mapping
+    centroids = mesh.p[:, mesh.t].mean(axis=1).T
+    from scipy.spatial import cKDTree
+
+    k = min(12, mesh.t.shape[1])
+    near = cKDTree(centroids).query(x.T, k)[1]  # (n, k)
+    cells = np.empty(x.shape[1], dtype=np.int64)
+    worst = np.empty(x.shape[1])
+    for j in range(k):
+        X = mapping.invF(x[:, :, None], tind=near[:, j])[:, :, 0]  # (3, n)
+        lam = np.vstack([X, 1 - X.sum(axis=0)]).min(axis=0)
+        better = (j == 0) | (lam > worst)
+        cells[better] = near[better, j]
+        worst[better] = lam[better]
+    if worst.min() < -0.25:
+        raise DesignError("a submodel cut node lies outside the global solid's mesh "
+                          f"(barycentric {worst.min():.3g}): the disc reaches past it")
+    pts = mapping.invF(x[:, :, None], tind=cells)
+    phis = np.array([basis.elem.gbasis(mapping, pts, i, tind=cells)[0]
+                     for i in range(basis.Nbfun)]).flatten()
+    comp = int(np.prod(basis._base_tensor_order))
+    rows = np.tile(np.arange(comp * x.shape[1], dtype=np.int32), basis.Nbfun)
+    cols = basis.element_dofs[:, np.tile(cells, comp)].flatten()
+    return sp.coo_matrix((phis, (rows, cols)), shape=(comp * x.shape[1], basis.N))
+
+
 def _edges(tri: NDArray[np.int64]) -> tuple[NDArray[np.int64], NDArray[np.int64]]:
     e = np.sort(np.vstack([tri[:, [0, 1]], tri[:, [1, 2]], tri[:, [0, 2]]]), axis=1)
     u, count = np.unique(e, axis=0, return_counts=True)
     return u, count
+
+
+@dataclass(frozen=True, eq=False)
+class SubmodelDriver:
+    """What drives submodels: a linear global solid rebuilt node for node.
+
+    Attributes
+    ----------
+    analysis : PivotAnalysis
+        The global linear solid analysis.
+    model : fem.SolidModel
+        Its model, rebuilt (for interpolating its displacement at any point).
+    displacement : (n, 3) float, m
+        Its nodal displacement at ``theta``.
+    theta : float, rad
+        The output pad's rotation of the fields.
+    mesh_size : float, m
+        Its far-field in-plane element edge (the submodels' too).
+    symmetry : bool
+        One of two mirror branches solved (the submodels' sheet alike).
+    fillet_mesh_size : float, m
+        Its fillet element edge (the fillet radius if its mesh is uniform).
+    """
+
+    analysis: PivotAnalysis
+    model: Any
+    displacement: NDArray[np.float64]
+    theta: float
+    mesh_size: float
+    symmetry: bool
+    fillet_mesh_size: float
+
+
+def submodel_driver(global_analysis: PivotAnalysis) -> SubmodelDriver:
+    """Rebuild the global linear solid of ``global_analysis`` to drive submodels.
+
+    Raises
+    ------
+    DesignError
+        Not a linear solid analysis of this process, or no fillets.
+    """
+    a = global_analysis
+    src = field_source(a)
+    if a.model != "solid" or a.nonlinear or src is None or src.mesh is None:
+        raise DesignError("the submodel needs a linear solid analysis run in this process "
+                          "(SolidModelOptions(nonlinear=False))")
+    design = a.design
+    if design.fillet_radius <= 0:
+        raise DesignError("the submodel refines fillets: the design has none",
+                          field="fillet_radius")
+    gmesh = a.details["mesh"]
+    theta = float(a.details["fields_angle_rad"])
+    model_g, _ = build_solid(design, src.mesh, int(gmesh["layers"]), theta,
+                             layer_grading=float(gmesh.get("layer_grading", 1.0)))
+    res = src.result
+    if model_g.points.shape != res.points.shape or not np.allclose(model_g.points, res.points):
+        raise DesignError("the global solid could not be rebuilt node for node")
+    f_global = gmesh.get("fillet_mesh_size_m") or design.fillet_radius
+    return SubmodelDriver(analysis=a, model=model_g,
+                          displacement=np.asarray(res.displacement, dtype=float),
+                          theta=theta, mesh_size=float(gmesh["mesh_size_m"]),
+                          symmetry=src.mesh.copies == 2, fillet_mesh_size=float(f_global))
+
+
+def submodel_sheet(driver: SubmodelDriver, fillet_mesh_size: float,
+                   mesh_size: float | None = None) -> Any:
+    """The sheet meshed again with the fillets refined to ``fillet_mesh_size`` (m), the
+    far field ``mesh_size`` (m; default the global model's) and the global model's
+    branch (a :class:`~flexure.models._continuum.PivotMesh`: the 2D mesh every submodel
+    disc of that size is cut from)."""
+    h = driver.mesh_size if mesh_size is None else float(mesh_size)
+    return prepare_mesh(driver.analysis.design, h, symmetry=driver.symmetry,
+                        fillet_mesh_size=fillet_mesh_size, refine_fillets=True)
+
+
+def _disc(pm: Any, centre: NDArray[np.float64], radius: float
+          ) -> tuple[Any, NDArray[np.int64], NDArray[np.int64]]:
+    """The triangles of ``pm`` whose centroid lies within ``radius`` of ``centre``: the
+    disc's 2D mesh, its vertices' indices in ``pm`` and its cut vertices (local)."""
+    tri = pm.tri
+    keep = np.linalg.norm(tri.centroids - centre, axis=1) < radius
+    used = np.unique(tri.triangles[keep])
+    if len(used) == 0:
+        raise DesignError("the submodel disc holds no part of the solved mesh",
+                          field="centre")
+    new = np.full(len(tri.points), -1, dtype=np.int64)
+    new[used] = np.arange(len(used))
+    loc = geometry.TriMesh2D(points=tri.points[used], triangles=new[tri.triangles[keep]],
+                             cell_tags=tri.cell_tags[keep], tag_names=dict(tri.tag_names))
+    # Cut edges: boundary edges of the disc mesh that are interior edges of the sheet's.
+    le, lcount = _edges(loc.triangles)
+    ge, gcount = _edges(tri.triangles)
+    interior = {(int(i), int(j)) for i, j in ge[gcount == 2]}
+    lb = le[lcount == 1]
+    gb = np.sort(used[lb], axis=1)
+    on_cut = np.array([(int(i), int(j)) in interior for i, j in gb], dtype=bool)
+    if not on_cut.any():
+        raise DesignError("the submodel disc has no cut: it holds the whole solved part",
+                          field="radius")
+    return loc, used, np.unique(lb[on_cut])
+
+
+def disc_dof(pm: Any, centre: NDArray[np.float64], radius: float, layers: int) -> int:
+    """Unknowns of the submodel of the disc, from its 2D mesh, before it is extruded.
+
+    Prisms split in three tetrahedra add no interior edge, so the 10-node tetrahedra
+    have ``(V + E)(2 L + 1)`` nodes for a 2D mesh of ``V`` vertices and ``E`` edges
+    extruded to ``L`` layers (vertices and in-plane edges on ``L + 1`` levels, a
+    vertical edge per vertex and a face diagonal per edge in each layer): 3 DOF each.
+    """
+    loc, _, _ = _disc(pm, np.asarray(centre, dtype=float), radius)
+    edges, _ = _edges(loc.triangles)
+    return 3 * (len(loc.points) + len(edges)) * (2 * layers + 1)
+
+
+def solve_disc(driver: SubmodelDriver, pm: Any, centre: NDArray[np.float64], radius: float,
+               fillet_mesh_size: float, layers: int, layer_grading: float
+               ) -> SubmodelResult:
+    """The submodel of the disc of ``radius`` around ``centre`` cut from ``pm``
+    (:func:`submodel_sheet` at ``fillet_mesh_size``), driven by ``driver``; see
+    :func:`solid_submodel`."""
+    import time
+
+    import skfem
+
+    t0 = time.perf_counter()
+    design = driver.analysis.design
+    c = np.asarray(centre, dtype=float)
+    loc, _, cut_vertices = _disc(pm, c, radius)
+    tet = geometry.extrude_mesh(loc, design.thickness, layers=layers, grading=layer_grading)
+    mesh = skfem.MeshTet(tet.points.T.copy(), tet.tets.T.copy())
+    bf = mesh.boundary_facets()
+    fv = mesh.facets[:, bf]
+    n2 = len(loc.points)
+    lateral = np.ptp(mesh.p[2, fv], axis=0) > 0
+    cut_facets = bf[np.isin(fv % n2, cut_vertices).all(axis=0) & lateral]
+    tags = tet.cell_tags
+    present = set(np.unique(tags).tolist())
+    pads = tuple(t for t in (*pm.clamped_tags, pm.driven_tag) if t in present)
+    probe = fem.SolidModel(mesh, fem_material(design), cell_tags=tags,
+                           clamped_facets=cut_facets)
+    cut_nodes = probe.clamped_nodes
+    interp = _probes(driver.model.basis, np.ascontiguousarray(probe.points[cut_nodes].T))
+    u_cut = np.column_stack([interp @ driver.displacement[:, i] for i in range(3)])
+    nodes, values = [cut_nodes], [u_cut]
+    if pm.driven_tag in present:  # the output pad's linearised rotation about x
+        dn = np.unique(probe.edofs[:, tags == pm.driven_tag])
+        nodes.append(dn)
+        values.append(driver.theta * np.cross([1.0, 0.0, 0.0], probe.points[dn]))
+    clamped = tuple(t for t in pads if t != pm.driven_tag)
+    pn = np.concatenate(nodes)
+    pv = np.vstack(values)
+    last = np.unique(pn[::-1], return_index=True)[1]  # pads win over the interpolation
+    idx = len(pn) - 1 - last
+    model = fem.SolidModel(mesh, fem_material(design), cell_tags=tags,
+                           clamped_regions=clamped, prescribed=(pn[idx], pv[idx]))
+    sol = fem.solve_solid(model)
+    cells = np.asarray(model.edofs.T)
+    fix = free_cell_average(cells, np.asarray(model.volumes), tags != 0, model.nnodes)
+    vm = np.asarray(sol.von_mises) * fix
+    from scipy.spatial import cKDTree
+
+    cut_xy = loc.points[cut_vertices]
+    inner = cKDTree(cut_xy).query(sol.points[:, :2])[0] >= radius / 2
+    if not inner.any():  # pragma: no cover - a disc reaches radius / 2 inside its cut
+        raise DesignError("no submodel node radius / 2 inside the cut", field="radius")
+    i = int(np.argmax(np.where(inner, vm, -np.inf)))
+    return SubmodelResult(
+        centre=c, radius=radius, fillet_mesh_size=fillet_mesh_size, layers=layers,
+        layer_grading=layer_grading, dof=int(sol.ndof), peak_von_mises=float(vm[i]),
+        peak_location=np.array(sol.points[i]),
+        global_peak_von_mises=driver.analysis.peak_von_mises,
+        details={"cut_nodes": len(cut_nodes), "triangles": len(loc.triangles),
+                 "wall_time_s": time.perf_counter() - t0})
 
 
 def solid_submodel(global_analysis: PivotAnalysis, *,
@@ -123,89 +339,12 @@ def solid_submodel(global_analysis: PivotAnalysis, *,
     import time
 
     t0 = time.perf_counter()
-    a = global_analysis
-    src = field_source(a)
-    if a.model != "solid" or a.nonlinear or src is None or src.mesh is None:
-        raise DesignError("the submodel needs a linear solid analysis run in this process "
-                          "(SolidModelOptions(nonlinear=False))")
-    design = a.design
-    if design.fillet_radius <= 0:
-        raise DesignError("the submodel refines fillets: the design has none",
-                          field="fillet_radius")
-    gmesh = a.details["mesh"]
-    theta = float(a.details["fields_angle_rad"])
-    model_g, _ = build_solid(design, src.mesh, int(gmesh["layers"]), theta,
-                             layer_grading=float(gmesh.get("layer_grading", 1.0)))
-    res = src.result
-    if model_g.points.shape != res.points.shape or not np.allclose(model_g.points, res.points):
-        raise DesignError("the global solid could not be rebuilt node for node")
-    c = np.asarray(a.peak_location[:2] if centre is None else centre, dtype=float)
+    driver = submodel_driver(global_analysis)
+    design = global_analysis.design
+    c = np.asarray(global_analysis.peak_location[:2] if centre is None else centre,
+                   dtype=float)
     rad = 5 * design.fillet_radius if radius is None else float(radius)
-    f_global = gmesh.get("fillet_mesh_size_m") or design.fillet_radius
-    f = float(f_global) / 4 if fillet_mesh_size is None else float(fillet_mesh_size)
-    pm = prepare_mesh(design, float(gmesh["mesh_size_m"]), symmetry=src.mesh.copies == 2,
-                      fillet_mesh_size=f, refine_fillets=True)
-    tri = pm.tri
-    keep = np.linalg.norm(tri.centroids - c, axis=1) < rad
-    used = np.unique(tri.triangles[keep])
-    if len(used) == 0:
-        raise DesignError("the submodel disc holds no part of the solved mesh",
-                          field="centre")
-    new = np.full(len(tri.points), -1, dtype=np.int64)
-    new[used] = np.arange(len(used))
-    loc = geometry.TriMesh2D(points=tri.points[used], triangles=new[tri.triangles[keep]],
-                             cell_tags=tri.cell_tags[keep], tag_names=dict(tri.tag_names))
-    # Cut edges: boundary edges of the disc mesh that are interior edges of the sheet's.
-    le, lcount = _edges(loc.triangles)
-    ge, gcount = _edges(tri.triangles)
-    interior = {(int(i), int(j)) for i, j in ge[gcount == 2]}
-    lb = le[lcount == 1]
-    gb = np.sort(used[lb], axis=1)
-    on_cut = np.array([(int(i), int(j)) in interior for i, j in gb], dtype=bool)
-    if not on_cut.any():
-        raise DesignError("the submodel disc has no cut: it holds the whole solved part",
-                          field="radius")
-    cut_vertices = np.unique(lb[on_cut])
-    tet = geometry.extrude_mesh(loc, design.thickness, layers=layers, grading=layer_grading)
-    import skfem
-
-    mesh = skfem.MeshTet(tet.points.T.copy(), tet.tets.T.copy())
-    bf = mesh.boundary_facets()
-    fv = mesh.facets[:, bf]
-    n2 = len(loc.points)
-    lateral = np.ptp(mesh.p[2, fv], axis=0) > 0
-    cut_facets = bf[np.isin(fv % n2, cut_vertices).all(axis=0) & lateral]
-    tags = tet.cell_tags
-    present = set(np.unique(tags).tolist())
-    pads = tuple(t for t in (*pm.clamped_tags, pm.driven_tag) if t in present)
-    probe = fem.SolidModel(mesh, fem_material(design), cell_tags=tags,
-                           clamped_facets=cut_facets)
-    cut_nodes = probe.clamped_nodes
-    interp = model_g.basis.probes(probe.points[cut_nodes].T)
-    u_cut = np.column_stack([interp @ res.displacement[:, i] for i in range(3)])
-    nodes, values = [cut_nodes], [u_cut]
-    if pm.driven_tag in present:  # the output pad's linearised rotation about x
-        dn = np.unique(probe.edofs[:, tags == pm.driven_tag])
-        nodes.append(dn)
-        values.append(theta * np.cross([1.0, 0.0, 0.0], probe.points[dn]))
-    clamped = tuple(t for t in pads if t != pm.driven_tag)
-    pn = np.concatenate(nodes)
-    pv = np.vstack(values)
-    last = np.unique(pn[::-1], return_index=True)[1]  # pads win over the interpolation
-    idx = len(pn) - 1 - last
-    model = fem.SolidModel(mesh, fem_material(design), cell_tags=tags,
-                           clamped_regions=clamped, prescribed=(pn[idx], pv[idx]))
-    sol = fem.solve_solid(model)
-    cells = np.asarray(model.edofs.T)
-    fix = free_cell_average(cells, np.asarray(model.volumes), tags != 0, model.nnodes)
-    vm = np.asarray(sol.von_mises) * fix
-    inner = np.linalg.norm(sol.points[:, :2] - c, axis=1) <= rad / 2
-    if not inner.any():  # pragma: no cover - the disc's centre region is meshed
-        raise DesignError("no submodel node within radius / 2 of the centre", field="radius")
-    i = int(np.argmax(np.where(inner, vm, -np.inf)))
-    return SubmodelResult(
-        centre=c, radius=rad, fillet_mesh_size=f, layers=layers,
-        layer_grading=layer_grading, dof=int(sol.ndof), peak_von_mises=float(vm[i]),
-        peak_location=np.array(sol.points[i]), global_peak_von_mises=a.peak_von_mises,
-        details={"cut_nodes": len(cut_nodes), "triangles": len(loc.triangles),
-                 "wall_time_s": time.perf_counter() - t0})
+    f = driver.fillet_mesh_size / 4 if fillet_mesh_size is None else float(fillet_mesh_size)
+    out = solve_disc(driver, submodel_sheet(driver, f), c, rad, f, layers, layer_grading)
+    out.details["wall_time_s"] = time.perf_counter() - t0
+    return out

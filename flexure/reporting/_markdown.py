@@ -8,10 +8,16 @@ from collections.abc import Sequence
 import numpy as np
 
 from flexure.design._file import design_to_dict
-from flexure.models._stress import StressEstimate, judge_below, safety_factor
+from flexure.models._stress import (
+    SUBMODEL_MODEL,
+    StressEstimate,
+    judge_below,
+    safety_factor,
+)
 from flexure.reporting._report import (
     SHARP_CORNERS_NOTE,
     DesignReport,
+    estimate_qualifier,
     field_analysis,
     sharp_corners,
 )
@@ -89,7 +95,8 @@ def _sf_text(st: StressEstimate, name: str, strength: float | None) -> str:
     if sf is None:
         return f"{name} safety factor unknown (no {name} strength for this material)"
     return (f"{name} safety factor **{sf[0]:.3g}** from the upper bound (up to "
-            f"{sf[1]:.3g} at the lower): {_WORDS[judge_below(st, strength or 0.0)]}")
+            f"{sf[1]:.3g} at the lower): {_WORDS[judge_below(st, strength or 0.0)]}"
+            f"{estimate_qualifier(st)}")
 
 
 def _kt_cell(row: dict[str, object]) -> str:
@@ -199,13 +206,15 @@ def _stress_verdict(rep: DesignReport) -> list[str]:
     x, y = (v * 1e3 for v in st.location[:2])
     where = "" if not np.all(np.isfinite(st.location)) else f" at ({x:.3f}, {y:.3f}) mm"
     what = ("plate model, fillet elements" if st.model == "plate"
+            else "3D solid submodels of the hot fillets, fillet elements"
+            if st.model == SUBMODEL_MODEL
             else "solid model, fillet elements" if st.levels[0].layers is not None
             else f"{st.model} model of the comparison, uniform mesh")
     order = (f"observed order {u.observed_order:.3g}" if math.isfinite(u.observed_order)
              else "no observed order")
     out = [
         f"- Governing peak von Mises stress (the figure every verdict below uses): "
-        f"**{_f(st.value, 1e-9, 3)} +- {_f(u.uncertainty * st.nonlinear_scale, 1e-9, 2)} "
+        f"**{_f(st.value, 1e-9, 3)} +- {_f(st.plus_minus, 1e-9, 2)} "
         "GPa**, band "
         f"{_f(st.lower, 1e-9, 3)}-{_f(st.upper, 1e-9, 3)} GPa{where} ({what} {sizes} um: "
         f"peaks {peaks} GPa; {order}; {u.note}).",
@@ -224,9 +233,40 @@ def _stress_verdict(rep: DesignReport) -> list[str]:
                    "cannot see the fillets, where the peak is.")
     if st.model == "plate":
         out.append(f"- {st.note}")
+    if st.model == SUBMODEL_MODEL:
+        out += _submodel_lines(rep)
     if m.fatigue_strength and judge_below(st, m.fatigue_strength) != "below":
         out.append("- **Enlarge the fillets or the connectors, or reduce the stroke, for "
                    "fatigue life.**")
+    return out
+
+
+def _submodel_lines(rep: DesignReport) -> list[str]:
+    """How the submodel study chose its fillets, and the plate's bias against it."""
+    st = rep.stress
+    assert st is not None
+    d = st.details
+    g = d.get("global_solid", {})
+    fillets = d.get("fillets", [])
+    top = max((f["global_peak_von_mises_Pa"] for f in fillets), default=0.0)
+    rest = d.get("largest_global_peak_not_studied_Pa") or 0.0
+    vals = "; ".join(f"({f['centre_m'][0] * 1e3:.3f}, {f['centre_m'][1] * 1e3:.3f}) mm: "
+                     f"{_f(f['lower_Pa'], 1e-9, 3)}-{_f(f['upper_Pa'], 1e-9, 3)} GPa"
+                     for f in fillets)
+    out = [f"- {st.note} The global solid (linear, {g.get('layers')} layer(s), uniform "
+           f"{_f(g.get('mesh_size_m'), 1e6, 3)} um mesh, {g.get('dof')} DOF) read "
+           f"{_f(g.get('peak_von_mises_Pa'), 1e-9, 3)} GPa; its {len(fillets)} hottest "
+           f"fillets within {d.get('screen', 0) * 100:.3g} % of that were submodelled "
+           f"(discs of {_f(d.get('disc_radius_m'), 1e6, 3)} um; bands {vals})"
+           + (f"; the hottest fillet not studied reads {rest / top - 1:+.1%} against the "
+              "hottest in the global solid." if rest > 0 and top > 0 else ".")]
+    bias = rep.plate_bias
+    if bias is not None:
+        out.append(f"- The plate's fillet study, the fast estimate, reads "
+                   f"{_f(bias['plate_value_Pa'], 1e-9, 3)} GPa (band "
+                   f"{_f(bias['plate_lower_Pa'], 1e-9, 3)}-"
+                   f"{_f(bias['plate_upper_Pa'], 1e-9, 3)}) on this design: "
+                   f"{bias['bias']:+.1%} against the 3D submodels.")
     return out
 
 
@@ -363,10 +403,13 @@ def markdown(rep: DesignReport, pictures: Sequence[str] = (), *,
                   f"{solid['stiffness_error_estimate']:+.2%}, peak stress "
                   f"{solid['stress_error_estimate']:+.1%}. The beam network cannot see the "
                   "stress concentration at the fillets; the plate and solid peaks sit there. "
-                  "The stress verdicts take, of the plate's fillet study (fillet elements "
-                  "r/2, r/4, r/8) and the solid's study on these meshes, the one with the "
-                  f"larger upper bound: here the {rep.stress.model if rep.stress else 'none'}"
-                  "'s (see the Verdict)."]
+                  + ("The stress verdicts take the 3D submodel study of the hot fillets "
+                     "(see the Verdict)." if rep.stress is not None
+                     and rep.stress.model == SUBMODEL_MODEL else
+                     "The stress verdicts take, of the plate's fillet study (fillet "
+                     "elements r/2, r/4, r/8) and the solid's study on these meshes, the one "
+                     "with the larger upper bound: here the "
+                     f"{rep.stress.model if rep.stress else 'none'}'s (see the Verdict).")]
         if sharp:
             lines.append("With sharp corners (fillet_radius = 0) the peak-stress columns do "
                          "not converge: the extrapolated peak is not a value of the design.")

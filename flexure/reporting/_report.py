@@ -16,6 +16,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from flexure._progress import Progress, notify, within
+from flexure._validate import check_choice
 from flexure.design._file import design_to_dict
 from flexure.design._pivots import PivotDesign
 from flexure.design._summary import DesignSummary, summarize
@@ -30,6 +31,7 @@ from flexure.models._options import (
 from flexure.models._results import PivotAnalysis
 from flexure.models._stress import (
     NONLINEAR_THRESHOLD,
+    SUBMODEL_MODEL,
     StressEstimate,
     fillet_stress_study,
     judge_below,
@@ -43,10 +45,14 @@ from flexure.studies._transmission import TransmissionCheck, transmission_check
 
 if TYPE_CHECKING:
     from flexure.models._convergence import MeshConvergence
+    from flexure.models._submodel_study import SubmodelStudyOptions
 
-__all__ = ["PAPER_CLAIMS", "SHARP_CORNERS_NOTE", "DesignReport", "ModelComparison",
-           "PaperClaim", "compare_models", "field_analysis", "report", "sharp_corners",
-           "versions"]
+#: The models of the fillet stress study: report(fillet_model=...).
+FILLET_MODELS = ("plate", "solid")
+
+__all__ = ["FILLET_MODELS", "PAPER_CLAIMS", "PLATE_ESTIMATE", "SHARP_CORNERS_NOTE",
+           "DesignReport", "ModelComparison", "PaperClaim", "compare_models",
+           "estimate_qualifier", "field_analysis", "report", "sharp_corners", "versions"]
 
 
 @dataclass(frozen=True)
@@ -222,9 +228,10 @@ class DesignReport:
         Beam, plate and solid side by side, when asked for.
     versions : dict
     stress : StressEstimate or None
-        The governing peak stress with its uncertainty band: of ``stress_studies``, the
-        one with the larger upper bound.  None when no refinement study ran (no
-        verdict on the stress then).
+        The governing peak stress with its uncertainty band: the 3D submodel study when
+        it ran (``fillet_model="solid"``), else of ``stress_studies`` the one with the
+        larger upper bound.  None when no refinement study ran (no verdict on the
+        stress then).
     stress_studies : tuple of StressEstimate
         The studies considered: the plate's fillet study (beside the beam model or of a
         plate analysis) and, with ``models``, the solid's uniform-mesh study.
@@ -245,6 +252,21 @@ class DesignReport:
     stress: StressEstimate | None = None
     stress_studies: tuple[StressEstimate, ...] = ()
     transmission: TransmissionCheck | None = None
+
+    @property
+    def plate_bias(self) -> dict[str, Any] | None:
+        """The plate fillet study against the 3D submodel study on this design (both ran,
+        ``fillet_model="solid"``): their values and bands, Pa, and ``bias`` = plate value
+        / solid value - 1; None otherwise."""
+        st = self.stress
+        plate = [e for e in self.stress_studies if e.model == "plate"]
+        if st is None or st.model != SUBMODEL_MODEL or not plate:
+            return None
+        p = plate[0]
+        return {"plate_value_Pa": p.value, "plate_lower_Pa": p.lower,
+                "plate_upper_Pa": p.upper, "solid_value_Pa": st.value,
+                "solid_lower_Pa": st.lower, "solid_upper_Pa": st.upper,
+                "bias": p.value / st.value - 1}
 
     def _operating(self) -> dict[str, Any]:
         """The "Under the operating loads" keys (issue 12): null without the check."""
@@ -372,6 +394,7 @@ class DesignReport:
                 m.design_yield_strength, m.fatigue_strength),
             "stress_studies": [e.as_dict(m.design_yield_strength, m.fatigue_strength)
                                for e in self.stress_studies],
+            "plate_bias": self.plate_bias,
             "paper_comparison": list(self.comparisons),
             "details": dict(a.details),
             "mesh": a.details.get("mesh"),
@@ -379,11 +402,23 @@ class DesignReport:
         }
 
 
+#: Said of every verdict the plate's fillet study gives (issue 11, item 3).
+PLATE_ESTIMATE = "plate estimate, not checked in 3D: --fillet-model solid"
+
+
+def estimate_qualifier(stress: StressEstimate | None) -> str:
+    """``" (plate estimate, ...)"`` after a verdict the plate's fillet study gives: plate
+    theory does not hold at a fillet comparable to the thickness, and its bias is not in
+    the band; empty for the 3D studies."""
+    return f" ({PLATE_ESTIMATE})" if stress is not None and stress.model == "plate" else ""
+
+
 def _stress_verdict(stress: StressEstimate | None, limit: float) -> str:
     """The words of :func:`judge_below` for the claims table (GPa)."""
     if stress is None:
         return "cannot tell: no refinement study with an uncertainty band"
-    band = f"band {stress.lower / 1e9:.3g}-{stress.upper / 1e9:.3g} GPa"
+    band = (f"band {stress.lower / 1e9:.3g}-{stress.upper / 1e9:.3g} GPa"
+            + ("; " + PLATE_ESTIMATE if stress.model == "plate" else ""))
     return {"below": f"agrees (below: {band})",
             "above": f"differs: above the claim ({band})",
             "cannot tell": f"cannot tell at this resolution ({band})"}[
@@ -462,6 +497,8 @@ def report(design: PivotDesign, model: ModelOptions | None = None,
            compare: bool = False, fillet_check: bool = True,
            operating_loads: bool = True,
            solid_study: bool = False,
+           fillet_model: str = "plate",
+           submodel: SubmodelStudyOptions | None = None,
            progress: Progress | None = None) -> DesignReport:
     """Analyse a design and put it in the paper's transmission.
 
@@ -502,6 +539,18 @@ def report(design: PivotDesign, model: ModelOptions | None = None,
         pivot the default levels (r/8 with 4 layers at the finest) need about 3.3
         million unknowns, more memory than a workstation has
         (:class:`flexure.ResourceError`, raised before any level is solved).
+    fillet_model : {"plate", "solid"}
+        ``"plate"``: the stress verdicts rest on the plate's fillet study (a fast
+        estimate; plate theory does not hold at fillets comparable to the thickness,
+        and its bias against the 3D solid is then not measured).  ``"solid"``: also
+        the 3D submodel study of the hot fillets
+        (:func:`flexure.models._submodel_study.submodel_stress_study`: a linear global
+        solid drives submodels refined in-plane and through the thickness, three
+        levels, minutes on the paper's pivot); it governs the verdicts, and the plate
+        study's bias against it is stated (:attr:`DesignReport.plate_bias`).
+    submodel : SubmodelStudyOptions, optional
+        The levels, discs and global solid of that study (defaults: fillet elements r/4,
+        r/8, r/16 with 2, 4, 8 layers).
     progress : Progress, optional
         ``progress(stage, done, total)`` through every step: the analysis (stages of
         :func:`flexure.analyze`), ``"stroke model"`` (:func:`resonance`),
@@ -516,6 +565,15 @@ def report(design: PivotDesign, model: ModelOptions | None = None,
     """
     if tolerances:
         check_tolerances(design, tolerances)  # before minutes of work, not after
+    check_choice("fillet_model", fillet_model, FILLET_MODELS)
+    sub_opt = None
+    if fillet_model == "solid" and design.fillet_radius > 0:
+        from flexure.models._resources import check_model_resources
+        from flexure.models._submodel_study import SubmodelStudyOptions
+
+        sub_opt = submodel or SubmodelStudyOptions()
+        max_dof = getattr(model, "max_dof", None)
+        check_model_resources(design, sub_opt.global_model(max_dof))  # before the work
     ropt = resonance_options or ResonanceOptions()
     aopt = options or AnalysisOptions(resonant_mass=ropt.resonant_mass, resonant_arm=ropt.arm)
     if solid_study and isinstance(model, SolidModelOptions) and design.fillet_radius > 0:
@@ -560,12 +618,22 @@ def report(design: PivotDesign, model: ModelOptions | None = None,
         studies.append(solid_stress_study(design, aopt, sopt, analysis=analysis))
     if models is not None:
         studies.append(models.solid_stress)
+    if sub_opt is not None:
+        from flexure.models._submodel_study import submodel_stress_study
+
+        studies.append(submodel_stress_study(
+            design, check_opt, sub_opt, max_dof=getattr(model, "max_dof", None),
+            progress=within(progress, "fillet check")))
     if analysis.model == "beam":
-        # The studies are linear (plate, --compare's solid): judged at the design angle
-        # with the nonlinear beam network's stress ratio where it differs by > 1 %.
+        # The studies are linear (plate, --compare's solid, the submodels): judged at the
+        # design angle with the nonlinear beam network's stress ratio where it differs
+        # by > 1 %.
         ratio = nonlinear_stress_ratio(analysis)
         studies = [with_nonlinear_scale(e, ratio) for e in studies]
-    stress = max(studies, key=lambda e: e.upper) if studies else None
+    solid = [e for e in studies if e.model == SUBMODEL_MODEL]
+    # The 3D submodel, valid at the fillet, governs when it ran; else the larger upper
+    # bound of the others.
+    stress = solid[0] if solid else max(studies, key=lambda e: e.upper) if studies else None
     return DesignReport(design=design, summary=summarize(design), analysis=analysis,
                         resonance=res, comparisons=_compare(analysis, res, stress),
                         tolerance=tol, models=models, fillet_check=check, stress=stress,

@@ -61,6 +61,7 @@ def test_bending_leaf_nonlinear_60deg_solid_vs_beam() -> None:
     assert a.torque_at_max == pytest.approx(b.torque_at_max, rel=0.03)
 
 
+@pytest.mark.slow  # ~90 s; the nonlinear solid's code is covered by the bending leaf's test above
 def test_preset_nonlinear_60deg_solid_vs_beam() -> None:
     # Torque at 60 deg and the nonlinear shape T(60 deg) / (k_lin 60 deg), to 3 %
     # (issue 4).  Measured: solid 1.95092e-5, beam 1.95541e-5 N m (-0.23 %), ~45 s.

@@ -324,7 +324,10 @@ def test_verdicts_follow_the_band(paper_report: flexure.DesignReport) -> None:
     ok = {"below": "OK", "above": "NOT OK", "cannot tell": "cannot tell at this resolution"}
     sf_yield = m.design_yield_strength / st.upper
     assert (f"Yield safety factor **{sf_yield:.3g}** from the upper bound" in verdict)
-    assert f"at the lower): {ok[data['yield_verdict']]};" in verdict
+    # A plate-based verdict says it is the plate's estimate, not checked in 3D (item 3).
+    qual = (" (plate estimate, not checked in 3D: --fillet-model solid)"
+            if st.model == "plate" else "")
+    assert f"at the lower): {ok[data['yield_verdict']]}{qual};" in verdict
     assert f"**{st.value / 1e9:.3g} +- " in verdict
     # No number of another design: the old copied "0.82 GPa extrapolated" is gone, and
     # the levels written are this design's.

@@ -118,3 +118,82 @@ def test_without_the_study_the_solid_report_gives_no_stress_verdict() -> None:
     assert rep.stress is None and rep.stress_studies == ()
     text = markdown(rep)
     assert "**no verdict on the stress**" in text and "--stress-study" in text
+
+
+def test_submodel_study_matches_the_whole_solid_study(study) -> None:
+    # Reference: the whole leaf's solid study above (fillet elements 20 / 10 / 5 um with
+    # 1 / 2 / 4 layers, 50 um far field).  The submodel study at the same levels, driven
+    # by a coarse global solid (50 um uniform, 1 layer), cuts its discs from the same 2D
+    # meshes, so each level is the whole solid's restricted to a disc with the global's
+    # displacements on its cut: equal up to the driver's error decaying from the cut
+    # (St Venant), within 1 % per level (measured +0.64, -0.24, -0.59 %), and the bands overlap.
+    from flexure.models._submodel_study import SubmodelStudyOptions, submodel_stress_study
+
+    _, whole, _ = study
+    d = bending_leaf()
+    sub = submodel_stress_study(d, LIN, SubmodelStudyOptions(
+        fillet_mesh_size=10e-6, layers=2, mesh_size=50e-6))
+    assert sub.model == "solid submodel"
+    assert [lv.layers for lv in sub.levels] == [1, 2, 4]
+    assert [lv.mesh_size for lv in sub.levels] == pytest.approx([20e-6, 10e-6, 5e-6])
+    fillets = sub.details["fillets"]
+    assert 1 <= len(fillets) <= 3
+    for k, lv in enumerate(whole.levels):
+        hottest = max(f["levels"][k]["peak_von_mises_Pa"] for f in fillets)
+        print(f"level {k}: whole {lv.peak_von_mises / 1e6:.2f} MPa, submodel "
+              f"{hottest / 1e6:.2f} MPa ({hottest / lv.peak_von_mises - 1:+.3%})")
+        assert hottest == pytest.approx(lv.peak_von_mises, rel=0.01)
+        assert max(f["levels"][k]["dof"] for f in fillets) < lv.dof
+    print(f"bands: whole {whole.lower / 1e6:.1f}-{whole.upper / 1e6:.1f}, submodel "
+          f"{sub.lower / 1e6:.1f}-{sub.upper / 1e6:.1f} MPa")
+    assert sub.lower < whole.upper and whole.lower < sub.upper
+    # The governing fillet is the one with the largest upper bound.
+    assert sub.upper == pytest.approx(max(f["upper_Pa"] for f in fillets), rel=1e-12)
+
+
+def test_submodel_study_options_are_validated() -> None:
+    from flexure.models._submodel_study import SubmodelStudyOptions, submodel_stress_study
+
+    for kwargs, name in (({"layers": 3}, "layers"), ({"layers": 10}, "layers"),
+                         ({"screen": 0.9}, "screen"), ({"max_fillets": 0}, "max_fillets"),
+                         ({"radius": -1e-6}, "radius"), ({"global_layers": 0}, "global_layers"),
+                         ({"layer_grading": 0.5}, "layer_grading"),
+                         ({"driver_allowance": 0.5}, "driver_allowance")):
+        with pytest.raises(flexure.DesignError) as err:
+            SubmodelStudyOptions(**kwargs)
+        assert err.value.field == name, kwargs
+    with pytest.raises(flexure.DesignError, match="fillets"):
+        submodel_stress_study(dataclasses.replace(bending_leaf(), fillet_radius=0.0))
+
+
+def test_report_with_solid_fillets_is_judged_by_the_submodels() -> None:
+    # report(fillet_model="solid"): the 3D submodel study governs every stress verdict
+    # (issue 11, item 3), the plate's fillet study beside it is the fast estimate with
+    # its bias on this design stated; the JSON and the Markdown say which model and mesh.
+    # Reference for the verdicts: the leaf's nominal bending stress at 60 deg, 6 k_t
+    # theta / (b t^2) (Roark table 8.1), is above its yield strength before any fillet
+    # concentration, so the yield verdict must be "above".
+    from flexure.models._submodel_study import SubmodelStudyOptions
+    from flexure.reporting._markdown import markdown
+
+    d = bending_leaf()
+    rep = flexure.report(d, options=LIN, with_resonance=False, fillet_model="solid",
+                         submodel=SubmodelStudyOptions(fillet_mesh_size=10e-6, layers=2,
+                                                       mesh_size=50e-6))
+    nominal = (6 * rep.analysis.stiffness_linear * LIN.max_rotation
+               / (d.width * d.thickness**2))
+    assert nominal > d.material.design_yield_strength
+    st = rep.stress
+    assert st is not None and st.model == "solid submodel"
+    assert {e.model for e in rep.stress_studies} == {"plate", "solid submodel"}
+    js = rep.as_dict()
+    assert js["stress"]["model"] == "solid submodel"
+    assert js["peak_von_mises_upper_Pa"] == st.upper and js["yield_verdict"] == "above"
+    assert js["stress"]["study"]["global_solid"]["dof"] > 0
+    bias = js["plate_bias"]
+    assert bias["solid_value_Pa"] == st.value and bias["plate_value_Pa"] > 0
+    text = markdown(rep)
+    assert "3D solid submodels of the hot fillets, fillet elements" in text
+    assert "against the 3D submodels" in text
+    with pytest.raises(flexure.DesignError, match="fillet_model"):
+        flexure.report(d, options=LIN, with_resonance=False, fillet_model="shell")

@@ -52,3 +52,30 @@ def test_refined_submodel_matches_the_fully_refined_solid() -> None:
           f"{full.peak_von_mises / 1e6:.1f} MPa ({full.details['mesh']['dof']} DOF)")
     assert sub.peak_von_mises == pytest.approx(full.peak_von_mises, rel=5e-3)
     assert sub.dof < 0.3 * full.details["mesh"]["dof"]
+
+
+@pytest.mark.slow
+def test_paper_pivot_submodel_matches_the_refined_solid() -> None:
+    # Reference: the paper's whole pivot (one branch) with its fillets meshed at 5 um
+    # and 2 layers (772k DOF, ~7 GB, ~1 min).  Submodels with the same 2D mesh and
+    # layers in discs of 100 um, driven by the default global solid of the submodel
+    # study (25 um uniform, 2 layers), give the same peak at its three hottest fillets
+    # within 0.5 % (measured -0.17 % at each; bench/RESULTS.md).
+    from flexure.models._submodel_study import SubmodelStudyOptions, hot_fillets
+
+    d = flexure.bhushan_tomlin()
+    full = flexure.analyze(d, flexure.SolidModelOptions(
+        refine_fillets=True, fillet_mesh_size=5e-6, layers=2, nonlinear=False), LIN)
+    g = flexure.analyze(d, SubmodelStudyOptions().global_model(), LIN)
+    src = field_source(full)
+    assert src is not None and src.von_mises is not None
+    spots, _ = hot_fillets(g, 100e-6, 0.03, 3)
+    assert len(spots) == 3
+    for c, _ in spots:
+        sub = solid_submodel(g, centre=c, fillet_mesh_size=5e-6, layers=2, radius=100e-6)
+        near = np.linalg.norm(src.result.points[:, :2] - c, axis=1) <= 50e-6
+        ref = float(np.max(src.von_mises[near]))
+        print(f"fillet at {c * 1e6} um: submodel {sub.peak_von_mises / 1e6:.2f} MPa, "
+              f"whole {ref / 1e6:.2f} MPa")
+        assert sub.peak_von_mises == pytest.approx(ref, rel=5e-3)
+        assert sub.dof < 0.05 * full.details["mesh"]["dof"]

@@ -125,6 +125,10 @@ def test_fillet_radii_below_the_laser_spot_radius_raise() -> None:
         _check_fillets([dataclasses.replace(coarse, fillet_radius=30e-6)], [30e-6, 24e-6])
 
 
+# ~200 s; the README's synthesize line runs the same calibrated synthesis through the CLI,
+# checked against the same independent models by
+# tests/test_examples_and_readme.py::test_readme_synthesized_design_meets_its_targets.
+@pytest.mark.slow
 def test_plate_verified_design_after_calibration() -> None:
     # The plate model sees the fillet stress concentrations the beam model cannot:
     # the beam-model optimum of the 8-beam serpentine verifies in the plate model

@@ -1,0 +1,304 @@
+"""The fillet stress of the 3D solid, refined where it matters: a submodel refinement study.
+
+Where the fillet radius is comparable to the sheet thickness, plate theory does not hold
+at the fillet, and a solid refined there in-plane and through the thickness over the
+whole pivot does not fit in memory (``bench/RESULTS.md``).  :func:`submodel_stress_study`
+instead
+
+1. solves a linear *global* solid of the whole (branch of the) pivot on a coarse mesh,
+   whose displacements, not its stresses, are used;
+2. finds its hot fillets: the local maxima of its nodal von Mises at least a disc
+   radius apart, within ``screen`` of its peak (at most ``max_fillets`` of them);
+3. runs, at each, the refinement study of the submodel of the disc around it
+   (:func:`flexure.models._submodel.solve_disc`, cut-boundary displacement method):
+   fillet elements ``2 f, f, f / 2`` with ``L / 2, L, 2 L`` layers through the
+   thickness (:data:`~flexure.models._stress.REFINEMENT_RATIO`), the levels' band from
+   the observed order (Roache's GCI, :func:`~flexure.models._stress.stress_levels_estimate`);
+4. takes as governing the fillet with the largest upper bound.
+
+The submodel's peak is insensitive to the global mesh (the cut lies five fillet radii
+from the fillet; ``bench/RESULTS.md``), and on the global model's own mesh it is the global
+field exactly (tests/flexure/test_submodel.py).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, replace
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from flexure._errors import DesignError
+from flexure._progress import Progress, notify
+from flexure._resources import ResourceEstimate, check_resources
+from flexure._validate import check_int, check_layers, check_length
+from flexure.design._pivots import PivotDesign
+from flexure.models._continuum import field_source
+from flexure.models._dispatch import analyze
+from flexure.models._options import AnalysisOptions, SolidModelOptions
+from flexure.models._resources import BASE_BYTES, SOLID_BYTES_PER_DOF, check_model_resources
+from flexure.models._results import PivotAnalysis
+from flexure.models._stress import (
+    REFINEMENT_RATIO,
+    SUBMODEL_MODEL,
+    StressEstimate,
+    StressLevel,
+    stress_levels_estimate,
+)
+from flexure.models._submodel import disc_dof, solve_disc, submodel_driver, submodel_sheet
+
+__all__ = ["SUBMODEL_MODEL", "FilletSite", "SubmodelStudyOptions", "hot_fillets",
+           "submodel_stress_study"]
+
+@dataclass(frozen=True)
+class SubmodelStudyOptions:
+    """Settings of :func:`submodel_stress_study`.
+
+    Parameters
+    ----------
+    fillet_mesh_size : float or None, m
+        The middle level's fillet element edge ``f`` (default: an eighth of the fillet
+        radius); the levels are ``2 f, f, f / 2``.
+    layers : int
+        The middle level's layers ``L`` through the thickness, even, in [2, 8]; the
+        levels have ``L / 2, L, 2 L`` (default 4: 2, 4, 8).
+    layer_grading : float
+        Thickest / thinnest layer on the levels of more than 2 layers, in [1, 100]
+        (:func:`flexure.geometry.layer_levels`; 1: uniform).
+    radius : float or None, m
+        Radius of each submodel's disc (default: five fillet radii).
+    global_mesh_size : float or None, m
+        In-plane element edge of the global solid (default: the design's default mesh
+        size); the global mesh is uniform.
+    global_layers : int
+        Layers of the global solid, in [1, 16].
+    mesh_size : float or None, m
+        Far-field in-plane element edge of the submodels' sheet (default: the global's).
+    driver_allowance : float
+        Relative widening of the band on both sides for the global solid's error in
+        the displacements it imposes on the cut, in [0, 0.2] (default 1 %, above the
+        largest error of a level measured against the whole refined solid: 0.6 % on the
+        bending leaf, tests/flexure/test_solid_stress_study.py, and on the paper's
+        pivot, ``bench/RESULTS.md``).
+    screen : float
+        Fillets whose global peak is within this fraction of the global maximum are
+        studied, in [0, 0.5].
+    max_fillets : int
+        At most this many fillets studied (the hottest by the global solid), in [1, 20].
+    """
+
+    fillet_mesh_size: float | None = None
+    layers: int = 4
+    layer_grading: float = 1.0
+    radius: float | None = None
+    global_mesh_size: float | None = None
+    global_layers: int = 2
+    mesh_size: float | None = None
+    driver_allowance: float = 0.01
+    screen: float = 0.03
+    max_fillets: int = 3
+
+    def __post_init__(self) -> None:
+        for name in ("fillet_mesh_size", "radius", "global_mesh_size", "mesh_size"):
+            v = getattr(self, name)
+            if v is not None:
+                check_length(name, v, minimum=1e-8, maximum=1e-2)
+        n = check_int("layers", self.layers, minimum=2, maximum=8)
+        if n % 2:
+            raise DesignError(f"layers = {n}: the study halves and doubles the layers, so "
+                              "they must be even, in [2, 8]", field="layers")
+        check_layers(2 * n, self.layer_grading)
+        check_int("global_layers", self.global_layers, minimum=1, maximum=16)
+        check_int("max_fillets", self.max_fillets, minimum=1, maximum=20)
+        for name, hi in (("screen", 0.5), ("driver_allowance", 0.2)):
+            v = getattr(self, name)
+            if isinstance(v, bool) or not (isinstance(v, (int, float)) and 0 <= v <= hi):
+                raise DesignError(f"{name} = {v!r} must be a fraction in [0, {hi:g}]",
+                                  field=name)
+
+    def levels(self, design: PivotDesign) -> tuple[tuple[float, int, float], ...]:
+        """``(fillet element edge m, layers, layer grading)`` of the three levels,
+        coarsest first (grading 1 on a level of at most 2 layers)."""
+        f = (design.fillet_radius / 8 if self.fillet_mesh_size is None
+             else float(self.fillet_mesh_size))
+        n = self.layers
+        return tuple((h, layers, self.layer_grading if layers > 2 else 1.0)
+                     for h, layers in ((REFINEMENT_RATIO * f, n // 2), (f, n),
+                                       (f / REFINEMENT_RATIO, 2 * n)))
+
+    def global_model(self, max_dof: int | None = None) -> SolidModelOptions:
+        """The global solid's options: linear, uniform mesh."""
+        return SolidModelOptions(mesh_size=self.global_mesh_size, refine_fillets=False,
+                                 layers=self.global_layers, nonlinear=False, max_dof=max_dof)
+
+    def disc_radius(self, design: PivotDesign) -> float:
+        """The discs' radius, m."""
+        return 5 * design.fillet_radius if self.radius is None else float(self.radius)
+
+
+@dataclass(frozen=True, eq=False)
+class FilletSite:
+    """One studied fillet.
+
+    Attributes
+    ----------
+    centre : (2,) float, m
+        The disc's centre (the global solid's local maximum).
+    global_peak_von_mises : float, Pa
+        The global solid's peak there.
+    estimate : StressEstimate
+        The submodel refinement study of the disc.
+    """
+
+    centre: NDArray[np.float64]
+    global_peak_von_mises: float
+    estimate: StressEstimate
+
+    def as_dict(self) -> dict[str, Any]:
+        """JSON block (SI, keys carry units)."""
+        e = self.estimate
+        return {"centre_m": [float(x) for x in self.centre],
+                "global_peak_von_mises_Pa": self.global_peak_von_mises,
+                "levels": [{"fillet_mesh_size_m": lv.mesh_size, "layers": lv.layers,
+                            "dof": lv.dof, "peak_von_mises_Pa": lv.peak_von_mises}
+                           for lv in e.levels],
+                "observed_order": (e.uncertainty.observed_order
+                                   if math.isfinite(e.uncertainty.observed_order) else None),
+                "asymptotic": e.uncertainty.asymptotic,
+                "value_Pa": e.value, "lower_Pa": e.lower, "upper_Pa": e.upper}
+
+
+def hot_fillets(analysis: PivotAnalysis, separation: float, screen: float,
+                max_fillets: int) -> tuple[list[tuple[NDArray[np.float64], float]], float]:
+    """The hot spots of a plate or solid analysis' nodal von Mises field.
+
+    Greedy: the hottest node, then the hottest at least ``separation`` (m, in the
+    sheet plane) from every one taken, while within ``screen`` of the maximum, at most
+    ``max_fillets``.
+
+    Returns
+    -------
+    spots : list of ((2,) float m, float Pa)
+        Centre and nodal von Mises, hottest first.
+    next_peak : float, Pa
+        The hottest node at least ``separation`` from every spot taken (0 if none):
+        the largest global peak that was not studied.
+    """
+    src = field_source(analysis)
+    if src is None or src.von_mises is None:
+        raise DesignError("hot fillets need a plate or solid analysis run in this process")
+    vm = np.asarray(src.von_mises, dtype=float)
+    xy = np.asarray(src.result.points, dtype=float)[:, :2]
+    order = np.argsort(-vm, kind="stable")
+    spots: list[tuple[NDArray[np.float64], float]] = []
+    top = float(vm[order[0]])
+    for i in order:
+        if vm[i] <= 0:
+            break
+        if all(np.hypot(*(xy[i] - c)) >= separation for c, _ in spots):
+            if len(spots) == max_fillets or vm[i] < (1 - screen) * top:
+                return spots, float(vm[i])
+            spots.append((xy[i].copy(), float(vm[i])))
+    return spots, 0.0
+
+
+#: What the band of the submodel study covers and how the fillets were chosen.
+SUBMODEL_STUDY_NOTE = (
+    "The band is the 3D solid's discretisation uncertainty at the governing fillet, from "
+    "three submodel levels refining the fillet elements in-plane and the layers through "
+    "the thickness together (size halved, layers doubled), each submodel driven on its "
+    "cut by the linear global solid's displacements, widened on both sides by an "
+    "allowance for the global solid's error in those displacements.")
+
+
+def _level_estimate(design: PivotDesign, sizes: list[tuple[float, int]],
+                    results: list[Any], allowance: float) -> StressEstimate:
+    levels = [StressLevel(mesh_size=h, dof=r.dof, peak_von_mises=r.peak_von_mises,
+                          location=np.asarray(r.peak_location, dtype=float), layers=layers)
+              for (h, layers), r in zip(sizes, results, strict=True)]
+    est = stress_levels_estimate(SUBMODEL_MODEL, levels, 2 * design.fillet_radius,
+                                 note=SUBMODEL_STUDY_NOTE)
+    return replace(est, allowance=allowance)
+
+
+def submodel_stress_study(design: PivotDesign, options: AnalysisOptions | None = None,
+                          study: SubmodelStudyOptions | None = None, *,
+                          max_dof: int | None = None, progress: Progress | None = None
+                          ) -> StressEstimate:
+    """Peak von Mises at the hot fillets from 3D submodels on three levels, with its band.
+
+    Parameters
+    ----------
+    design : PivotDesign
+        With fillets (``fillet_radius > 0``).
+    options : AnalysisOptions, optional
+        ``max_rotation``: the linear fields are at that angle (the drift and modes are not
+        computed).
+    study : SubmodelStudyOptions, optional
+    max_dof : int, optional
+        Limit on the unknowns of the global solid and of each submodel (else the available
+        memory limits them).
+    progress : Progress, optional
+        Stages ``"submodel study: global solid"`` and ``"submodel study: fillet k/n"``.
+
+    Returns
+    -------
+    StressEstimate
+        ``model`` :data:`SUBMODEL_MODEL`, the governing fillet's levels and band (formal
+        order 2); ``details`` holds the global solid, the studied fillets
+        (:class:`FilletSite` blocks) and the largest global peak not studied.
+
+    Raises
+    ------
+    DesignError
+        No fillets.
+    flexure.ResourceError
+        The global solid or a submodel would not fit (each checked before it is built).
+    """
+    if design.fillet_radius <= 0:
+        raise DesignError("the submodel stress study refines fillets: the design has none",
+                          field="fillet_radius")
+    st = study or SubmodelStudyOptions()
+    opt = replace(options or AnalysisOptions(), drift=False, n_modes=0, n_steps=1)
+    gopt = st.global_model(max_dof)
+    check_model_resources(design, gopt)
+    notify(progress, "submodel study: global solid", 0, None)
+    g = analyze(design, gopt, opt)
+    driver = submodel_driver(g)
+    radius = st.disc_radius(design)
+    spots, next_peak = hot_fillets(g, radius, st.screen, st.max_fillets)
+    levels = st.levels(design)
+    results: list[list[Any]] = [[] for _ in spots]
+    for k, (h, layers, grading) in enumerate(levels):
+        pm = submodel_sheet(driver, h, st.mesh_size)
+        for j, (c, _) in enumerate(spots):
+            notify(progress, f"submodel study: fillet {j + 1}/{len(spots)}",
+                   k, len(levels))
+            dof = disc_dof(pm, c, radius, layers)
+            check_resources(ResourceEstimate(
+                what="solid submodel", elements=3 * layers * len(pm.tri.triangles),
+                dof=dof, memory=BASE_BYTES + SOLID_BYTES_PER_DOF * dof), max_dof)
+            results[j].append(solve_disc(driver, pm, c, radius, h, layers, grading))
+    sizes = [(h, layers) for h, layers, _ in levels]
+    sites = [FilletSite(centre=c, global_peak_von_mises=v,
+                        estimate=_level_estimate(design, sizes, res, st.driver_allowance))
+             for (c, v), res in zip(spots, results, strict=True)]
+    gov = max(sites, key=lambda s: s.estimate.upper)
+    gmesh = g.details["mesh"]
+    details = {
+        "global_solid": {"model": "solid (linear, quadratic tetrahedra, uniform mesh)",
+                         "mesh_size_m": gmesh.get("mesh_size_m"),
+                         "layers": gmesh.get("layers"), "dof": gmesh.get("dof"),
+                         "peak_von_mises_Pa": g.peak_von_mises},
+        "disc_radius_m": radius,
+        "driver_allowance": st.driver_allowance,
+        "layer_grading": st.layer_grading,
+        "screen": st.screen,
+        "max_fillets": st.max_fillets,
+        "fillets": [s.as_dict() for s in sites],
+        "governing_fillet": sites.index(gov),
+        "largest_global_peak_not_studied_Pa": next_peak,
+    }
+    return replace(gov.estimate, details=details)
