@@ -2,7 +2,10 @@
 
 ``analyze(design, model_options, options)`` picks the model by the type of its options;
 :func:`convergence` runs a mesh study of the plate or solid model above it;
-:func:`pivot_buckling` gives the buckling load factor of a load on the output pad.
+:func:`pivot_buckling` gives the buckling load factor of a load on the output pad;
+:func:`fillet_stress_study` (plate), :func:`solid_stress_study` and
+:func:`submodel_stress_study` (3D submodels of the hot fillets) give the peak stress with
+its uncertainty band (:class:`StressEstimate`).
 """
 
 from __future__ import annotations
@@ -28,6 +31,14 @@ _EXPORTS = {
     ),
     "flexure.models._pad_spring": ("PARASITIC_DOFS", "PadSpring", "pad_spring"),
     "flexure.models._results": ("PivotAnalysis", "StressField", "StrokeCurve"),
+    "flexure.models._stress": (
+        "StressEstimate", "StressLevel", "fillet_stress_study", "judge_below",
+        "solid_stress_study"
+    ),
+    "flexure.models._submodel": ("SubmodelResult", "solid_submodel"),
+    "flexure.models._submodel_study": (
+        "FilletSite", "SubmodelStudyOptions", "submodel_stress_study"
+    ),
 }
 
 if TYPE_CHECKING:
@@ -52,5 +63,18 @@ if TYPE_CHECKING:
     )
     from flexure.models._pad_spring import PARASITIC_DOFS, PadSpring, pad_spring
     from flexure.models._results import PivotAnalysis, StressField, StrokeCurve
+    from flexure.models._stress import (
+        StressEstimate,
+        StressLevel,
+        fillet_stress_study,
+        judge_below,
+        solid_stress_study,
+    )
+    from flexure.models._submodel import SubmodelResult, solid_submodel
+    from flexure.models._submodel_study import (
+        FilletSite,
+        SubmodelStudyOptions,
+        submodel_stress_study,
+    )
 else:
     __all__, __getattr__, __dir__ = lazy_exports(globals(), _EXPORTS)
