@@ -121,6 +121,10 @@ def _synthesize_arguments(p: argparse.ArgumentParser) -> None:
                         "material) the search keeps, for the families of its type")
     p.add_argument("--fillets", metavar="R,R,...",
                    help="fillet radii to try in the plate calibration, e.g. 20um,35um")
+    p.add_argument("--fillet-model", choices=("plate", "solid"), default="plate",
+                   help="fillet stress the acceptance judges by: plate (fast estimate) or "
+                        "solid (also the 3D submodel study of the hot fillets, as "
+                        "`report --fillet-model solid`; minutes per candidate)")
     p.add_argument("--calibrate", type=int, default=2, metavar="N",
                    help="combinations calibrated to the plate model (2)")
     p.add_argument("--jobs", type=int, default=1, metavar="N", help="worker processes (1)")
@@ -333,7 +337,8 @@ def _synthesize(args: argparse.Namespace) -> int:
                             tolerance=args.tolerance, verify=args.verify, jobs=args.jobs,
                             templates=templates, fillet_radii=fillets,
                             calibration=CalibrationOptions(combinations=args.calibrate),
-                            max_drift=max_drift, progress=progress)
+                            max_drift=max_drift, fillet_model=args.fillet_model,
+                            progress=progress)
     written: list[Path] = []
     if args.out:
         Path(args.out).mkdir(parents=True, exist_ok=True)

@@ -181,6 +181,7 @@ CORPUS = [
     'report --model solid --stress-study --layers 3',
     'report --model plate --stress-study',
     'report --fillet-model shell',
+    "synthesize --stiffness '20uN*m/rad' --fillet-model solid --verify beam",
     'report --fillet-model solid --model plate --max-dof 1000',
     'report --max-dof 0 --model plate',
     'report --max-dof -5 --model plate',

@@ -197,3 +197,40 @@ def test_report_with_solid_fillets_is_judged_by_the_submodels() -> None:
     assert "against the 3D submodels" in text
     with pytest.raises(flexure.DesignError, match="fillet_model"):
         flexure.report(d, options=LIN, with_resonance=False, fillet_model="shell")
+
+
+def test_synthesis_acceptance_with_the_3d_fillet_check(study) -> None:
+    # Issue 11, item 4 with fillet_model="solid": the acceptance adds the 3D submodel
+    # study's upper bound (times the beam network's nonlinear stress ratio) once every
+    # other check passed.  Reference: its linear band must hold the whole leaf's finest
+    # solid level above (fillet elements 5 um, 4 layers), a model that took no part.
+    import math
+
+    from flexure.models._submodel_study import SubmodelStudyOptions
+    from flexure.studies.synthesis._acceptance import accept_design
+    from flexure.studies.synthesis._results import SynthesisTarget
+
+    _, whole, _ = study
+    d = bending_leaf()
+    sub = SubmodelStudyOptions(fillet_mesh_size=10e-6, layers=2, mesh_size=50e-6)
+    target = SynthesisTarget(stiffness=1.0, measure="secant", angle=math.radians(60),
+                             allowable_stress=1e11, stress_basis="test",
+                             thickness=d.thickness, material=d.material, footprint=None,
+                             tolerance=0.01)
+    plate = accept_design(d, target, max_drift=1.0, submodel=sub)
+    assert [c.name for c in plate.checks] == ["manufacturable", "stiffness",
+                                              "fillet stress", "axis drift"]
+    # a target the design meets (its own k_t at 60 deg), so that the 3D check runs
+    target = dataclasses.replace(target, stiffness=plate.stiffness)
+    acc = accept_design(d, target, max_drift=1.0, fillet_model="solid", submodel=sub)
+    three_d = acc.checks[-1]
+    assert three_d.name == "fillet stress (3D)" and three_d.passed and acc.passed
+    assert three_d.value is not None
+    linear_upper = three_d.value / acc.stress_ratio
+    assert linear_upper > whole.levels[-1].peak_von_mises
+    assert "3D solid submodels" in three_d.source
+    # Below the 3D figure the design is refused (here the plate check already refuses:
+    # the 3D study runs only once every other check passed).
+    low = dataclasses.replace(target, allowable_stress=0.9 * three_d.value)
+    refused = accept_design(d, low, max_drift=1.0, fillet_model="solid", submodel=sub)
+    assert not refused.passed

@@ -18,12 +18,18 @@ candidate is *accepted* only when the checks of :func:`accept_design` pass
 * **axis drift** of the nonlinear beam network along the stroke, at most
   ``max_drift``;
 * **manufacturable** -- the outline builds, and the fillets are at least the laser
-  spot's radius ``min_feature / 2`` (sharp corners have no finite stress).
+  spot's radius ``min_feature / 2`` (sharp corners have no finite stress);
+* with ``fillet_model="solid"`` (what ``flexure report --fillet-model solid`` judges
+  by), once every check above passed: **fillet stress (3D)** -- the upper bound of the
+  3D submodel study of the hot fillets
+  (:func:`flexure.models._submodel_study.submodel_stress_study`), scaled like the
+  plate's, at or below the allowable stress.
 """
 
 from __future__ import annotations
 
 import math
+from typing import TYPE_CHECKING
 
 from flexure import fem
 from flexure._errors import FlexureError
@@ -35,6 +41,9 @@ from flexure.models._stress import fillet_stress_study
 from flexure.studies.synthesis._calibration import nonlinear_ratios
 from flexure.studies.synthesis._checks import Acceptance, AcceptanceCheck
 from flexure.studies.synthesis._results import SynthesisTarget
+
+if TYPE_CHECKING:
+    from flexure.models._submodel_study import SubmodelStudyOptions
 
 __all__ = ["DEFAULT_MAX_DRIFT", "accept_design"]
 
@@ -60,7 +69,8 @@ def _manufacturable(design: PivotDesign) -> AcceptanceCheck:
 
 
 def accept_design(design: PivotDesign, target: SynthesisTarget, *,
-                  max_drift: float = DEFAULT_MAX_DRIFT) -> Acceptance:
+                  max_drift: float = DEFAULT_MAX_DRIFT, fillet_model: str = "plate",
+                  submodel: SubmodelStudyOptions | None = None) -> Acceptance:
     """Run every check the report would make on ``design`` against ``target``.
 
     Parameters
@@ -69,6 +79,11 @@ def accept_design(design: PivotDesign, target: SynthesisTarget, *,
     target : SynthesisTarget
     max_drift : float, m
         Largest axis drift along the stroke accepted.
+    fillet_model : {"plate", "solid"}
+        ``"solid"``: also the 3D submodel study's upper bound (minutes per design), run
+        only when every other check passed.
+    submodel : SubmodelStudyOptions, optional
+        Its levels (defaults of :class:`~flexure.models._submodel_study.SubmodelStudyOptions`).
 
     Returns
     -------
@@ -130,5 +145,28 @@ def accept_design(design: PivotDesign, target: SynthesisTarget, *,
             "axis drift", drift <= max_drift, drift,
             f"{drift * 1e6:.4g} um vs at most {max_drift * 1e6:.4g} um", beam_label))
     torque = plate.stiffness_linear * beam.stiffness_secant / beam.stiffness_linear * angle
+    if fillet_model == "solid" and all(c.passed for c in checks):
+        checks.append(_solid_check(design, target, scale, submodel))
     return Acceptance(tuple(checks), stiffness=k, torque=torque, stress_upper=upper,
                       stress_ratio=scale, stress=st, axis_drift=drift)
+
+
+def _solid_check(design: PivotDesign, target: SynthesisTarget, scale: float,
+                 submodel: SubmodelStudyOptions | None) -> AcceptanceCheck:
+    """The 3D submodel study's upper bound x ``scale`` against the allowable stress."""
+    from flexure.models._submodel_study import submodel_stress_study
+
+    try:
+        st3 = submodel_stress_study(design, AnalysisOptions(
+            max_rotation=target.angle, drift=False, n_modes=0), submodel)
+    except _ERRORS as exc:
+        return AcceptanceCheck("fillet stress (3D)", False, None,
+                               f"3D submodel study failed: {exc}", "solid submodel")
+    upper = st3.upper * scale
+    return AcceptanceCheck(
+        "fillet stress (3D)", bool(upper <= target.allowable_stress), upper,
+        f"upper bound {upper / 1e6:.4g} MPa vs allowable "
+        f"{target.allowable_stress / 1e6:.4g} MPa",
+        f"3D solid submodels of {len(st3.details.get('fillets', []))} hot fillets "
+        f"({len(st3.levels)} levels, band {st3.lower / 1e6:.4g}-{st3.upper / 1e6:.4g} MPa) "
+        f"x beam-network nonlinear/linear stress ratio {scale:.4g} (at least 1)")

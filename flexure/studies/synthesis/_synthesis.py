@@ -47,6 +47,7 @@ from typing import Any
 
 from flexure._errors import DesignError, FlexureError
 from flexure._progress import Progress
+from flexure._validate import check_choice
 from flexure.design._materials import Material, steel_301
 from flexure.design._pivots import MIN_FILLET, PivotDesign
 from flexure.models._options import AnalysisOptions, BeamModelOptions
@@ -280,7 +281,7 @@ def synthesize(target_stiffness: float, *, angle: float = math.radians(60.0),
                templates: Mapping[str, PivotDesign] | None = None, verify: str = "auto",
                fillet_radii: Sequence[float] | None = None,
                calibration: CalibrationOptions = DEFAULT_CALIBRATION,
-               max_drift: float = DEFAULT_MAX_DRIFT,
+               max_drift: float = DEFAULT_MAX_DRIFT, fillet_model: str = "plate",
                jobs: int = 1, progress: Progress | None = None,
                ) -> SynthesisResult:
     """Search design families for pivots with a target stiffness that meet a stress limit.
@@ -348,6 +349,10 @@ def synthesize(target_stiffness: float, *, angle: float = math.radians(60.0),
     max_drift : float, m
         Largest axis drift of the nonlinear beam network along the stroke that the
         acceptance checks allow (default 50 um).
+    fillet_model : {"plate", "solid"}
+        ``"solid"``: the acceptance also requires the 3D submodel study's upper bound
+        within the limit (what ``flexure report --fillet-model solid`` judges by;
+        minutes per candidate that passes the other checks).
     jobs : int
         Worker processes for the FE searches.
     progress : Progress, optional
@@ -394,6 +399,10 @@ def synthesize(target_stiffness: float, *, angle: float = math.radians(60.0),
                               field="fillet_radii")
     if not (math.isfinite(max_drift) and max_drift > 0):
         raise DesignError(f"max_drift = {max_drift!r} must be > 0 m", field="max_drift")
+    check_choice("fillet_model", fillet_model, ("plate", "solid"))
+    if fillet_model == "solid" and verify != "auto":
+        raise DesignError(f"fillet_model = 'solid' is a check of the acceptance, which runs "
+                          f"with verify = 'auto' only, not {verify!r}", field="fillet_model")
     if not 0 < tolerance < 0.5:
         raise DesignError(f"tolerance = {tolerance!r} must be in (0, 0.5)", field="tolerance")
     if footprint is not None:
@@ -465,7 +474,8 @@ def synthesize(target_stiffness: float, *, angle: float = math.radians(60.0),
         latest, factors, verified = done.outcomes, done.factors, done.verifications
         n_evaluations += done.evaluations
     ranked = _rank_and_verify(latest, factors, verified, target, rank_by, verify, n_best,
-                              jobs, _stage(progress, "verification"), max_drift)
+                              jobs, _stage(progress, "verification"), max_drift,
+                              fillet_model)
     best = next((c for c in ranked if c.accepted), None)
     return SynthesisResult(target, tuple(ranked), tuple(screened), n_evaluations, rank_by,
                            (1.0, 1.0) if best is None else best.calibration)
@@ -509,7 +519,8 @@ def _rank_and_verify(outcomes: Mapping[Key, SearchOutcome],
                      verified: Mapping[Key, Verification], target: SynthesisTarget,
                      rank_by: str, verify: str, n_best: int, jobs: int,
                      progress: Callable[[int, int], None] | None = None,
-                     max_drift: float = DEFAULT_MAX_DRIFT) -> list[SynthesisCandidate]:
+                     max_drift: float = DEFAULT_MAX_DRIFT, fillet_model: str = "plate"
+                     ) -> list[SynthesisCandidate]:
     """Candidates of all outcomes, the best ``n_best`` verified (plate for "auto",
     fine beam for "beam"), ranked by :func:`_ranked`."""
     cands = [_candidate(o, target, factors.get(k, (1.0, 1.0)), verified.get(k))
@@ -528,7 +539,7 @@ def _rank_and_verify(outcomes: Mapping[Key, SearchOutcome],
         if not todo or checked >= n_best + 3:
             return ranked
         found = _map(_check_candidate, [(c.design, c.verification) for c in todo], jobs,
-                     progress, (target, auto, max_drift))
+                     progress, (target, auto, max_drift, fillet_model))
         checked += len(todo)
         by_id = {id(c): replace(c, verification=v, acceptance=a)
                  for c, (v, a) in zip(todo, found, strict=True)}
@@ -536,14 +547,14 @@ def _rank_and_verify(outcomes: Mapping[Key, SearchOutcome],
 
 
 def _check_candidate(item: tuple[PivotDesign, Verification | None],
-                     extra: tuple[SynthesisTarget, bool, float]
+                     extra: tuple[SynthesisTarget, bool, float, str]
                      ) -> tuple[Verification, Acceptance | None]:
     """The verification (if not yet run) and, for ``verify="auto"`` and a feasible
     verification, the acceptance checks of one design."""
     design, v = item
-    target, auto, max_drift = extra
+    target, auto, max_drift, fillet_model = extra
     if v is None:
         v = verify_design(design, target, plate=auto)
-    acc = accept_design(design, target, max_drift=max_drift) if auto and v.feasible \
-        else None
+    acc = accept_design(design, target, max_drift=max_drift, fillet_model=fillet_model) \
+        if auto and v.feasible else None
     return v, acc
