@@ -2,8 +2,12 @@
 
 Everything inside flexure is SI (m, N, Pa, kg, rad, s).  Design files and the
 command line carry strings such as ``"1 mm"``, ``"20 uN*m/rad"`` or ``"60 deg"``;
-they are converted here with pint and checked for the expected dimension.  pint (~0.5 s
-to import) is imported by the first conversion, not by ``import flexure``.
+they are converted here and checked for the expected dimension.  A plain quantity (a
+number and a product of SI-prefixed m, g, s, N, Pa, Hz, rad, deg with integer powers, such as
+``"2.5mm"`` or ``"20 uN*m/rad"``) is converted by a small table of its own, which gives the
+same float as pint (:func:`_fast_unit`; ``tests/test_units.py`` compares the two); anything
+else goes to pint, whose registry (~1.8 s to import and build, with the dask and scipy support
+it loads) is built by the first such conversion, not by ``import flexure``.
 """
 
 from __future__ import annotations
@@ -85,46 +89,140 @@ def parse_quantity(value: object, dimension: str, *, field: str = "value") -> fl
         text = value.strip()
         if not text:
             raise UnitError(f"{field}: empty quantity string")
-        ureg = _registry()
-        import pint  # loaded by _registry()
-
-        try:
-            q: Any = ureg.Quantity(text)
-        except Exception as exc:  # pint raises many types (UndefinedUnitError, SyntaxError, ...)
-            raise UnitError(f"{field}: cannot parse {value!r} as a quantity ({exc})") from None
-        digits = _check_form(text, value, field, ureg)
-        if not isinstance(q, ureg.Quantity):
-            number = float(q)
-            if target not in ("", "rad"):
-                raise UnitError(
-                    f"{field}: {value!r} has no unit; give it in units of {target}, e.g. '1 mm'"
-                )
-        else:
-            try:
-                factor = _factor(str(q.units), target)
-            except pint.DimensionalityError:
-                raise UnitError(
-                    f"{field}: {value!r} is not {_article(dimension)} "
-                    f"{dimension.replace('_', ' ')} "
-                    f"(expected units compatible with {target or 'dimensionless'})"
-                ) from None
-            if factor is None:  # offset units (degC): let pint convert
-                number = float(q.to(target).magnitude)
-            else:
-                magnitude = float(q.magnitude)
-                # Use the digits as written when they are the whole magnitude
-                # (pint's float otherwise).
-                if float(digits) == magnitude:
-                    exact = decimal.Decimal(digits)
-                else:
-                    exact = _decimal(magnitude)
-                number = float(exact * factor)
+        fast = _fast_quantity(text)
+        if fast is None:
+            number = _pint_number(text, value, dimension, field)
+        else:  # a plain quantity: no pint (the same float, see _fast_unit)
+            digits, factor, dims = fast
+            if dims != _TARGET_DIMENSIONS[dimension]:
+                raise UnitError(_dimension_message(value, dimension, field))
+            # Every target is coherent SI (factor 1): the unit's factor to SI is _factor's.
+            number = float(decimal.Decimal(digits) * factor)
     else:
         raise UnitError(f"{field}: expected a quantity such as '1 mm' (a string) or a number, "
                         f"got {type(value).__name__} {value!r}")
     if not math.isfinite(number):
         raise UnitError(f"{field}: {value!r} is not finite")
     return number
+
+
+def _pint_number(text: str, value: str, dimension: str, field: str) -> float:
+    """The SI float of the stripped quantity string ``text`` (written ``value``), read by
+    pint (before its non-finite check)."""
+    target = DIMENSIONS[dimension]
+    ureg = _registry()
+    import pint  # loaded by _registry()
+
+    try:
+        q: Any = ureg.Quantity(text)
+    except Exception as exc:  # pint raises many types (UndefinedUnitError, SyntaxError, ...)
+        raise UnitError(f"{field}: cannot parse {value!r} as a quantity ({exc})") from None
+    digits = _check_form(text, value, field, ureg)
+    if not isinstance(q, ureg.Quantity):
+        number = float(q)
+        if target not in ("", "rad"):
+            raise UnitError(
+                f"{field}: {value!r} has no unit; give it in units of {target}, e.g. '1 mm'"
+            )
+        return number
+    try:
+        factor = _factor(str(q.units), target)
+    except pint.DimensionalityError:
+        raise UnitError(_dimension_message(value, dimension, field)) from None
+    if factor is None:  # offset units (degC): let pint convert
+        return float(q.to(target).magnitude)
+    magnitude = float(q.magnitude)
+    # Use the digits as written when they are the whole magnitude (pint's float otherwise).
+    exact = decimal.Decimal(digits) if float(digits) == magnitude else _decimal(magnitude)
+    return float(exact * factor)
+
+
+def _dimension_message(value: str, dimension: str, field: str) -> str:
+    target = DIMENSIONS[dimension]
+    return (f"{field}: {value!r} is not {_article(dimension)} {dimension.replace('_', ' ')} "
+            f"(expected units compatible with {target or 'dimensionless'})")
+
+
+# The pint-free path.  Factors to SI are exact decimals (deg: pi/180 to 40 digits); a
+# unit's factor is then rounded to 15 significant digits through a float, as _factor
+# rounds pint's float factor, so both paths multiply the same decimals.
+_PI = decimal.Decimal("3.141592653589793238462643383279502884197")
+
+#: Unit symbol -> (factor to SI, exponents of (length, mass, time)); radian is
+#: dimensionless, as in pint (so "1 N*m" is a rotational stiffness and "60deg" a number).
+_ATOMS: dict[str, tuple[decimal.Decimal, tuple[int, int, int]]] = {
+    "m": (decimal.Decimal(1), (1, 0, 0)),
+    "g": (decimal.Decimal("0.001"), (0, 1, 0)),
+    "s": (decimal.Decimal(1), (0, 0, 1)),
+    "N": (decimal.Decimal(1), (1, 1, -2)),
+    "Pa": (decimal.Decimal(1), (-1, 1, -2)),
+    "Hz": (decimal.Decimal(1), (0, 0, -1)),
+    "rad": (decimal.Decimal(1), (0, 0, 0)),
+    "deg": (decimal.Context(prec=40).divide(_PI, 180), (0, 0, 0)),
+}
+
+#: SI prefixes as pint reads them in front of the atoms above.
+_PREFIXES = {"": "1", "p": "1e-12", "n": "1e-9", "u": "1e-6", "m": "1e-3", "c": "1e-2",
+             "k": "1e3", "M": "1e6", "G": "1e9"}
+
+_SYMBOLS: dict[str, tuple[decimal.Decimal, tuple[int, int, int]]] = {
+    prefix + atom: (decimal.Decimal(pf) * f, dims)
+    for prefix, pf in _PREFIXES.items() for atom, (f, dims) in _ATOMS.items()
+}
+
+_TERM = re.compile(r"([A-Za-z]+)(?:\s*(?:\^|\*\*)\s*(-?\d{1,2}))?")
+_OPERATOR = re.compile(r"\s*([*/])\s*")
+
+
+def _rounded(factor: decimal.Decimal) -> decimal.Decimal:
+    """``factor`` rounded as :func:`_factor` rounds pint's float factors."""
+    return decimal.Decimal(f"{float(factor):.15g}")
+
+
+@lru_cache(maxsize=256)
+def _fast_unit(unit: str) -> tuple[decimal.Decimal, tuple[int, int, int]] | None:
+    """(factor to SI rounded as :func:`_factor`, exponents of (m, kg, s)) of a unit that
+    is a product of known symbols with integer powers (``"uN*m/rad"``, ``"kg/m^3"``);
+    ``""`` is dimensionless; None for anything else (pint reads it)."""
+    factor = decimal.Decimal(1)
+    dims = [0, 0, 0]
+    pos, sign = 0, 1
+    with decimal.localcontext() as ctx:
+        ctx.prec = 50
+        while pos < len(unit):
+            term = _TERM.match(unit, pos)
+            if term is None or term.group(1) not in _SYMBOLS:
+                return None
+            f, d = _SYMBOLS[term.group(1)]
+            power = sign * int(term.group(2) or 1)
+            factor = factor * f**power
+            dims = [a + power * b for a, b in zip(dims, d, strict=True)]
+            pos = term.end()
+            if pos == len(unit):
+                break
+            op = _OPERATOR.match(unit, pos)
+            if op is None or op.end() == len(unit):
+                return None
+            sign = 1 if op.group(1) == "*" else -1
+            pos = op.end()
+    return _rounded(factor), (dims[0], dims[1], dims[2])
+
+
+#: Exponents of (m, kg, s) of each dimension's SI unit.
+_TARGET_DIMENSIONS = {name: unit[1] for name, unit in
+                      ((name, _fast_unit(target)) for name, target in DIMENSIONS.items())
+                      if unit is not None and unit[0] == 1}
+assert len(_TARGET_DIMENSIONS) == len(DIMENSIONS)
+
+
+def _fast_quantity(text: str) -> tuple[str, decimal.Decimal, tuple[int, int, int]] | None:
+    """(the number's digits, the unit's factor to SI, its dimensions) of a plain quantity
+    string, None if pint has to read it."""
+    match = _NUMBER.match(text)
+    if match is None:
+        return None
+    unit = _fast_unit(text[match.end():].strip())
+    return None if unit is None else (match.group(1), *unit)
 
 
 def _check_form(text: str, value: str, field: str, ureg: pint.UnitRegistry) -> str:
@@ -195,7 +293,8 @@ def exact_string(value: float, unit: str) -> str:
     """
     with decimal.localcontext() as ctx:
         ctx.prec = 60
-        factor = _factor(unit, _base_unit(unit))
+        fast = _fast_unit(unit)
+        factor = fast[0] if fast is not None else _factor(unit, _base_unit(unit))
         assert factor is not None
         magnitude = (_decimal(value) / factor).normalize()
     text = format(magnitude, "f") if abs(magnitude.adjusted()) < 12 else str(magnitude)
