@@ -18,6 +18,7 @@ estimate with the meshes Triangle builds).
 
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass
 
@@ -91,7 +92,21 @@ def estimate_mesh(outline: Outline, max_edge: float, *, arc_edge: float | None =
     MeshEstimate
         Within a factor of about 1.5 of the mesh Triangle builds, for meshes that
         resolve the part (tested on the presets at 0.5-2x their default size).
+
+    Notes
+    -----
+    An outline is immutable, so the estimate is kept for the last few (outline, sizes)
+    asked for: a caller's check before meshing and :func:`geometry.mesh_outline`'s own
+    check of the same mesh compute the offsets once.
     """
+    return _estimate_mesh(outline, float(max_edge),
+                          None if arc_edge is None else float(arc_edge),
+                          float(arc_radius_max), float(grading))
+
+
+@functools.lru_cache(maxsize=8)
+def _estimate_mesh(outline: Outline, max_edge: float, arc_edge: float | None,
+                   arc_radius_max: float, grading: float) -> MeshEstimate:
     h = float(max_edge)
     if not (math.isfinite(h) and h > 0.0):
         raise GeometryError(f"max_edge must be a finite length > 0 m, got {max_edge!r}")

@@ -238,8 +238,8 @@ def _refine(mesh: dict[str, Any], sizing: ArcSizing, switches: str,
         p = np.asarray(mesh["vertices"], dtype=np.float64)
         t = np.asarray(mesh["triangles"], dtype=np.int64)
         corners = p[t]
-        want = np.minimum(sizing(corners.mean(axis=1)),
-                          sizing(corners.reshape(-1, 2)).reshape(-1, 3).min(axis=1))
+        # The size at each vertex once (not at each of its triangles' corners).
+        want = np.minimum(sizing(corners.mean(axis=1)), sizing(p)[t].min(axis=1))
         limit = math.sqrt(3.0) / 4.0 * want**2
         d1, d2 = corners[:, 1] - corners[:, 0], corners[:, 2] - corners[:, 0]
         area = 0.5 * np.abs(d1[:, 0] * d2[:, 1] - d1[:, 1] * d2[:, 0])

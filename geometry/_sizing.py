@@ -63,7 +63,11 @@ class ArcSizing:
         tree = self._tree
         if tree is None:
             return np.full(len(x), self.max_edge)
-        d, _ = tree.query(x)
+        # Beyond the distance where the size reaches max_edge (with a margin far above
+        # rounding) the nearest sample does not matter: the tree stops looking (inf).
+        reach = (self.max_edge - self.edge) / self.grading * (1.0 + 1e-9) \
+            if self.grading > 0 else math.inf
+        d, _ = tree.query(x, distance_upper_bound=reach)
         return np.asarray(np.minimum(self.max_edge, self.edge + self.grading * d),
                           dtype=np.float64)
 

@@ -101,3 +101,40 @@ def test_solid_dof_estimate_follows_the_layers(layers: int, grading: float) -> N
     tet = geometry.extrude_mesh(pm.tri, d.thickness, layers=layers, grading=grading)
     dof = 3 * (len(tet.points) + _edges(tet.tets))
     assert 1 / FACTOR < estimate_resources(d, solid).dof / dof < FACTOR
+
+
+def _clear_caches() -> None:
+    from flexure.design import _summary
+    from flexure.geometry import _estimate
+    from flexure.models import _resources
+
+    _summary._cached_outline.cache_clear()
+    _resources._cached_estimate.cache_clear()
+    _estimate._estimate_mesh.cache_clear()
+
+
+def test_the_plate_fillet_level_is_the_same_with_the_caches_cold_and_warm() -> None:
+    # The resource estimate and the mesher's own check share one estimate per (outline,
+    # sizes) (issue 13): the paper's pivot at fillet elements r/4 (the report's fillet
+    # check), meshed and analysed with every cache cleared, then again with them warm:
+    # the same mesh and the same k_t and peak stress, bit for bit.  The shared estimate is
+    # still the one of this mesh (within FACTOR of the triangles Triangle builds).
+    d = flexure.bhushan_tomlin()
+    plate = flexure.PlateModelOptions()
+    opt = flexure.AnalysisOptions(drift=False, n_modes=0)
+    runs = []
+    for cold in (True, False):
+        if cold:
+            _clear_caches()
+        pm = prepare_mesh(d, resources=plate)
+        a = flexure.analyze(d, plate, opt)
+        runs.append((pm.full_tri, a))
+    (m0, a0), (m1, a1) = runs
+    for name in ("points", "triangles", "cell_tags"):
+        assert np.array_equal(getattr(m0, name), getattr(m1, name)), name
+    assert (a0.stiffness_linear, a0.peak_von_mises) == (a1.stiffness_linear, a1.peak_von_mises)
+    est = estimate_resources(d, plate)
+    assert 1 / FACTOR < est.elements / len(m0.triangles) < FACTOR
+    # The paper's k_t = 20 uN*m/rad (Bhushan & Tomlin, sec. III), within the 10 % the
+    # report's comparison allows.
+    assert a0.stiffness_linear == pytest.approx(20e-6, rel=0.10)

@@ -102,3 +102,26 @@ def test_region_vertex_on_a_boundary_edge_splits_it() -> None:
     # No vertex closer than a tenth of the mesh size to another.
     d, _ = cKDTree(mesh.points).query(mesh.points, k=2)
     assert d[:, 1].min() > H / 10
+
+
+def test_size_field_is_the_nearest_arc_distance_everywhere(serpentine: g.Outline) -> None:
+    # The size field stops its tree search where the size reaches max_edge (issue 13).
+    # Reference: the plain nearest-neighbour query (bit for bit, the field's values before
+    # that change) and a brute-force distance (1e-12 relative) at points spread over the
+    # part and past the distance (H - ARC) / 0.25 where the grading ends.
+    from flexure.geometry._sizing import arc_sizing
+
+    size = arc_sizing(serpentine, ARC, H, radius_max=1.01 * FILLET)
+    lo, hi = serpentine.bounds
+    rng = np.random.default_rng(13)
+    x = rng.uniform(lo - 0.1 * MM, hi + 0.1 * MM, size=(20_000, 2))
+    reach = (H - ARC) / 0.25
+    d0 = np.sqrt(((x[:, None, :] - size.points[None, :, :]) ** 2).sum(axis=2)).min(axis=1)
+    assert (d0 < reach).sum() > 1000 and (d0 > reach).sum() > 1000
+    # Points just either side of the end of the grading.
+    near = np.abs(d0 - reach) < 0.02 * reach
+    assert near.sum() > 20
+    d, _ = cKDTree(size.points).query(x)
+    expected = np.minimum(H, ARC + 0.25 * d)
+    assert np.array_equal(size(x), expected)
+    assert np.allclose(size(x), np.minimum(H, ARC + 0.25 * d0), rtol=1e-12, atol=0)
