@@ -39,11 +39,11 @@ _LAZY_MODULES = ("pint", "scipy.sparse.csgraph", "scipy.sparse.linalg", "scipy.l
 
 def warm_up() -> None:
     """Import what a point imports on first use (worker initializer; idempotent)."""
-    from flexure._units import exact_string
+    from flexure._units import _registry
 
     for name in _LAZY_MODULES:
         importlib.import_module(name)
-    exact_string(1e-3, "mm")  # builds the unit registry
+    _registry()  # pint's unit registry (plain quantities need none; anything else does)
 
 
 def _init_worker() -> None:
