@@ -201,6 +201,7 @@ def _pslg(
 
     corners = np.vstack(rings_um)
     tree = cKDTree(corners)
+    pieces: list[tuple[NDArray[np.float64], NDArray[np.float64]]] = []
     for ring in rings_um:
         nxt = np.roll(ring, -1, axis=0)
         mids, half = 0.5 * (ring + nxt), 0.5 * np.hypot(*(nxt - ring).T)
@@ -222,12 +223,18 @@ def _pslg(
             for u, w in itertools.pairwise(chain):
                 if (u[0], u[1]) > (w[0], w[1]):  # canonical direction: shared edges split alike
                     u, w = w, u
-                hh = h if size is None else float(size(np.vstack([u, w])).min())
-                pts = np.vstack([_split(u, w, hh), w[None]])
-                ids = [vid(p) for p in pts]
-                for x, y in itertools.pairwise(ids):
-                    if x != y:
-                        segs.add((min(x, y), max(x, y)))
+                pieces.append((u, w))
+    if size is None:
+        edge = np.full(len(pieces), h)
+    else:  # the size field at both ends of every piece, in one query
+        ends = np.array(pieces, dtype=np.float64).reshape(-1, 2)
+        edge = size(ends).reshape(-1, 2).min(axis=1)
+    for (u, w), hh in zip(pieces, edge.tolist(), strict=True):
+        pts = np.vstack([_split(u, w, hh), w[None]])
+        ids = [vid(p) for p in pts]
+        for x, y in itertools.pairwise(ids):
+            if x != y:
+                segs.add((min(x, y), max(x, y)))
     return np.array(verts, dtype=np.float64), np.array(sorted(segs), dtype=np.int64)
 
 
