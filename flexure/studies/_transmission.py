@@ -54,7 +54,10 @@ __all__ = ["MountingCheck", "TransmissionCheck", "transmission_check"]
 #: The beam network of the check: the figures agree with 8 and 16 elements per beam to
 #: the printed digits (bench/RESULTS.md, "operating loads").
 CHECK_MODEL = BeamModelOptions(elements_per_beam=4)
-CHECK_OPTIONS = OperatingCheckOptions(phases=16, unloaded=False)
+#: 16 phases, each solved in one increment to its angle (Newton halves an increment that
+#: does not converge): the same figures as 15-degree increments to 2e-9 relative, ~20 %
+#: faster (bench/RESULTS.md, "A default `flexure report`, stage by stage").
+CHECK_OPTIONS = OperatingCheckOptions(phases=16, unloaded=False, max_step=math.radians(60.0))
 #: Drive frequencies (x the stroke's) searched for the reduced model's resonance peak.
 PEAK_SWEEP = (0.9, 0.94, 0.97, 1.0, 1.03, 1.06)
 
