@@ -62,8 +62,8 @@ REFINEMENT_RATIO = 2.0
 
 #: What a plate-based stress cannot say (issue 11).
 PLATE_BIAS_NOTE = (
-    "The plate model is a fast estimate: at the fillets, whose radius is comparable to "
-    "the sheet thickness, plate theory does not hold, and its bias against a 3D solid "
+    "The plate model is a fast estimate: plate theory holds at a fillet only where its "
+    "radius is large against the sheet thickness, and its bias against a 3D solid "
     "is not measured for this design (`flexure report --fillet-model solid` measures it "
     "with the 3D submodel study, which then governs); the band above is the plate's own "
     "discretisation uncertainty only.")

@@ -232,7 +232,10 @@ def _stress_verdict(rep: DesignReport) -> list[str]:
         out.append(f"- The beam network's own peak is {_f(a.peak_von_mises, 1e-9, 3)} GPa: it "
                    "cannot see the fillets, where the peak is.")
     if st.model == "plate":
-        out.append(f"- {st.note}")
+        d = rep.design
+        out.append(f"- {st.note} Here the fillet radius is {d.fillet_radius * 1e6:.3g} um, "
+                   f"{d.fillet_radius / d.thickness:.2g} x the {d.thickness * 1e6:.3g} um "
+                   "sheet.")
     if st.model == SUBMODEL_MODEL:
         out += _submodel_lines(rep)
     if m.fatigue_strength and judge_below(st, m.fatigue_strength) != "below":

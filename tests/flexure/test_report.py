@@ -328,6 +328,8 @@ def test_verdicts_follow_the_band(paper_report: flexure.DesignReport) -> None:
     qual = (" (plate estimate, not checked in 3D: --fillet-model solid)"
             if st.model == "plate" else "")
     assert f"at the lower): {ok[data['yield_verdict']]}{qual};" in verdict
+    if st.model == "plate":  # the paper's 20 um fillets in 38 um steel: r / t = 0.53
+        assert "Here the fillet radius is 20 um, 0.53 x the 38 um sheet." in verdict
     assert f"**{st.value / 1e9:.3g} +- " in verdict
     # No number of another design: the old copied "0.82 GPa extrapolated" is gone, and
     # the levels written are this design's.
