@@ -43,7 +43,7 @@ from flexure.models._continuum import (
 from flexure.models._results import PivotAnalysis
 from flexure.models._solid import build_solid
 
-__all__ = ["SubmodelDriver", "SubmodelResult", "disc_dof", "solid_submodel",
+__all__ = ["SubmodelDriver", "SubmodelResult", "disc_dof", "disc_size", "solid_submodel",
            "submodel_driver", "submodel_sheet"]
 
 
@@ -229,17 +229,26 @@ def _disc(pm: Any, centre: NDArray[np.float64], radius: float
     return loc, used, np.unique(lb[on_cut])
 
 
-def disc_dof(pm: Any, centre: NDArray[np.float64], radius: float, layers: int) -> int:
-    """Unknowns of the submodel of the disc, from its 2D mesh, before it is extruded.
+def disc_size(pm: Any, centre: NDArray[np.float64], radius: float, layers: int
+              ) -> tuple[int, int]:
+    """(tetrahedra, unknowns) of the submodel of the disc, from its 2D mesh, before it
+    is extruded.
 
     Prisms split in three tetrahedra add no interior edge, so the 10-node tetrahedra
     have ``(V + E)(2 L + 1)`` nodes for a 2D mesh of ``V`` vertices and ``E`` edges
     extruded to ``L`` layers (vertices and in-plane edges on ``L + 1`` levels, a
-    vertical edge per vertex and a face diagonal per edge in each layer): 3 DOF each.
+    vertical edge per vertex and a face diagonal per edge in each layer): 3 DOF each;
+    and ``3 L T`` tetrahedra for ``T`` triangles.
     """
     loc, _, _ = _disc(pm, np.asarray(centre, dtype=float), radius)
     edges, _ = _edges(loc.triangles)
-    return 3 * (len(loc.points) + len(edges)) * (2 * layers + 1)
+    return (3 * layers * len(loc.triangles),
+            3 * (len(loc.points) + len(edges)) * (2 * layers + 1))
+
+
+def disc_dof(pm: Any, centre: NDArray[np.float64], radius: float, layers: int) -> int:
+    """Unknowns of the submodel of the disc (:func:`disc_size`)."""
+    return disc_size(pm, centre, radius, layers)[1]
 
 
 def solve_disc(driver: SubmodelDriver, pm: Any, centre: NDArray[np.float64], radius: float,

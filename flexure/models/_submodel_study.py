@@ -47,7 +47,7 @@ from flexure.models._stress import (
     StressLevel,
     stress_levels_estimate,
 )
-from flexure.models._submodel import disc_dof, solve_disc, submodel_driver, submodel_sheet
+from flexure.models._submodel import disc_size, solve_disc, submodel_driver, submodel_sheet
 
 __all__ = ["SUBMODEL_MODEL", "FilletSite", "SubmodelStudyOptions", "hot_fillets",
            "submodel_stress_study"]
@@ -255,7 +255,8 @@ def submodel_stress_study(design: PivotDesign, options: AnalysisOptions | None =
     DesignError
         No fillets.
     flexure.ResourceError
-        The global solid or a submodel would not fit (each checked before it is built).
+        The global solid would not fit (checked before it is built), or a submodel of
+        any level would (all checked, from their 2D meshes, before the first is solved).
     """
     if design.fillet_radius <= 0:
         raise DesignError("the submodel stress study refines fillets: the design has none",
@@ -270,16 +271,20 @@ def submodel_stress_study(design: PivotDesign, options: AnalysisOptions | None =
     radius = st.disc_radius(design)
     spots, next_peak = hot_fillets(g, radius, st.screen, st.max_fillets)
     levels = st.levels(design)
+    # Every disc of every level is sized from its 2D mesh (cheap) and refused if it would
+    # not fit, before the first is extruded and solved (minutes of work).
+    sheets = [submodel_sheet(driver, h, st.mesh_size) for h, _, _ in levels]
+    for pm, (_, layers, _) in zip(sheets, levels, strict=True):
+        for c, _ in spots:
+            tets, dof = disc_size(pm, c, radius, layers)
+            check_resources(ResourceEstimate(
+                what="solid submodel", elements=tets, dof=dof,
+                memory=BASE_BYTES + SOLID_BYTES_PER_DOF * dof), max_dof)
     results: list[list[Any]] = [[] for _ in spots]
-    for k, (h, layers, grading) in enumerate(levels):
-        pm = submodel_sheet(driver, h, st.mesh_size)
+    for k, (pm, (h, layers, grading)) in enumerate(zip(sheets, levels, strict=True)):
         for j, (c, _) in enumerate(spots):
             notify(progress, f"submodel study: fillet {j + 1}/{len(spots)}",
                    k, len(levels))
-            dof = disc_dof(pm, c, radius, layers)
-            check_resources(ResourceEstimate(
-                what="solid submodel", elements=3 * layers * len(pm.tri.triangles),
-                dof=dof, memory=BASE_BYTES + SOLID_BYTES_PER_DOF * dof), max_dof)
             results[j].append(solve_disc(driver, pm, c, radius, h, layers, grading))
     sizes = [(h, layers) for h, layers, _ in levels]
     sites = [FilletSite(centre=c, global_peak_von_mises=v,

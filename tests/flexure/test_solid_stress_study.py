@@ -234,3 +234,19 @@ def test_synthesis_acceptance_with_the_3d_fillet_check(study) -> None:
     low = dataclasses.replace(target, allowable_stress=0.9 * three_d.value)
     refused = accept_design(d, low, max_drift=1.0, fillet_model="solid", submodel=sub)
     assert not refused.passed
+
+
+def test_submodel_study_refuses_a_level_that_cannot_fit_before_solving(monkeypatch) -> None:
+    # Every disc of every level is sized from its 2D mesh before the first is solved: with
+    # a limit above the global solid (~12k DOF estimated) and below the finest discs
+    # ((V + E)(2 L + 1) x 3 ~ 31k DOF at 5 um with 4 layers), nothing is solved.
+    import flexure.models._submodel_study as study_module
+    from flexure.models._submodel_study import SubmodelStudyOptions, submodel_stress_study
+
+    def no_solve(*_a: object, **_k: object) -> None:
+        raise AssertionError("a disc was solved before every level was checked")
+
+    monkeypatch.setattr(study_module, "solve_disc", no_solve)
+    with pytest.raises(flexure.ResourceError, match="solid submodel"):
+        submodel_stress_study(bending_leaf(), LIN, SubmodelStudyOptions(
+            fillet_mesh_size=10e-6, layers=2, mesh_size=50e-6), max_dof=20_000)
