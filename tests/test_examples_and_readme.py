@@ -34,6 +34,15 @@ def test_example_runs(script: str, tmp_path: Path) -> None:
     assert any((tmp_path / "o").iterdir())
 
 
+def test_fillet_stress_3d_example_runs(tmp_path: Path) -> None:
+    done = subprocess.run([sys.executable, str(ROOT / "examples" / "fillet_stress_3d.py"),
+                           str(tmp_path / "o"), "--quick"], capture_output=True, text=True,
+                          timeout=900, cwd=tmp_path)  # a hang guard
+    assert done.returncode == 0, done.stderr
+    assert "solid submodel" in done.stdout and "against the 3D submodels" in done.stdout
+    assert (tmp_path / "o" / "report.json").exists()
+
+
 def test_readme_python_snippets_run() -> None:
     blocks = _blocks("python")
     assert blocks
