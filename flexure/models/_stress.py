@@ -48,14 +48,14 @@ __all__ = [
     "stress_levels_estimate",
 ]
 
-#: Formal order in h of the peak stress: the plate's surface stresses come from the
-#: gradient of its linear rotations (Arnold-Falk), one order below the displacement;
-#: the quadratic tetrahedra's from the gradient of quadratic displacements.
-FORMAL_STRESS_ORDER = {"plate": 1.0, "solid": 2.0, "solid submodel": 2.0}
-
 #: The model name of the 3D submodel study's estimate
 #: (:func:`flexure.models._submodel_study.submodel_stress_study`).
 SUBMODEL_MODEL = "solid submodel"
+
+#: Formal order in h of the peak stress: the plate's surface stresses come from the
+#: gradient of its linear rotations (Arnold-Falk), one order below the displacement;
+#: the quadratic tetrahedra's from the gradient of quadratic displacements.
+FORMAL_STRESS_ORDER = {"plate": 1.0, "solid": 2.0, SUBMODEL_MODEL: 2.0}
 
 #: Ratio of successive fillet element sizes of the study.
 REFINEMENT_RATIO = 2.0
@@ -141,22 +141,24 @@ class StressEstimate:
         return self.uncertainty.estimate * self.nonlinear_scale
 
     @property
+    def _widening(self) -> float:
+        """The :attr:`allowance` in Pa, before the nonlinear scale."""
+        return self.allowance * abs(self.uncertainty.estimate)
+
+    @property
     def plus_minus(self) -> float:
         """Half-width of the band about the value (with the :attr:`allowance`), Pa."""
-        u = self.uncertainty
-        return (u.uncertainty + self.allowance * abs(u.estimate)) * self.nonlinear_scale
+        return (self.uncertainty.uncertainty + self._widening) * self.nonlinear_scale
 
     @property
     def lower(self) -> float:
         """Lower end of the band (with the :attr:`allowance`), Pa."""
-        u = self.uncertainty
-        return (u.lower - self.allowance * abs(u.estimate)) * self.nonlinear_scale
+        return (self.uncertainty.lower - self._widening) * self.nonlinear_scale
 
     @property
     def upper(self) -> float:
         """Upper end of the band (with the :attr:`allowance`), Pa."""
-        u = self.uncertainty
-        return (u.upper + self.allowance * abs(u.estimate)) * self.nonlinear_scale
+        return (self.uncertainty.upper + self._widening) * self.nonlinear_scale
 
     @property
     def location(self) -> NDArray[np.float64]:

@@ -43,8 +43,8 @@ from flexure.models._continuum import (
 from flexure.models._results import PivotAnalysis
 from flexure.models._solid import build_solid
 
-__all__ = ["SubmodelDriver", "SubmodelResult", "disc_dof", "disc_size", "solid_submodel",
-           "submodel_driver", "submodel_sheet"]
+__all__ = ["Disc", "SubmodelDriver", "SubmodelResult", "cut_disc", "solid_submodel",
+           "solve_disc", "submodel_driver", "submodel_sheet"]
 
 
 @dataclass(frozen=True, eq=False)
@@ -202,12 +202,52 @@ def submodel_sheet(driver: SubmodelDriver, fillet_mesh_size: float,
                         fillet_mesh_size=fillet_mesh_size, refine_fillets=True)
 
 
-def _disc(pm: Any, centre: NDArray[np.float64], radius: float
-          ) -> tuple[Any, NDArray[np.int64], NDArray[np.int64]]:
-    """The triangles of ``pm`` whose centroid lies within ``radius`` of ``centre``: the
-    disc's 2D mesh, its vertices' indices in ``pm`` and its cut vertices (local)."""
+@dataclass(frozen=True, eq=False)
+class Disc:
+    """The 2D mesh of one submodel's disc, cut from a sheet mesh (:func:`cut_disc`).
+
+    Attributes
+    ----------
+    centre : (2,) float, m
+    radius : float, m
+    mesh : geometry.TriMesh2D
+        The sheet's triangles whose centroid lies within ``radius`` of ``centre``.
+    cut_vertices : (k,) int
+        Its vertices on the cut (edges on its boundary that are interior to the sheet).
+    """
+
+    centre: NDArray[np.float64]
+    radius: float
+    mesh: Any
+    cut_vertices: NDArray[np.int64]
+
+    def size(self, layers: int) -> tuple[int, int]:
+        """(tetrahedra, unknowns) of its submodel with ``layers`` layers, before it is
+        extruded.
+
+        Prisms split in three tetrahedra add no interior edge, so the 10-node
+        tetrahedra have ``(V + E)(2 L + 1)`` nodes for a 2D mesh of ``V`` vertices and
+        ``E`` edges extruded to ``L`` layers (vertices and in-plane edges on ``L + 1``
+        levels, a vertical edge per vertex and a face diagonal per edge in each layer):
+        3 DOF each; and ``3 L T`` tetrahedra for ``T`` triangles.
+        """
+        edges, _ = _edges(self.mesh.triangles)
+        return (3 * layers * len(self.mesh.triangles),
+                3 * (len(self.mesh.points) + len(edges)) * (2 * layers + 1))
+
+
+def cut_disc(pm: Any, centre: NDArray[np.float64], radius: float) -> Disc:
+    """The disc of ``radius`` (m) around ``centre`` ((2,) m) cut from the sheet mesh ``pm``
+    (:func:`submodel_sheet`).
+
+    Raises
+    ------
+    DesignError
+        The disc holds no triangle, or has no cut (it holds the whole solved part).
+    """
+    c = np.asarray(centre, dtype=float)
     tri = pm.tri
-    keep = np.linalg.norm(tri.centroids - centre, axis=1) < radius
+    keep = np.linalg.norm(tri.centroids - c, axis=1) < radius
     used = np.unique(tri.triangles[keep])
     if len(used) == 0:
         raise DesignError("the submodel disc holds no part of the solved mesh",
@@ -216,55 +256,31 @@ def _disc(pm: Any, centre: NDArray[np.float64], radius: float
     new[used] = np.arange(len(used))
     loc = geometry.TriMesh2D(points=tri.points[used], triangles=new[tri.triangles[keep]],
                              cell_tags=tri.cell_tags[keep], tag_names=dict(tri.tag_names))
-    # Cut edges: boundary edges of the disc mesh that are interior edges of the sheet's.
+    # Cut edges: boundary edges of the disc mesh that are not boundary edges of the
+    # sheet's (every edge of the disc is an edge of the sheet: interior there, or not).
     le, lcount = _edges(loc.triangles)
     ge, gcount = _edges(tri.triangles)
-    interior = {(int(i), int(j)) for i, j in ge[gcount == 2]}
+    n = len(tri.points)
+    sheet_boundary = ge[gcount == 1] @ np.array([n, 1])
     lb = le[lcount == 1]
-    gb = np.sort(used[lb], axis=1)
-    on_cut = np.array([(int(i), int(j)) in interior for i, j in gb], dtype=bool)
+    on_cut = ~np.isin(np.sort(used[lb], axis=1) @ np.array([n, 1]), sheet_boundary)
     if not on_cut.any():
         raise DesignError("the submodel disc has no cut: it holds the whole solved part",
                           field="radius")
-    return loc, used, np.unique(lb[on_cut])
+    return Disc(centre=c, radius=float(radius), mesh=loc, cut_vertices=np.unique(lb[on_cut]))
 
 
-def disc_size(pm: Any, centre: NDArray[np.float64], radius: float, layers: int
-              ) -> tuple[int, int]:
-    """(tetrahedra, unknowns) of the submodel of the disc, from its 2D mesh, before it
-    is extruded.
-
-    Prisms split in three tetrahedra add no interior edge, so the 10-node tetrahedra
-    have ``(V + E)(2 L + 1)`` nodes for a 2D mesh of ``V`` vertices and ``E`` edges
-    extruded to ``L`` layers (vertices and in-plane edges on ``L + 1`` levels, a
-    vertical edge per vertex and a face diagonal per edge in each layer): 3 DOF each;
-    and ``3 L T`` tetrahedra for ``T`` triangles.
-    """
-    loc, _, _ = _disc(pm, np.asarray(centre, dtype=float), radius)
-    edges, _ = _edges(loc.triangles)
-    return (3 * layers * len(loc.triangles),
-            3 * (len(loc.points) + len(edges)) * (2 * layers + 1))
-
-
-def disc_dof(pm: Any, centre: NDArray[np.float64], radius: float, layers: int) -> int:
-    """Unknowns of the submodel of the disc (:func:`disc_size`)."""
-    return disc_size(pm, centre, radius, layers)[1]
-
-
-def solve_disc(driver: SubmodelDriver, pm: Any, centre: NDArray[np.float64], radius: float,
-               fillet_mesh_size: float, layers: int, layer_grading: float
-               ) -> SubmodelResult:
-    """The submodel of the disc of ``radius`` around ``centre`` cut from ``pm``
-    (:func:`submodel_sheet` at ``fillet_mesh_size``), driven by ``driver``; see
-    :func:`solid_submodel`."""
+def solve_disc(driver: SubmodelDriver, pm: Any, disc: Disc, fillet_mesh_size: float,
+               layers: int, layer_grading: float) -> SubmodelResult:
+    """The submodel of ``disc``, cut from ``pm`` (:func:`submodel_sheet` at
+    ``fillet_mesh_size``), driven by ``driver``; see :func:`solid_submodel`."""
     import time
 
     import skfem
 
     t0 = time.perf_counter()
     design = driver.analysis.design
-    c = np.asarray(centre, dtype=float)
-    loc, _, cut_vertices = _disc(pm, c, radius)
+    c, radius, loc, cut_vertices = disc.centre, disc.radius, disc.mesh, disc.cut_vertices
     tet = geometry.extrude_mesh(loc, design.thickness, layers=layers, grading=layer_grading)
     mesh = skfem.MeshTet(tet.points.T.copy(), tet.tets.T.copy())
     bf = mesh.boundary_facets()
@@ -354,6 +370,7 @@ def solid_submodel(global_analysis: PivotAnalysis, *,
                    dtype=float)
     rad = 5 * design.fillet_radius if radius is None else float(radius)
     f = driver.fillet_mesh_size / 4 if fillet_mesh_size is None else float(fillet_mesh_size)
-    out = solve_disc(driver, submodel_sheet(driver, f), c, rad, f, layers, layer_grading)
+    pm = submodel_sheet(driver, f)
+    out = solve_disc(driver, pm, cut_disc(pm, c, rad), f, layers, layer_grading)
     out.details["wall_time_s"] = time.perf_counter() - t0
     return out

@@ -47,7 +47,7 @@ from flexure.models._stress import (
     StressLevel,
     stress_levels_estimate,
 )
-from flexure.models._submodel import disc_size, solve_disc, submodel_driver, submodel_sheet
+from flexure.models._submodel import cut_disc, solve_disc, submodel_driver, submodel_sheet
 
 __all__ = ["SUBMODEL_MODEL", "FilletSite", "SubmodelStudyOptions", "hot_fillets",
            "submodel_stress_study"]
@@ -274,18 +274,20 @@ def submodel_stress_study(design: PivotDesign, options: AnalysisOptions | None =
     # Every disc of every level is sized from its 2D mesh (cheap) and refused if it would
     # not fit, before the first is extruded and solved (minutes of work).
     sheets = [submodel_sheet(driver, h, st.mesh_size) for h, _, _ in levels]
-    for pm, (_, layers, _) in zip(sheets, levels, strict=True):
-        for c, _ in spots:
-            tets, dof = disc_size(pm, c, radius, layers)
+    discs = [[cut_disc(pm, c, radius) for c, _ in spots] for pm in sheets]
+    for row, (_, layers, _) in zip(discs, levels, strict=True):
+        for disc in row:
+            tets, dof = disc.size(layers)
             check_resources(ResourceEstimate(
                 what="solid submodel", elements=tets, dof=dof,
                 memory=BASE_BYTES + SOLID_BYTES_PER_DOF * dof), max_dof)
     results: list[list[Any]] = [[] for _ in spots]
-    for k, (pm, (h, layers, grading)) in enumerate(zip(sheets, levels, strict=True)):
-        for j, (c, _) in enumerate(spots):
+    for k, (pm, row, (h, layers, grading)) in enumerate(zip(sheets, discs, levels,
+                                                             strict=True)):
+        for j, disc in enumerate(row):
             notify(progress, f"submodel study: fillet {j + 1}/{len(spots)}",
                    k, len(levels))
-            results[j].append(solve_disc(driver, pm, c, radius, h, layers, grading))
+            results[j].append(solve_disc(driver, pm, disc, h, layers, grading))
     sizes = [(h, layers) for h, layers, _ in levels]
     sites = [FilletSite(centre=c, global_peak_von_mises=v,
                         estimate=_level_estimate(design, sizes, res, st.driver_allowance))
