@@ -33,6 +33,7 @@ from flexure.models._options import AnalysisOptions, PlateModelOptions, SolidMod
 from flexure.models._results import PivotAnalysis
 
 __all__ = [
+    "FILLET_MODELS",
     "FORMAL_STRESS_ORDER",
     "PLATE_BIAS_NOTE",
     "REFINEMENT_RATIO",
@@ -51,6 +52,10 @@ __all__ = [
 #: The model name of the 3D submodel study's estimate
 #: (:func:`flexure.models._submodel_study.submodel_stress_study`).
 SUBMODEL_MODEL = "solid submodel"
+
+#: The models a fillet stress verdict can rest on: ``fillet_model=`` of the report and
+#: the synthesis ("solid": the 3D submodel study).
+FILLET_MODELS = ("plate", "solid")
 
 #: Formal order in h of the peak stress: the plate's surface stresses come from the
 #: gradient of its linear rotations (Arnold-Falk), one order below the displacement;

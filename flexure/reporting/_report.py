@@ -30,6 +30,7 @@ from flexure.models._options import (
 )
 from flexure.models._results import PivotAnalysis
 from flexure.models._stress import (
+    FILLET_MODELS,
     NONLINEAR_THRESHOLD,
     SUBMODEL_MODEL,
     StressEstimate,
@@ -46,9 +47,6 @@ from flexure.studies._transmission import TransmissionCheck, transmission_check
 if TYPE_CHECKING:
     from flexure.models._convergence import MeshConvergence
     from flexure.models._submodel_study import SubmodelStudyOptions
-
-#: The models of the fillet stress study: report(fillet_model=...).
-FILLET_MODELS = ("plate", "solid")
 
 __all__ = ["FILLET_MODELS", "PAPER_CLAIMS", "PLATE_ESTIMATE", "SHARP_CORNERS_NOTE",
            "DesignReport", "ModelComparison", "PaperClaim", "compare_models",
@@ -567,12 +565,12 @@ def report(design: PivotDesign, model: ModelOptions | None = None,
         check_tolerances(design, tolerances)  # before minutes of work, not after
     check_choice("fillet_model", fillet_model, FILLET_MODELS)
     sub_opt = None
+    max_dof = getattr(model, "max_dof", None)  # the continuum models' limit, if any
     if fillet_model == "solid" and design.fillet_radius > 0:
         from flexure.models._resources import check_model_resources
         from flexure.models._submodel_study import SubmodelStudyOptions
 
         sub_opt = submodel or SubmodelStudyOptions()
-        max_dof = getattr(model, "max_dof", None)
         check_model_resources(design, sub_opt.global_model(max_dof))  # before the work
     ropt = resonance_options or ResonanceOptions()
     aopt = options or AnalysisOptions(resonant_mass=ropt.resonant_mass, resonant_arm=ropt.arm)
@@ -622,7 +620,7 @@ def report(design: PivotDesign, model: ModelOptions | None = None,
         from flexure.models._submodel_study import submodel_stress_study
 
         studies.append(submodel_stress_study(
-            design, check_opt, sub_opt, max_dof=getattr(model, "max_dof", None),
+            design, check_opt, sub_opt, max_dof=max_dof,
             progress=within(progress, "fillet check")))
     if analysis.model == "beam":
         # The studies are linear (plate, --compare's solid, the submodels): judged at the

@@ -51,6 +51,7 @@ from flexure._validate import check_choice
 from flexure.design._materials import Material, steel_301
 from flexure.design._pivots import MIN_FILLET, PivotDesign
 from flexure.models._options import AnalysisOptions, BeamModelOptions
+from flexure.models._stress import FILLET_MODELS
 from flexure.studies._workers import ignore_interrupt, stop_workers
 from flexure.studies.sweeps._point import _layout_geometry
 from flexure.studies.synthesis._acceptance import DEFAULT_MAX_DRIFT, accept_design
@@ -399,7 +400,7 @@ def synthesize(target_stiffness: float, *, angle: float = math.radians(60.0),
                               field="fillet_radii")
     if not (math.isfinite(max_drift) and max_drift > 0):
         raise DesignError(f"max_drift = {max_drift!r} must be > 0 m", field="max_drift")
-    check_choice("fillet_model", fillet_model, ("plate", "solid"))
+    check_choice("fillet_model", fillet_model, FILLET_MODELS)
     if fillet_model == "solid" and verify != "auto":
         raise DesignError(f"fillet_model = 'solid' is a check of the acceptance, which runs "
                           f"with verify = 'auto' only, not {verify!r}", field="fillet_model")
