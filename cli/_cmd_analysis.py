@@ -173,9 +173,13 @@ def _report(args: argparse.Namespace) -> int:
         from flexure.models._stress import judge_below, safety_factor
 
         words = {"below": "OK", "above": "NOT OK", "cannot tell": "cannot tell"}
+        case = (f", x {st.load_scale:.4g} under the {st.load_case}" if st.load_case else
+                ", pure torque; operating loads not checked" if rep.transmission is None
+                else ", pure torque")
         print(f"  governing stress    {st.value / 1e9:.4g} +- "
               f"{st.plus_minus / 1e9:.2g} GPa ({st.model} study, "
-              f"{len(st.levels)} levels, band {st.lower / 1e9:.3g}-{st.upper / 1e9:.3g})")
+              f"{len(st.levels)} levels{case}, band {st.lower / 1e9:.3g}-"
+              f"{st.upper / 1e9:.3g})")
         for name, strength in (("yield", design.material.design_yield_strength),
                                ("fatigue", design.material.fatigue_strength)):
             sfs = safety_factor(st, strength)
@@ -204,11 +208,16 @@ def _report(args: argparse.Namespace) -> int:
         print(f"  stroke              +-{math.degrees(r.stroke_amplitude):.4g} deg at "
               f"{r.frequency:.4g} Hz (steady state, m_r = {r.resonant_mass * 1e6:.4g} mg)")
     if rep.transmission is not None:
+        fillet = {e.load["mounting"]: e for e in rep.operating_stresses}
         for m in rep.transmission.mountings:
             b = m.buckling_load_factor
+            e = fillet.get(m.mounting)
+            stress = (f"peak {m.response.peak_stress / 1e9:.3g} GPa (beam centre lines)"
+                      if e is None else
+                      f"fillet stress {e.value / 1e9:.3g} GPa (band {e.lower / 1e9:.3g}-"
+                      f"{e.upper / 1e9:.3g}; the study x {e.load_scale:.4g})")
             print(f"  {m.mounting + ':':20s}axis wander {m.response.peak_wander * 1e6:.3g} um, "
-                  f"peak {m.response.peak_stress / 1e9:.3g} GPa (beam network, with the pad "
-                  f"loads), buckling factor " + ("none found" if b is None else f"{b:.3g}"))
+                  f"{stress}, buckling factor " + ("none found" if b is None else f"{b:.3g}"))
         print(f"  {rep.transmission.recommendation()}")
     for c in rep.comparisons:
         print(f"  paper: {c['claim']:24s} {c['verdict']}")

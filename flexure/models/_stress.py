@@ -128,6 +128,17 @@ class StressEstimate:
     allowance : float
         Relative widening of the band on both sides, for an error the levels do not
         measure (the submodels' driver; 0: none), as a fraction of the value.
+    load_scale : float
+        Factor applied to the value and band for the load case (1: the pure torque at
+        the design angle, which the study solved): under the operating loads, the beam
+        network's peak with the pad loads over its peak under the pure torque at the
+        design angle, the fillets' stress concentration taken as the study's
+        (:func:`flexure.studies.operating_stress`).
+    load_case : str
+        The load case of the value: ``""`` for the study's own pure torque at the design
+        angle, else e.g. ``"operating loads, drive-normal"``.
+    load : dict
+        How the load scale was found, JSON-ready (empty for the pure torque).
     """
 
     model: str
@@ -138,32 +149,41 @@ class StressEstimate:
     nonlinear_scale: float = 1.0
     details: dict[str, Any] = field(default_factory=dict, repr=False)
     allowance: float = 0.0
+    load_scale: float = 1.0
+    load_case: str = ""
+    load: dict[str, Any] = field(default_factory=dict, repr=False)
+
+    @property
+    def scale(self) -> float:
+        """The factors applied to the study's value and band:
+        :attr:`nonlinear_scale` x :attr:`load_scale`."""
+        return self.nonlinear_scale * self.load_scale
 
     @property
     def value(self) -> float:
         """Extrapolated peak (the finest level's outside the asymptotic range), times
-        :attr:`nonlinear_scale`, Pa."""
-        return self.uncertainty.estimate * self.nonlinear_scale
+        :attr:`scale`, Pa."""
+        return self.uncertainty.estimate * self.scale
 
     @property
     def _widening(self) -> float:
-        """The :attr:`allowance` in Pa, before the nonlinear scale."""
+        """The :attr:`allowance` in Pa, before the :attr:`scale`."""
         return self.allowance * abs(self.uncertainty.estimate)
 
     @property
     def plus_minus(self) -> float:
         """Half-width of the band about the value (with the :attr:`allowance`), Pa."""
-        return (self.uncertainty.uncertainty + self._widening) * self.nonlinear_scale
+        return (self.uncertainty.uncertainty + self._widening) * self.scale
 
     @property
     def lower(self) -> float:
         """Lower end of the band (with the :attr:`allowance`), Pa."""
-        return (self.uncertainty.lower - self._widening) * self.nonlinear_scale
+        return (self.uncertainty.lower - self._widening) * self.scale
 
     @property
     def upper(self) -> float:
         """Upper end of the band (with the :attr:`allowance`), Pa."""
-        return (self.uncertainty.upper + self._widening) * self.nonlinear_scale
+        return (self.uncertainty.upper + self._widening) * self.scale
 
     @property
     def location(self) -> NDArray[np.float64]:
@@ -189,6 +209,9 @@ class StressEstimate:
             "uncertainty_Pa": u.uncertainty,
             "gci_safety_factor": u.safety_factor,
             "nonlinear_scale": self.nonlinear_scale,
+            "load_case": self.load_case or "pure torque at the design angle",
+            "load_scale": self.load_scale,
+            **({"load": dict(self.load)} if self.load else {}),
             "allowance": self.allowance,
             "value_Pa": self.value,
             "lower_Pa": self.lower,

@@ -72,15 +72,20 @@ def _fields_text(rep: DesignReport, fields: str | None) -> list[str]:
         "`mirrored_copy` (1 where the solved branch was mirrored to the other).")
     st = rep.stress
     if st is not None:
-        governs = (a is st.finest and not st.uncertainty.asymptotic
-                   and st.nonlinear_scale == 1.0)
+        governs = (a is st.finest and not st.uncertainty.asymptotic and st.scale == 1.0)
+        scaled = []
+        if st.nonlinear_scale != 1.0:
+            scaled.append(f"{st.nonlinear_scale:.4g} for geometric nonlinearity")
+        if st.load_scale != 1.0:
+            scaled.append(f"{st.load_scale:.4g} for the {st.load_case}")
+        base = ("this finest level's peak" if not st.uncertainty.asymptotic
+                else "extrapolated from the levels")
         lines += ["", "The verdicts on the stress are judged by the governing refinement "
                   f"study ({st.model} model, {len(st.levels)} levels; see the Verdict): "
                   + ("its levels are not in the asymptotic range, so its figure is this "
                      "finest level's peak, the maximum of this file." if governs else
-                     f"its figure is this linear field's peak scaled by "
-                     f"{st.nonlinear_scale:.4g} for geometric nonlinearity."
-                     if st.nonlinear_scale != 1.0 else
+                     f"its figure is {base}, scaled by " + " and by ".join(scaled) + "."
+                     if scaled else
                      "its figure is extrapolated from the levels, which no single mesh's "
                      "field has.")]
     return lines
@@ -128,11 +133,16 @@ def _operating_text(rep: DesignReport, pictures: Sequence[str] = ()) -> list[str
              "the other five pad motions free under the load) gives how far the 'fixed' "
              "axis moves, the stress with the parasitic loads (beam centre lines: no fillet "
              "concentration), k_t under load and the linear buckling factor of the pad load. "
-             "Quasi-static and one-way: the wander's feedback on the stroke is not in it.", "",
-             "| mounting | peak pad force (y, z) | peak axis wander | peak von Mises "
+             "Quasi-static and one-way: the wander's feedback on the stroke is not in it. "
+             "The fillet stress is the pure-torque study's, scaled by the beam network's "
+             "peak (the larger of these quasi-static loads and the reduced dynamics' below) "
+             "over its peak under the pure torque (see the Verdict).", "",
+             "| mounting | peak pad force (y, z) | peak axis wander | peak von Mises, beam "
+             "centre lines "
              + ("(unloaded) " if m0.response.unloaded_peak_von_mises is not None else "")
-             + "| k_t under load | buckling load factor |",
-             "|---|---|---|---|---|---|"]
+             + "| fillet stress (band) | k_t under load | buckling load factor |",
+             "|---|---|---|---|---|---|---|"]
+    fillet = {e.load["mounting"]: e for e in rep.operating_stresses}
     for m in t.mountings:
         r, f = m.response, m.loads.peak_force
         unloaded = (np.max(r.unloaded_peak_von_mises) if r.unloaded_peak_von_mises is not None
@@ -143,7 +153,7 @@ def _operating_text(rep: DesignReport, pictures: Sequence[str] = ()) -> list[str
             f"| {m.mounting} | {_f(f[1], 1e3, 3)}, {_f(f[2], 1e3, 3)} mN | "
             f"{_f(r.peak_wander, 1e6, 3)} um | {_f(r.peak_stress, 1e-6, 4)} MPa "
             + ("" if unloaded is None else f"({_f(float(unloaded), 1e-6, 4)}) ")
-            + "| "
+            + "| " + (_band(fillet[m.mounting]) if m.mounting in fillet else "n/a") + " | "
             f"{_f(float(np.min(r.torsional_stiffness)), 1e6)}-"
             f"{_f(float(np.max(r.torsional_stiffness)), 1e6)} uN*m/rad | {buck} |")
     orbit = (" The axis orbit is in `axis_orbit.png`." if "axis_orbit.png" in pictures
@@ -221,6 +231,7 @@ def _stress_verdict(rep: DesignReport) -> list[str]:
         f"- Y{_sf_text(st, 'yield', m.design_yield_strength)[1:]}; "
         f"{_sf_text(st, 'fatigue', m.fatigue_strength)}.",
     ]
+    out += _load_case_lines(rep)
     if st.nonlinear_scale != 1.0:
         out.append(f"- Geometric nonlinearity: the study is linear; its value and band are "
                    f"scaled by {st.nonlinear_scale:.4g}, the nonlinear beam network's peak "
@@ -244,9 +255,38 @@ def _stress_verdict(rep: DesignReport) -> list[str]:
     return out
 
 
+def _band(e: StressEstimate) -> str:
+    return (f"{_f(e.value, 1e-9, 3)} GPa (band {_f(e.lower, 1e-9, 3)}-"
+            f"{_f(e.upper, 1e-9, 3)})")
+
+
+def _load_case_lines(rep: DesignReport) -> list[str]:
+    """Which load case governs: the pure torque or the operating loads, and how the
+    operating figure is found."""
+    pure, op = rep.pure_torque_stress, rep.operating_stress
+    if pure is None:
+        return []
+    deg = math.degrees(rep.analysis.max_rotation)
+    if op is None:
+        return [f"- Load case: the pure torque at {deg:.4g} deg only. **The operating loads "
+                "were not checked** (no stroke model): the paper's claim is for the stresses "
+                "during operation, which the pad loads raise; `flexure report` with the "
+                "resonance runs that check."]
+    ld = op.load
+    governs = ("the operating loads govern" if rep.stress is op
+               else "the pure torque governs")
+    return [f"- Load cases ({governs}): under the pure torque at {deg:.4g} deg the study "
+            f"gives {_band(pure)}; under the operating loads in the recommended mounting "
+            f"({ld['mounting']}) the beam network's peak is "
+            f"{_f(ld['beam_operating_peak_Pa'], 1e-6, 4)} MPa ({ld['history']} pad loads) "
+            f"against {_f(ld['beam_pure_torque_peak_Pa'], 1e-6, 4)} MPa under the pure "
+            f"torque ({ld['beam_model']}), so the study's value and band are scaled by "
+            f"{op.load_scale:.4g}: {_band(op)}. Assumed: {ld['assumption']}."]
+
+
 def _submodel_lines(rep: DesignReport) -> list[str]:
     """How the submodel study chose its fillets, and the plate's bias against it."""
-    st = rep.stress
+    st = rep.pure_torque_stress
     assert st is not None
     d = st.details
     g = d.get("global_solid", {})

@@ -48,9 +48,11 @@ if TYPE_CHECKING:
     from flexure.models._convergence import MeshConvergence
     from flexure.models._submodel_study import SubmodelStudyOptions
 
-__all__ = ["FILLET_MODELS", "PAPER_CLAIMS", "PLATE_ESTIMATE", "SHARP_CORNERS_NOTE",
+__all__ = ["FILLET_MODELS", "PAPER_CLAIMS", "PLATE_ESTIMATE", "PURE_TORQUE_ONLY",
+           "SHARP_CORNERS_NOTE",
            "DesignReport", "ModelComparison", "PaperClaim", "compare_models",
-           "estimate_qualifier", "field_analysis", "report", "sharp_corners", "versions"]
+           "estimate_qualifier", "field_analysis", "load_qualifier", "report", "sharp_corners",
+           "stress_source", "versions"]
 
 
 @dataclass(frozen=True)
@@ -226,10 +228,19 @@ class DesignReport:
         Beam, plate and solid side by side, when asked for.
     versions : dict
     stress : StressEstimate or None
-        The governing peak stress with its uncertainty band: the 3D submodel study when
-        it ran (``fillet_model="solid"``), else of ``stress_studies`` the one with the
-        larger upper bound.  None when no refinement study ran (no verdict on the
-        stress then).
+        The governing peak stress with its uncertainty band, the figure every stress
+        verdict uses: of :attr:`pure_torque_stress` and the recommended mounting's
+        :attr:`operating_stresses`, the one with the larger upper bound.  None when no
+        refinement study ran (no verdict on the stress then).
+    pure_torque_stress : StressEstimate or None
+        The fillet stress under the pure torque at the design angle: the 3D submodel
+        study when it ran (``fillet_model="solid"``), else of ``stress_studies`` the one
+        with the larger upper bound.
+    operating_stresses : tuple of StressEstimate
+        :attr:`pure_torque_stress` under the operating loads of each mounting of
+        :attr:`transmission` (:func:`flexure.studies.operating_stresses`: scaled by the
+        beam network's peak with the pad loads over its peak under the pure torque);
+        empty without the transmission check.
     stress_studies : tuple of StressEstimate
         The studies considered: the plate's fillet study (beside the beam model or of a
         plate analysis) and, with ``models``, the solid's uniform-mesh study.
@@ -250,13 +261,23 @@ class DesignReport:
     stress: StressEstimate | None = None
     stress_studies: tuple[StressEstimate, ...] = ()
     transmission: TransmissionCheck | None = None
+    pure_torque_stress: StressEstimate | None = None
+    operating_stresses: tuple[StressEstimate, ...] = ()
+
+    @property
+    def operating_stress(self) -> StressEstimate | None:
+        """The recommended mounting's of :attr:`operating_stresses` (None without)."""
+        if self.transmission is None or not self.operating_stresses:
+            return None
+        best = self.transmission.recommended.mounting
+        return next(e for e in self.operating_stresses if e.load["mounting"] == best)
 
     @property
     def plate_bias(self) -> dict[str, Any] | None:
         """The plate fillet study against the 3D submodel study on this design (both ran,
-        ``fillet_model="solid"``): their values and bands, Pa, and ``bias`` = plate value
-        / solid value - 1; None otherwise."""
-        st = self.stress
+        ``fillet_model="solid"``): their values and bands under the pure torque, Pa, and
+        ``bias`` = plate value / solid value - 1; None otherwise."""
+        st = self.pure_torque_stress
         plate = [e for e in self.stress_studies if e.model == "plate"]
         if st is None or st.model != SUBMODEL_MODEL or not plate:
             return None
@@ -296,8 +317,9 @@ class DesignReport:
             "peak_von_mises_lower_Pa": None if st is None else st.lower,
             "peak_von_mises_upper_Pa": None if st is None else st.upper,
             "peak_stress_source": (f"{a.model} model, single mesh, no uncertainty band"
-                                   if st is None else
-                                   f"{st.model} refinement study ({len(st.levels)} levels)"),
+                                   if st is None else stress_source(st)),
+            "peak_stress_load_case": (None if st is None else
+                                      st.load_case or "pure torque at the design angle"),
             "peak_location_m": [float(x) for x in
                                 (a.peak_location if st is None else st.location)],
         }
@@ -390,6 +412,12 @@ class DesignReport:
                 "peak_location_m": [float(x) for x in self.fillet_check.peak_location]},
             "stress": None if self.stress is None else self.stress.as_dict(
                 m.design_yield_strength, m.fatigue_strength),
+            # the load cases the governing figure is the larger of
+            "stress_pure_torque": None if self.pure_torque_stress is None
+            else self.pure_torque_stress.as_dict(m.design_yield_strength,
+                                                 m.fatigue_strength),
+            "stress_operating": [e.as_dict(m.design_yield_strength, m.fatigue_strength)
+                                 for e in self.operating_stresses],
             "stress_studies": [e.as_dict(m.design_yield_strength, m.fatigue_strength)
                                for e in self.stress_studies],
             "plate_bias": self.plate_bias,
@@ -404,6 +432,15 @@ class DesignReport:
 PLATE_ESTIMATE = "plate estimate, not checked in 3D: --fillet-model solid"
 
 
+def stress_source(st: StressEstimate) -> str:
+    """``"plate refinement study (3 levels)"``, with the operating loads' scale if any."""
+    text = f"{st.model} refinement study ({len(st.levels)} levels)"
+    if st.load_scale != 1.0:
+        text += (f" x {st.load_scale:.4g}, the beam network's peak under the {st.load_case} "
+                 "over its peak under the pure torque")
+    return text
+
+
 def estimate_qualifier(stress: StressEstimate | None) -> str:
     """``" (plate estimate, ...)"`` after a verdict the plate's fillet study gives: plate
     theory does not hold at a fillet comparable to the thickness, and its bias is not in
@@ -411,11 +448,27 @@ def estimate_qualifier(stress: StressEstimate | None) -> str:
     return f" ({PLATE_ESTIMATE})" if stress is not None and stress.model == "plate" else ""
 
 
-def _stress_verdict(stress: StressEstimate | None, limit: float) -> str:
+#: Said of a stress verdict when the operating loads were not checked.
+PURE_TORQUE_ONLY = "pure torque only: the operating loads not checked"
+
+
+def load_qualifier(stress: StressEstimate, operating_checked: bool) -> str:
+    """What load case a stress verdict covers: ``"under the operating loads, ..."``,
+    ``"the pure torque governs ..."`` or :data:`PURE_TORQUE_ONLY`."""
+    if stress.load_case:
+        return f"under the {stress.load_case}"
+    if operating_checked:
+        return "the pure torque at the design angle governs over the operating loads"
+    return PURE_TORQUE_ONLY
+
+
+def _stress_verdict(stress: StressEstimate | None, limit: float,
+                    operating_checked: bool = True) -> str:
     """The words of :func:`judge_below` for the claims table (GPa)."""
     if stress is None:
         return "cannot tell: no refinement study with an uncertainty band"
-    band = (f"band {stress.lower / 1e9:.3g}-{stress.upper / 1e9:.3g} GPa"
+    band = (f"band {stress.lower / 1e9:.3g}-{stress.upper / 1e9:.3g} GPa; "
+            + load_qualifier(stress, operating_checked)
             + ("; " + PLATE_ESTIMATE if stress.model == "plate" else ""))
     return {"below": f"agrees (below: {band})",
             "above": f"differs: above the claim ({band})",
@@ -447,7 +500,8 @@ def _nonlinearity(analysis: PivotAnalysis, stress: StressEstimate | None) -> dic
 
 
 def _compare(analysis: PivotAnalysis, res: ResonanceSummary | None,
-             stress: StressEstimate | None = None) -> tuple[dict[str, Any], ...]:
+             stress: StressEstimate | None = None, operating_checked: bool = True
+             ) -> tuple[dict[str, Any], ...]:
     at_60 = math.isclose(analysis.max_rotation, math.radians(60.0), rel_tol=1e-9)
     peak = analysis.peak_von_mises if stress is None else stress.value
     computed = {
@@ -470,7 +524,7 @@ def _compare(analysis: PivotAnalysis, res: ResonanceSummary | None,
         else:
             diff = value / claim.value - 1
             if claim.kind == "below":
-                verdict = _stress_verdict(stress, claim.value)
+                verdict = _stress_verdict(stress, claim.value, operating_checked)
                 if stress is not None:
                     band = (stress.lower * s, stress.upper * s)
             else:
@@ -631,11 +685,26 @@ def report(design: PivotDesign, model: ModelOptions | None = None,
     solid = [e for e in studies if e.model == SUBMODEL_MODEL]
     # The 3D submodel, valid at the fillet, governs when it ran; else the larger upper
     # bound of the others.
-    stress = solid[0] if solid else max(studies, key=lambda e: e.upper) if studies else None
+    pure = solid[0] if solid else max(studies, key=lambda e: e.upper) if studies else None
+    stress = pure
+    operating: tuple[StressEstimate, ...] = ()
+    if pure is not None and transmission is not None:
+        # The paper's claim is for the stresses "during operation": the larger of the
+        # pure torque's and the recommended mounting's under the operating loads.
+        from flexure.studies._operating_stress import operating_stresses
+
+        notify(progress, "stress under the operating loads", 0, None)
+        operating = operating_stresses(pure, design, analysis.max_rotation, transmission)
+        best = next(e for e in operating
+                    if e.load["mounting"] == transmission.recommended.mounting)
+        if best.upper > pure.upper:
+            stress = best
     return DesignReport(design=design, summary=summarize(design), analysis=analysis,
-                        resonance=res, comparisons=_compare(analysis, res, stress),
+                        resonance=res,
+                        comparisons=_compare(analysis, res, stress, transmission is not None),
                         tolerance=tol, models=models, fillet_check=check, stress=stress,
-                        stress_studies=tuple(studies), transmission=transmission)
+                        stress_studies=tuple(studies), transmission=transmission,
+                        pure_torque_stress=pure, operating_stresses=operating)
 
 
 def field_analysis(rep: DesignReport) -> tuple[PivotAnalysis, str] | None:

@@ -50,15 +50,26 @@ def stress_plot(rep: DesignReport, path: Path) -> Path:
     ax.plot(deg, a.curve.peak_von_mises / 1e9, "o-",
             label=f"peak von Mises, {a.model} model"
             + (" (cannot see the fillets)" if a.model == "beam" and st else ""))
-    if st is not None:
+    pure = rep.pure_torque_stress or st
+    if pure is not None:
         # The studies are linear: stress proportional to the angle (zero at 0 deg).
         scale = a.curve.angles / a.max_rotation
-        ax.fill_between(deg, st.lower * scale / 1e9, st.upper * scale / 1e9, color="C1",
-                        alpha=0.25, label=f"governing: {st.model} study, band")
-        ax.plot(deg, st.value * scale / 1e9, "-", color="C1",
-                label=f"governing: {st.model} study, {st.value / 1e9:.3g} GPa")
-        ax.errorbar([deg[-1]], [st.value / 1e9], yerr=[[st.uncertainty.uncertainty / 1e9],
-                    [st.uncertainty.uncertainty / 1e9]], fmt="s", color="C1", capsize=4)
+        tag = "governing: " if pure is st else ""
+        ax.fill_between(deg, pure.lower * scale / 1e9, pure.upper * scale / 1e9, color="C1",
+                        alpha=0.25, label=f"{tag}{pure.model} study, pure torque, band")
+        ax.plot(deg, pure.value * scale / 1e9, "-", color="C1",
+                label=f"{tag}{pure.model} study, pure torque, {pure.value / 1e9:.3g} GPa")
+        ax.errorbar([deg[-1]], [pure.value / 1e9],
+                    yerr=[[(pure.value - pure.lower) / 1e9], [(pure.upper - pure.value) / 1e9]],
+                    fmt="s", color="C1", capsize=4)
+    op = rep.operating_stress
+    if op is not None and rep.resonance is not None:
+        tag = "governing: " if op is st else ""
+        x = math.degrees(rep.resonance.stroke_amplitude)
+        ax.errorbar([x], [op.value / 1e9], yerr=[[(op.value - op.lower) / 1e9],
+                    [(op.upper - op.value) / 1e9]], fmt="D", color="C3", capsize=4,
+                    label=f"{tag}{op.load_case} (study x {op.load_scale:.3g}), "
+                          f"{op.value / 1e9:.3g} GPa")
     for value, label, style in ((m.design_yield_strength, "yield", "r--"),
                                 (m.fatigue_strength, "fatigue", "m:"),
                                 (0.8e9, "paper: 0.8 GPa", "k-.")):

@@ -273,8 +273,12 @@ def test_stress_block_has_levels_order_and_band(paper_report: flexure.DesignRepo
                                    not_asymptotic="x" if not data["asymptotic"] else "")
     assert data["extrapolated_Pa"] == pytest.approx(u.estimate, rel=1e-12)
     assert data["uncertainty_Pa"] == pytest.approx(u.uncertainty, rel=1e-12)
-    assert data["upper_Pa"] == pytest.approx(data["extrapolated_Pa"] + data["uncertainty_Pa"])
-    assert data["lower_Pa"] <= min(peaks[-1], data["extrapolated_Pa"]) <= data["upper_Pa"]
+    # The value and band carry the nonlinear and load-case scales (the operating loads
+    # govern on this pivot: test_operating_loads_govern_the_paper_pivot_stress).
+    s = data["nonlinear_scale"] * data["load_scale"]
+    assert data["upper_Pa"] == pytest.approx(
+        (data["extrapolated_Pa"] + data["uncertainty_Pa"]) * s)
+    assert data["lower_Pa"] <= min(peaks[-1], data["extrapolated_Pa"]) * s <= data["upper_Pa"]
     assert data["gci_safety_factor"] == (1.25 if data["asymptotic"] else 3.0)
     assert len(data["location_m"]) == 3
     # Safety factors from the upper bound, the range up to the lower one.
@@ -286,7 +290,7 @@ def test_stress_block_has_levels_order_and_band(paper_report: flexure.DesignRepo
     # The top-level figures a JSON reader takes are the same governing ones (issue 11,
     # item 2); the beam network's own single-mesh peak is only under model_stress.
     top = json.loads(report_json(paper_report))
-    assert top["peak_von_mises_Pa"] == pytest.approx(data["extrapolated_Pa"], rel=1e-12)
+    assert top["peak_von_mises_Pa"] == pytest.approx(data["value_Pa"], rel=1e-12)
     assert top["peak_von_mises_upper_Pa"] == pytest.approx(data["upper_Pa"], rel=1e-12)
     assert top["yield_safety_factor"] == pytest.approx(m.design_yield_strength
                                                        / data["upper_Pa"])
@@ -489,15 +493,23 @@ def test_stress_picture_shows_the_governing_band(paper_report: flexure.DesignRep
     drawn = []
     monkeypatch.setattr(pictures, "save_figure", lambda fig, path: drawn.append(fig) or path)
     pictures.stress_plot(paper_report, tmp_path / "s.png")
-    st = paper_report.stress
-    assert st is not None
+    st, pure, op = (paper_report.stress, paper_report.pure_torque_stress,
+                    paper_report.operating_stress)
+    assert st is not None and pure is not None and op is not None
     ax = drawn[0].axes[0]
     bands = [c for c in ax.collections if isinstance(c, PolyCollection)]
     assert len(bands) == 1
     xy = bands[0].get_paths()[0].vertices
     at_end = xy[np.isclose(xy[:, 0], math.degrees(paper_report.analysis.max_rotation))]
-    assert at_end[:, 1].min() == pytest.approx(st.lower / 1e9, rel=1e-9)
-    assert at_end[:, 1].max() == pytest.approx(st.upper / 1e9, rel=1e-9)
+    assert at_end[:, 1].min() == pytest.approx(pure.lower / 1e9, rel=1e-9)
+    assert at_end[:, 1].max() == pytest.approx(pure.upper / 1e9, rel=1e-9)
+    # The operating loads' estimate: a point with its band at the stroke amplitude.
+    assert paper_report.resonance is not None
+    marker = [ln for ln in ax.get_lines() if ln.get_marker() == "D"]
+    assert len(marker) == 1
+    x, y = marker[0].get_data()
+    assert x[0] == pytest.approx(math.degrees(paper_report.resonance.stroke_amplitude))
+    assert y[0] == pytest.approx(op.value / 1e9, rel=1e-9)
     assert f"{st.value / 1e9:.3g} GPa" in ax.get_title()
 
 
@@ -639,6 +651,61 @@ def test_operating_loads_section(paper_report: flexure.DesignReport,
     md = (folder / "report.md").read_text()
     assert "## Under the operating loads" in md and "Mount the drive" in md
     assert (folder / "axis_orbit.png").stat().st_size > 0
+
+
+def test_operating_loads_govern_the_paper_pivot_stress(
+        paper_report: flexure.DesignReport, written_report: tuple[Path, list[Path]]) -> None:
+    # The paper's claim is for "the stresses during operation" (Fig. 2 caption): the
+    # fillet study under the pure torque, scaled by the beam network's peak under the
+    # operating loads over its peak under the pure torque, is a load case of every
+    # verdict, and the larger upper bound governs.
+    rep = paper_report
+    pure, op, t = rep.pure_torque_stress, rep.operating_stress, rep.transmission
+    assert pure is not None and op is not None and t is not None
+    best = t.recommended
+    assert op.load["mounting"] == best.mounting
+    peak = max(best.response.peak_stress, best.dynamic_response.peak_stress
+               if best.dynamic_response is not None else 0.0)
+    # The pure-torque reference against the report's own beam network (8 elements per
+    # beam, the check's has 4): the root stresses agree to 0.5 % (bench/RESULTS.md,
+    # "operating loads": the figures agree with 8 and 16 elements per beam).
+    assert op.load_scale == pytest.approx(peak / rep.analysis.peak_von_mises, rel=5e-3)
+    for end in ("value", "lower", "upper"):
+        assert getattr(op, end) == pytest.approx(getattr(pure, end) * op.load_scale,
+                                                 rel=1e-12)
+    # On this pivot the pad loads raise the peak (the in-sheet pull m_r L thetadot^2 of
+    # ~7.4 mN: test_operating_loads_section), so the operating case governs.
+    assert op.load_scale > 1 and rep.stress is op
+    data = json.loads(report_json(rep))
+    assert data["peak_stress_load_case"] == f"operating loads, {best.mounting}"
+    assert data["stress"]["load_scale"] == pytest.approx(op.load_scale)
+    assert data["stress_pure_torque"]["upper_Pa"] == pytest.approx(pure.upper)
+    assert {e["load"]["mounting"] for e in data["stress_operating"]} == {
+        m.mounting for m in t.mountings}
+    m = rep.design.material
+    assert data["yield_verdict"] == _rule(op.lower, op.upper, m.design_yield_strength)
+    claim = next(c for c in rep.comparisons if c["claim"] == "stresses below 0.8 GPa")
+    assert claim["computed_upper"] == pytest.approx(op.upper / 1e9)
+    assert f"under the operating loads, {best.mounting}" in claim["verdict"]
+    folder, _ = written_report
+    md = (folder / "report.md").read_text()
+    assert "Load cases (the operating loads govern)" in md
+    assert "fillet stress (band)" in md
+
+
+def test_report_without_the_operating_loads_says_so() -> None:
+    # Without the stroke model the operating loads are not checked: the pure torque's
+    # figure governs and every stress verdict says it covers the pure torque only.
+    from flexure.reporting._markdown import markdown
+    from flexure.reporting._report import PURE_TORQUE_ONLY
+
+    rep = flexure.report(flexure.bhushan_tomlin(), with_resonance=False)
+    assert rep.transmission is None and rep.operating_stresses == ()
+    assert rep.stress is rep.pure_torque_stress and rep.stress is not None
+    assert rep.stress.load_scale == 1.0
+    claim = next(c for c in rep.comparisons if c["claim"] == "stresses below 0.8 GPa")
+    assert PURE_TORQUE_ONLY in claim["verdict"]
+    assert "The operating loads were not checked" in markdown(rep)
 
 
 def test_nonlinear_figures_where_the_difference_exceeds_one_percent(
