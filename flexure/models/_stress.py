@@ -139,6 +139,11 @@ class StressEstimate:
         angle, else e.g. ``"operating loads, drive-normal"``.
     load : dict
         How the load scale was found, JSON-ready (empty for the pure torque).
+    load_scale_upper : float or None
+        The load scale of the band's upper end, where it is larger than
+        :attr:`load_scale` (the operating loads' share taken more concentrated than the
+        torque's, :data:`flexure.studies._operating_stress.PAD_LOAD_CONCENTRATION`);
+        None: :attr:`load_scale`.
     """
 
     model: str
@@ -152,6 +157,7 @@ class StressEstimate:
     load_scale: float = 1.0
     load_case: str = ""
     load: dict[str, Any] = field(default_factory=dict, repr=False)
+    load_scale_upper: float | None = None
 
     @property
     def scale(self) -> float:
@@ -172,8 +178,10 @@ class StressEstimate:
 
     @property
     def plus_minus(self) -> float:
-        """Half-width of the band about the value (with the :attr:`allowance`), Pa."""
-        return (self.uncertainty.uncertainty + self._widening) * self.scale
+        """Half-width of the band about the value (with the :attr:`allowance`; the larger
+        side where the band is not symmetric), Pa."""
+        return max((self.uncertainty.uncertainty + self._widening) * self.scale,
+                   self.upper - self.value)
 
     @property
     def lower(self) -> float:
@@ -183,7 +191,8 @@ class StressEstimate:
     @property
     def upper(self) -> float:
         """Upper end of the band (with the :attr:`allowance`), Pa."""
-        return (self.uncertainty.upper + self._widening) * self.scale
+        up = self.load_scale if self.load_scale_upper is None else self.load_scale_upper
+        return (self.uncertainty.upper + self._widening) * self.nonlinear_scale * up
 
     @property
     def location(self) -> NDArray[np.float64]:
@@ -211,6 +220,8 @@ class StressEstimate:
             "nonlinear_scale": self.nonlinear_scale,
             "load_case": self.load_case or "pure torque at the design angle",
             "load_scale": self.load_scale,
+            "load_scale_upper": (self.load_scale if self.load_scale_upper is None
+                                 else self.load_scale_upper),
             **({"load": dict(self.load)} if self.load else {}),
             "allowance": self.allowance,
             "value_Pa": self.value,

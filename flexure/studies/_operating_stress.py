@@ -13,55 +13,104 @@ under the operating loads over its peak under the pure torque at the design angl
     sigma_op = sigma_study * max_t sigma_beam(loads, t) / sigma_beam(torque, design angle),
 
 both beam peaks from the same network (:data:`CHECK_MODEL`), the larger of the
-quasi-static and the reduced-dynamics load histories.  This takes the stress
+quasi-static and the reduced-dynamics load histories.  The value takes the stress
 concentration of the fillets (study / beam network) to be the same under the operating
-loads as under the pure torque: the design's fillets share one radius, but the pad
-loads add in-plane and out-of-plane shear, whose concentration the study did not solve.
+loads as under the pure torque.  It is not: the pad loads add in-plane bending and
+shear, which the fillets concentrate more.  The linear 3D solid of the whole paper's
+pivot against its beam network, under the same rigid pad motions (the worst phase's,
+and its rotation alone), concentrates the pad loads' share of the peak 1.25-1.32 x as
+much as the torque's (``bench/bench_operating_scf.py``, bench/RESULTS.md).  So the
+band's upper end takes the pad loads' share -- the beam peak under the loads minus the
+beam peak of the pure torque at that phase's angle -- :data:`PAD_LOAD_CONCENTRATION`
+times as concentrated; the lower end and the value do not.
 """
 
 from __future__ import annotations
 
 import math
-from dataclasses import replace
+from dataclasses import dataclass, replace
+from typing import TYPE_CHECKING
+
+import numpy as np
+from numpy.typing import NDArray
 
 from flexure.design._pivots import PivotDesign
 from flexure.models._dispatch import analyze
-from flexure.models._options import AnalysisOptions
+from flexure.models._options import AnalysisOptions, BeamModelOptions
 from flexure.models._stress import StressEstimate
-from flexure.studies._transmission import CHECK_MODEL, MountingCheck, TransmissionCheck
+from flexure.studies._transmission import (
+    CHECK_MODEL,
+    MountingCheck,
+    TransmissionCheck,
+    transmission_check,
+)
 
-__all__ = ["beam_torque_peak", "operating_stress", "operating_stresses"]
+if TYPE_CHECKING:
+    from flexure.dynamics._resonance import ResonanceOptions
+
+__all__ = ["PAD_LOAD_CONCENTRATION", "OperatingScale", "beam_torque_curve",
+           "beam_torque_peak", "operating_load_scale", "operating_stress",
+           "operating_stresses"]
+
+#: The pad loads' share of the peak, concentrated at the fillets this many times as much
+#: as the torque's at the band's upper end: above the 1.25-1.32 measured in 3D on the
+#: paper's pivot (bench/RESULTS.md, "The stress concentration under the operating loads").
+PAD_LOAD_CONCENTRATION = 1.35
 
 #: What the scaled estimate assumes, said wherever it is reported.
-ASSUMPTION = ("the fillets' stress concentration (the study's peak over the beam "
-              "network's) is taken to be the same under the operating loads as under the "
-              "pure torque; the concentration of the pad loads' shear is not solved")
+ASSUMPTION = ("the value takes the fillets' stress concentration (the study's peak over "
+              "the beam network's) to be the same under the operating loads as under the "
+              "pure torque; the band's upper end takes the pad loads' share of the beam "
+              f"peak {PAD_LOAD_CONCENTRATION:g} x as concentrated (a 3D calibration on the "
+              "paper's pivot, bench/RESULTS.md; not solved for this design)")
+
+
+def beam_torque_curve(design: PivotDesign, angle: float
+                      ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """The beam network's peak von Mises under the pure torque along the path to
+    ``angle``: (angles (k,) rad, peaks (k,) Pa).
+
+    The network of the operating-load check (:data:`CHECK_MODEL`), nonlinear path,
+    output pad turned about the fixed axis."""
+    a = analyze(design, CHECK_MODEL, AnalysisOptions(max_rotation=angle, drift=False,
+                                                     n_modes=0))
+    return np.asarray(a.curve.angles, dtype=float), np.asarray(a.curve.peak_von_mises,
+                                                               dtype=float)
 
 
 def beam_torque_peak(design: PivotDesign, angle: float) -> float:
-    """The beam network's peak von Mises under the pure torque to ``angle``, Pa.
-
-    The network of the operating-load check (:data:`CHECK_MODEL`), nonlinear path,
-    output pad turned about the fixed axis: the reference the operating peaks are
-    divided by."""
-    a = analyze(design, CHECK_MODEL, AnalysisOptions(max_rotation=angle, drift=False,
-                                                     n_modes=0))
-    return float(a.peak_von_mises)
+    """The beam network's peak von Mises under the pure torque at ``angle``, Pa: the
+    reference the operating peaks are divided by (:func:`beam_torque_curve`)."""
+    return float(np.max(beam_torque_curve(design, angle)[1]))
 
 
-def _mounting_peak(m: MountingCheck) -> tuple[float, str]:
-    """(peak von Mises, Pa, which history) of a mounting: the larger of the quasi-static
-    and the reduced dynamics' pad loads."""
-    peak, which = m.response.peak_stress, "quasi-static"
+def _torque_share(curve: tuple[NDArray[np.float64], NDArray[np.float64]],
+                  theta: float) -> float:
+    """The pure torque's beam peak at ``|theta|`` (rad), Pa: interpolated on ``curve``,
+    proportional to the angle beyond its end."""
+    angles, peaks = curve
+    t = abs(theta)
+    if t <= angles[-1]:
+        return float(np.interp(t, angles, peaks))
+    return float(peaks[-1] * t / angles[-1])
+
+
+def _mounting_peak(m: MountingCheck) -> tuple[float, float, str]:
+    """(peak von Mises, Pa, its phase's angle, rad, which history) of a mounting: the
+    larger of the quasi-static and the reduced dynamics' pad loads."""
+    r = m.response
+    peak, theta, which = r.peak_stress, float(r.angle[r.worst_phase]), "quasi-static"
     dr = m.dynamic_response
     if dr is not None and dr.peak_stress > peak:
-        peak, which = dr.peak_stress, "reduced dynamics"
-    return peak, which
+        peak, theta, which = (dr.peak_stress, float(dr.angle[dr.worst_phase]),
+                              "reduced dynamics")
+    return peak, theta, which
 
 
 def operating_stresses(study: StressEstimate, design: PivotDesign, angle: float,
                        transmission: TransmissionCheck, *,
-                       torque_peak: float | None = None) -> tuple[StressEstimate, ...]:
+                       torque_curve: tuple[NDArray[np.float64], NDArray[np.float64]] | None
+                       = None) -> tuple[StressEstimate, ...]:
     """``study`` under the operating loads of each mounting of ``transmission``.
 
     Parameters
@@ -75,29 +124,37 @@ def operating_stresses(study: StressEstimate, design: PivotDesign, angle: float,
         The design angle the study solved.
     transmission : TransmissionCheck
         The beam network under the operating loads.
-    torque_peak : float, Pa, optional
-        :func:`beam_torque_peak` of ``design`` at ``angle``, if already computed.
+    torque_curve : ((k,) float, (k,) float), optional
+        :func:`beam_torque_curve` of ``design`` to ``angle``, if already computed.
 
     Returns
     -------
     tuple of StressEstimate
         One per mounting, in ``transmission``'s order: ``study`` with ``load_scale`` =
-        the mounting's beam peak / ``torque_peak`` and ``load_case`` = ``"operating
-        loads, <mounting>"``; ``load`` holds both beam peaks, Pa.
+        the mounting's beam peak over the pure torque's, ``load_scale_upper`` with the
+        pad loads' share :data:`PAD_LOAD_CONCENTRATION` x as concentrated, and
+        ``load_case`` = ``"operating loads, <mounting>"``; ``load`` holds the beam peaks
+        and the pad loads' share, Pa.
     """
-    ref = beam_torque_peak(design, angle) if torque_peak is None else torque_peak
+    curve = beam_torque_curve(design, angle) if torque_curve is None else torque_curve
+    ref = float(np.max(curve[1]))
     if not (math.isfinite(ref) and ref > 0):
         raise ValueError(f"the beam network's peak under the pure torque is {ref!r} Pa: "
                          "no scale for the operating loads")
     out = []
     for m in transmission.mountings:
-        peak, which = _mounting_peak(m)
-        ratio = peak / ref
+        peak, theta, which = _mounting_peak(m)
+        share = max(0.0, peak - _torque_share(curve, theta))
         out.append(replace(
-            study, load_scale=ratio, load_case=f"operating loads, {m.mounting}",
+            study, load_scale=peak / ref,
+            load_scale_upper=(peak + (PAD_LOAD_CONCENTRATION - 1) * share) / ref,
+            load_case=f"operating loads, {m.mounting}",
             load={"mounting": m.mounting, "history": which,
                   "beam_operating_peak_Pa": peak, "beam_pure_torque_peak_Pa": ref,
                   "pure_torque_angle_deg": math.degrees(angle),
+                  "operating_peak_angle_deg": math.degrees(theta),
+                  "beam_pad_load_share_Pa": share,
+                  "pad_load_concentration_upper": PAD_LOAD_CONCENTRATION,
                   "beam_model": f"beam network, {CHECK_MODEL.elements_per_beam} "
                                 "elements per beam, nonlinear",
                   "assumption": ASSUMPTION}))
@@ -106,10 +163,67 @@ def operating_stresses(study: StressEstimate, design: PivotDesign, angle: float,
 
 def operating_stress(study: StressEstimate, design: PivotDesign, angle: float,
                      transmission: TransmissionCheck, *,
-                     torque_peak: float | None = None) -> StressEstimate:
+                     torque_curve: tuple[NDArray[np.float64], NDArray[np.float64]] | None
+                     = None) -> StressEstimate:
     """``study`` under the operating loads of the recommended mounting
     (:attr:`TransmissionCheck.recommended`); see :func:`operating_stresses`."""
     best = transmission.recommended.mounting
     names = [m.mounting for m in transmission.mountings]
     return operating_stresses(study, design, angle, transmission,
-                              torque_peak=torque_peak)[names.index(best)]
+                              torque_curve=torque_curve)[names.index(best)]
+
+
+@dataclass(frozen=True)
+class OperatingScale:
+    """:func:`operating_load_scale`'s answer.
+
+    Attributes
+    ----------
+    scale : float
+        The recommended mounting's beam peak under the operating loads over the beam
+        peak under the pure torque at the design angle (the ``load_scale`` of
+        :func:`operating_stress`).
+    scale_upper : float
+        The same with the pad loads' share :data:`PAD_LOAD_CONCENTRATION` x as
+        concentrated (its ``load_scale_upper``: what an upper bound is scaled by).
+    mounting : str
+        The recommended mounting.
+    stroke_amplitude : float, rad
+        The steady-state stroke of eq. 1 the loads come from.
+    """
+
+    scale: float
+    scale_upper: float
+    mounting: str
+    stroke_amplitude: float
+
+
+def operating_load_scale(design: PivotDesign, angle: float,
+                         resonance_options: ResonanceOptions | None = None
+                         ) -> OperatingScale:
+    """The operating loads' stress scale of ``design``, as ``flexure report`` finds it.
+
+    The report's steps without its fillet study: the default beam network to ``angle``,
+    eq. 1's steady state in the transmission ``resonance_options`` (default the paper's;
+    its amplitude target is not searched), :func:`transmission_check` with the reduced
+    dynamics, and the recommended mounting's peak over :func:`beam_torque_peak`.
+
+    Raises
+    ------
+    fem.ConvergenceError
+        The steady state or a phase of the beam network did not converge.
+    """
+    from flexure.dynamics._resonance import ResonanceOptions, resonance
+
+    ro = replace(resonance_options or ResonanceOptions(), target_amplitude=None)
+    a = analyze(design, BeamModelOptions(), AnalysisOptions(
+        max_rotation=angle, resonant_mass=ro.resonant_mass, resonant_arm=ro.arm,
+        drift=False, n_modes=0))
+    res = resonance(a, ro)
+    t = transmission_check(design, res.solution)
+    curve = beam_torque_curve(design, angle)
+    ref = float(np.max(curve[1]))
+    peak, theta, _ = _mounting_peak(t.recommended)
+    share = max(0.0, peak - _torque_share(curve, theta))
+    return OperatingScale(peak / ref, (peak + (PAD_LOAD_CONCENTRATION - 1) * share) / ref,
+                          t.recommended.mounting, res.stroke_amplitude)

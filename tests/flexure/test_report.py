@@ -277,7 +277,9 @@ def test_stress_block_has_levels_order_and_band(paper_report: flexure.DesignRepo
     # govern on this pivot: test_operating_loads_govern_the_paper_pivot_stress).
     s = data["nonlinear_scale"] * data["load_scale"]
     assert data["upper_Pa"] == pytest.approx(
-        (data["extrapolated_Pa"] + data["uncertainty_Pa"]) * s)
+        (data["extrapolated_Pa"] + data["uncertainty_Pa"]) * data["nonlinear_scale"]
+        * data["load_scale_upper"])
+    assert data["load_scale_upper"] >= data["load_scale"]
     assert data["lower_Pa"] <= min(peaks[-1], data["extrapolated_Pa"]) * s <= data["upper_Pa"]
     assert data["gci_safety_factor"] == (1.25 if data["asymptotic"] else 3.0)
     assert len(data["location_m"]) == 3
@@ -669,10 +671,25 @@ def test_operating_loads_govern_the_paper_pivot_stress(
     # The pure-torque reference against the report's own beam network (8 elements per
     # beam, the check's has 4): the root stresses agree to 0.5 % (bench/RESULTS.md,
     # "operating loads": the figures agree with 8 and 16 elements per beam).
-    assert op.load_scale == pytest.approx(peak / rep.analysis.peak_von_mises, rel=5e-3)
-    for end in ("value", "lower", "upper"):
+    ref = rep.analysis.peak_von_mises
+    assert op.load_scale == pytest.approx(peak / ref, rel=5e-3)
+    for end in ("value", "lower"):
         assert getattr(op, end) == pytest.approx(getattr(pure, end) * op.load_scale,
                                                  rel=1e-12)
+    # The upper end takes the pad loads' share of the beam peak (its peak less the pure
+    # torque's at that phase's angle, here from the report's own curve) 1.35 x as
+    # concentrated as the torque's: above the 1.25-1.32 the 3D solid measures on this
+    # pivot (bench/bench_operating_scf.py).
+    from flexure.studies._operating_stress import PAD_LOAD_CONCENTRATION
+
+    angle = abs(math.radians(op.load["operating_peak_angle_deg"]))
+    c = rep.analysis.curve
+    share = peak - float(np.interp(angle, c.angles, c.peak_von_mises))
+    assert 0 < share < peak
+    assert op.load["beam_pad_load_share_Pa"] == pytest.approx(share, rel=2e-2)
+    assert op.load_scale_upper == pytest.approx(
+        (peak + (PAD_LOAD_CONCENTRATION - 1) * share) / ref, rel=5e-3)
+    assert op.upper == pytest.approx(pure.upper * op.load_scale_upper, rel=1e-12)
     # On this pivot the pad loads raise the peak (the in-sheet pull m_r L thetadot^2 of
     # ~7.4 mN: test_operating_loads_section), so the operating case governs.
     assert op.load_scale > 1 and rep.stress is op
@@ -691,6 +708,27 @@ def test_operating_loads_govern_the_paper_pivot_stress(
     md = (folder / "report.md").read_text()
     assert "Load cases (the operating loads govern)" in md
     assert "fillet stress (band)" in md
+
+
+def test_synthesis_acceptance_checks_the_operating_loads_as_the_report(
+        paper_report: flexure.DesignReport) -> None:
+    # A synthesised design is accepted only if it passes every check the report makes:
+    # its "stress under the operating loads" is the report's operating figure (the same
+    # fillet study, beam networks and transmission; the acceptance scales by the
+    # nonlinear ratio when above 1, the report only above 1 %, so within 1 %).
+    from flexure.studies.synthesis._acceptance import accept_design
+    from flexure.studies.synthesis._results import SynthesisTarget
+
+    design = flexure.bhushan_tomlin()
+    target = SynthesisTarget(20e-6, "secant", math.radians(60), 0.8e9, "the paper's",
+                             38e-6, design.material, None, 0.1)
+    acc = accept_design(design, target)
+    check = next(c for c in acc.checks if c.name == "stress under the operating loads")
+    op = paper_report.operating_stress
+    assert op is not None and check.value is not None
+    assert check.value == pytest.approx(op.upper, rel=1e-2)
+    assert check.passed is (check.value <= 0.8e9)
+    assert not check.passed  # 0.99 GPa against 0.8: the paper's pivot is not accepted
 
 
 def test_report_without_the_operating_loads_says_so() -> None:

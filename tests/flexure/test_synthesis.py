@@ -206,7 +206,10 @@ def test_acceptance_rejects_a_leaf_the_linear_plate_passes() -> None:
     assert beam.stiffness_secant > 2 * 20e-6  # strongly stiffening at 60 deg
     acc = accept_design(leaf, target)
     failed = {c.name for c in acc.failed}
-    assert not acc.passed and failed == {"stiffness", "fillet stress", "axis drift"}
+    # The stress under the operating loads is the fillet stress's bound scaled by at
+    # least 1, so it fails with it.
+    assert not acc.passed and failed == {"stiffness", "fillet stress", "axis drift",
+                                         "stress under the operating loads"}
     stiff = next(c for c in acc.checks if c.name == "stiffness")
     assert stiff.value == pytest.approx(beam.stiffness_secant, rel=0.05)
 

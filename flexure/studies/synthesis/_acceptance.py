@@ -15,6 +15,11 @@ candidate is *accepted* only when the checks of :func:`accept_design` pass
   Roache's band), its upper bound scaled by the beam network's nonlinear / linear
   peak-stress ratio at the target angle (at least 1: the fillets are resolved only
   linearly), at or below the allowable stress;
+* **stress under the operating loads** -- that upper bound times the beam network's
+  peak under the operating loads of the transmission (``target.transmission``, default
+  the paper's) over its peak under the pure torque
+  (:func:`flexure.studies._operating_stress.operating_load_scale`, the report's load
+  case "operating loads"), at or below the allowable stress;
 * **axis drift** of the nonlinear beam network along the stroke, at most
   ``max_drift``;
 * **manufacturable** -- the outline builds, and the fillets are at least the laser
@@ -134,6 +139,8 @@ def accept_design(design: PivotDesign, target: SynthesisTarget, *,
         f" MPa", f"plate fillet study ({len(st.levels)} levels, band "
         f"{st.lower / 1e6:.4g}-{st.upper / 1e6:.4g} MPa) x beam-network nonlinear/linear "
         f"stress ratio {scale:.4g} (at least 1)"))
+    op_check, op_scale = _operating_check(design, target, upper)
+    checks.append(op_check)
     drift = beam.axis_drift
     if drift is None or not math.isfinite(drift):
         reason = beam.not_computed.get("axis_drift", "not computed")
@@ -146,9 +153,38 @@ def accept_design(design: PivotDesign, target: SynthesisTarget, *,
             f"{drift * 1e6:.4g} um vs at most {max_drift * 1e6:.4g} um", beam_label))
     torque = plate.stiffness_linear * beam.stiffness_secant / beam.stiffness_linear * angle
     if fillet_model == "solid" and all(c.passed for c in checks):
-        checks.append(_solid_check(design, target, scale, submodel))
+        # The 3D study under the governing load case, as the report judges it.
+        checks.append(_solid_check(design, target, scale * op_scale, submodel))
     return Acceptance(tuple(checks), stiffness=k, torque=torque, stress_upper=upper,
                       stress_ratio=scale, stress=st, axis_drift=drift)
+
+
+def _operating_check(design: PivotDesign, target: SynthesisTarget, upper: float
+                     ) -> tuple[AcceptanceCheck, float]:
+    """The pure-torque upper bound ``upper`` under the operating loads of
+    ``target.transmission``, against the allowable stress; and the load scale applied
+    (at least 1; nan if not computed)."""
+    from flexure.studies._operating_stress import (
+        PAD_LOAD_CONCENTRATION,
+        operating_load_scale,
+    )
+
+    name = "stress under the operating loads"
+    try:
+        op = operating_load_scale(design, target.angle, target.transmission)
+    except _ERRORS as exc:
+        return AcceptanceCheck(name, False, None, f"not computed: {exc}",
+                               "beam network under the operating loads"), math.nan
+    value = upper * max(1.0, op.scale_upper)
+    return AcceptanceCheck(
+        name, bool(value <= target.allowable_stress), value,
+        f"upper bound {value / 1e6:.4g} MPa vs allowable "
+        f"{target.allowable_stress / 1e6:.4g} MPa",
+        f"the fillet stress's upper bound x {op.scale_upper:.4g}: the beam network's peak "
+        f"under the operating loads ({op.mounting}, stroke "
+        f"+-{math.degrees(op.stroke_amplitude):.4g} deg), its pad loads' share "
+        f"{PAD_LOAD_CONCENTRATION:g} x as concentrated, over its peak under the pure torque "
+        "(at least 1: the pure torque is a load case too)"), max(1.0, op.scale_upper)
 
 
 def _solid_check(design: PivotDesign, target: SynthesisTarget, scale: float,
@@ -169,4 +205,5 @@ def _solid_check(design: PivotDesign, target: SynthesisTarget, scale: float,
         f"{target.allowable_stress / 1e6:.4g} MPa",
         f"3D solid submodels of {len(st3.details.get('fillets', []))} hot fillets "
         f"({len(st3.levels)} levels, band {st3.lower / 1e6:.4g}-{st3.upper / 1e6:.4g} MPa) "
-        f"x beam-network nonlinear/linear stress ratio {scale:.4g} (at least 1)")
+        f"x {scale:.4g}: the beam network's nonlinear/linear stress ratio and the operating "
+        "loads' scale (each at least 1)")

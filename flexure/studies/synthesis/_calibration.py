@@ -139,6 +139,19 @@ def band_factor(design: PivotDesign, target: SynthesisTarget) -> float:
     return max(1.0, st.upper / st.levels[1].peak_von_mises)
 
 
+def operating_factor(design: PivotDesign, target: SynthesisTarget) -> float:
+    """The operating loads' stress scale of ``design`` (>= 1), the margin the calibration
+    keeps below the limit for the acceptance's "stress under the operating loads"; 1 if
+    it cannot be computed (the acceptance then fails the design, with the reason)."""
+    from flexure.studies._operating_stress import operating_load_scale
+
+    try:
+        return max(1.0, operating_load_scale(design, target.angle,
+                                             target.transmission).scale_upper)
+    except (FlexureError, fem.ConvergenceError, fem.ModelError):
+        return 1.0
+
+
 def key_of(o: SearchOutcome) -> Key:
     """The combination key of a search outcome (its template's fillet radius)."""
     p = o.problem
@@ -354,13 +367,16 @@ def calibrate(outcomes: Mapping[Key, SearchOutcome], pool: Sequence[Key],
 def _calibrate_one(o: SearchOutcome, extra: tuple[SynthesisTarget, CalibrationOptions]
                    ) -> Polished:
     """Verify ``o`` with the plate model; polish it if it misses."""
-    target, opts = extra
+    target0, opts = extra
+    target = target0
+    band = op = 1.0
     if o.design is not None:
-        # Aim at the fillet study's upper bound: its ratio to the single plate level
-        # the calibration sees, measured once at the start (it changes little nearby);
-        # the acceptance checks (._acceptance) judge the band of the final design.
-        target = replace(target, allowable_stress=target.allowable_stress
-                         / band_factor(o.design, target))
+        # Aim at the fillet study's upper bound under the operating loads: its ratio to
+        # the single plate level the calibration sees, and the operating loads' scale,
+        # measured at the start; the acceptance checks (._acceptance) judge the band of
+        # the final design.
+        band, op = band_factor(o.design, target0), operating_factor(o.design, target0)
+        target = replace(target0, allowable_stress=target0.allowable_stress / (band * op))
     v = verify_design(o.design, target, plate=True) if o.design is not None else None
     if v is None or v.feasible:
         assert v is not None
@@ -375,4 +391,17 @@ def _calibrate_one(o: SearchOutcome, extra: tuple[SynthesisTarget, CalibrationOp
                          target.tolerance * opts.stiffness_aim)
     start = moved if moved.design is not None and not moved.outline_error else o
     done = polish(start, target, opts)
-    return replace(done, evaluations=done.evaluations + 1 + moved.evaluations)
+    spent = done.evaluations + 1 + moved.evaluations
+    # The operating loads' scale grows with the pad's compliance (longer connectors):
+    # measured again at the polished design, and polished once more if it grew.
+    d1 = done.outcome.design
+    if d1 is not None and done.verification.feasible:
+        op1 = operating_factor(d1, target0)
+        if op1 > op * (1 + opts.stress_aim):
+            again = polish(done.outcome, replace(
+                target0, allowable_stress=target0.allowable_stress / (band * op1)), opts)
+            if again.verification.feasible:
+                return replace(again, evaluations=spent + again.evaluations,
+                               message=again.message + "; polished again for the operating "
+                               f"loads' scale {op1:.4g} (was {op:.4g})")
+    return replace(done, evaluations=spent)

@@ -18,8 +18,8 @@ class AcceptanceCheck:
     Attributes
     ----------
     name : str
-        ``"stiffness"``, ``"fillet stress"``, ``"fillet stress (3D)"``, ``"axis drift"``
-        or ``"manufacturable"``.
+        ``"stiffness"``, ``"fillet stress"``, ``"stress under the operating loads"``,
+        ``"fillet stress (3D)"``, ``"axis drift"`` or ``"manufacturable"``.
     passed : bool
     value : float or None
         The checked figure in SI (N*m/rad, Pa, m), None for a yes/no check.
@@ -37,6 +37,7 @@ class AcceptanceCheck:
 
     def as_dict(self) -> dict[str, Any]:
         unit = {"stiffness": "_Nm_per_rad", "fillet stress": "_Pa",
+                "stress under the operating loads": "_Pa",
                 "fillet stress (3D)": "_Pa", "axis drift": "_m"}
         return {"name": self.name, "passed": self.passed,
                 f"value{unit.get(self.name, '')}": self.value, "limit": self.limit,

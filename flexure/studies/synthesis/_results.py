@@ -7,7 +7,7 @@ import os
 from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from flexure._errors import DesignError
 from flexure.design._file import design_to_dict
@@ -15,6 +15,9 @@ from flexure.design._materials import Material
 from flexure.design._pivots import PivotDesign
 from flexure.models._results import PivotAnalysis
 from flexure.studies.synthesis._checks import Acceptance
+
+if TYPE_CHECKING:
+    from flexure.dynamics._resonance import ResonanceOptions
 
 __all__ = ["SynthesisCandidate", "SynthesisResult", "SynthesisTarget", "Verification"]
 
@@ -40,6 +43,10 @@ class SynthesisTarget:
         Largest outline width (x) and height (y).
     tolerance : float
         Relative tolerance on the stiffness.
+    transmission : ResonanceOptions or None
+        The transmission whose operating loads the stress is checked under (the
+        acceptance's "stress under the operating loads", as ``flexure report`` does);
+        None: the paper's (``ResonanceOptions()``).
     """
 
     stiffness: float
@@ -51,6 +58,7 @@ class SynthesisTarget:
     material: Material
     footprint: tuple[float, float] | None
     tolerance: float
+    transmission: ResonanceOptions | None = None
 
 
 @dataclass(frozen=True, eq=False)

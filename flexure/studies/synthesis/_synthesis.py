@@ -43,7 +43,7 @@ import concurrent.futures as cf
 import math
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import replace
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from flexure._errors import DesignError, FlexureError
 from flexure._progress import Progress
@@ -71,6 +71,9 @@ from flexure.studies.synthesis._results import (
     Verification,
 )
 from flexure.studies.synthesis._search import ComboProblem, SearchOutcome, probe, search_combo
+
+if TYPE_CHECKING:
+    from flexure.dynamics._resonance import ResonanceOptions
 
 __all__ = ["DEFAULT_FAMILIES", "FAMILIES", "CalibrationOptions", "SynthesisCandidate",
            "SynthesisResult", "SynthesisTarget", "Verification", "synthesize"]
@@ -283,6 +286,7 @@ def synthesize(target_stiffness: float, *, angle: float = math.radians(60.0),
                fillet_radii: Sequence[float] | None = None,
                calibration: CalibrationOptions = DEFAULT_CALIBRATION,
                max_drift: float = DEFAULT_MAX_DRIFT, fillet_model: str = "plate",
+               transmission: ResonanceOptions | None = None,
                jobs: int = 1, progress: Progress | None = None,
                ) -> SynthesisResult:
     """Search design families for pivots with a target stiffness that meet a stress limit.
@@ -354,6 +358,9 @@ def synthesize(target_stiffness: float, *, angle: float = math.radians(60.0),
         ``"solid"``: the acceptance also requires the 3D submodel study's upper bound
         within the limit (what ``flexure report --fillet-model solid`` judges by;
         minutes per candidate that passes the other checks).
+    transmission : ResonanceOptions, optional
+        The transmission whose operating loads the acceptance checks the stress under
+        (as ``flexure report`` does; default the paper's, ``ResonanceOptions()``).
     jobs : int
         Worker processes for the FE searches.
     progress : Progress, optional
@@ -413,8 +420,14 @@ def synthesize(target_stiffness: float, *, angle: float = math.radians(60.0),
                               field="footprint")
     mat = material if material is not None else steel_301(temper)
     allow, basis = _allowable(mat, max_stress, safety, strength)
+    if transmission is not None:
+        from flexure.dynamics._resonance import ResonanceOptions
+
+        if not isinstance(transmission, ResonanceOptions):
+            raise DesignError(f"transmission = {transmission!r} must be a ResonanceOptions",
+                              field="transmission")
     target = SynthesisTarget(target_stiffness, stiffness, angle, allow, basis, thickness, mat,
-                             footprint, tolerance)
+                             footprint, tolerance, transmission)
     fams = [family(f) for f in families]
     if not fams:
         raise DesignError("give at least one family", field="families")
