@@ -166,7 +166,9 @@ def _report(args: argparse.Namespace) -> int:
     print(f"  k_t (linear)        {a.stiffness_linear * 1e6:.4g} uN*m/rad")
     print(f"  torque at max       {a.torque_at_max * 1e6:.4g} uN*m")
     st = rep.stress
-    print(f"  peak von Mises      {a.peak_von_mises / 1e9:.4g} GPa ({a.model} model"
+    change = rep.beam_stress_change
+    disc = "" if change is None else f" +-{change:.2%} over 1/2-2x elements per beam"
+    print(f"  peak von Mises      {a.peak_von_mises / 1e9:.4g} GPa ({a.model} model{disc}"
           + (", cannot see the fillets)" if a.model == "beam" and st else
              ", one mesh)" if st is None else ", this mesh: one level of the study)"))
     if st is not None:

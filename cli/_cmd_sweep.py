@@ -78,8 +78,9 @@ def _sweep_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--target-amplitude", metavar="ANGLE",
                    help="with --resonance: also the resonant mass for this amplitude")
     p.add_argument("--fillet-stress", action="store_true",
-                   help="also the plate model's peak stress at the fillets per point "
-                        "(~1-2 s a point; the beam network's stress cannot see them)")
+                   help="also the plate fillet study's peak stress at the fillets per "
+                        "point, with its band (three levels, ~3-6 s a point; the beam "
+                        "network's stress cannot see them)")
     p.add_argument("--geometry", default="outline", choices=("outline", "layout"),
                    help="mass and footprint from the exact outline (default) or the layout")
     add_quiet_argument(p)

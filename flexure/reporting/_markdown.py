@@ -240,8 +240,13 @@ def _stress_verdict(rep: DesignReport) -> list[str]:
         out.append("- Geometric nonlinearity changes the beam network's peak by less than "
                    "1 % at this angle: the linear study is used as it is.")
     if a.model == "beam":
-        out.append(f"- The beam network's own peak is {_f(a.peak_von_mises, 1e-9, 3)} GPa: it "
-                   "cannot see the fillets, where the peak is.")
+        lv = rep.beam_stress_levels
+        disc = ("" if rep.beam_stress_change is None else
+                f" ({', '.join(str(e) for e, _ in lv)} elements per beam: "
+                f"{', '.join(_f(p, 1e-9, 4) for _, p in lv)} GPa, a discretisation change "
+                f"of {rep.beam_stress_change:.2%} at most)")
+        out.append(f"- The beam network's own peak is {_f(a.peak_von_mises, 1e-9, 3)} GPa"
+                   f"{disc}: it cannot see the fillets, where the peak is.")
     if st.model == "plate":
         d = rep.design
         out.append(f"- {st.note} Here the fillet radius is {d.fillet_radius * 1e6:.3g} um, "

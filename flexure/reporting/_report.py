@@ -263,6 +263,18 @@ class DesignReport:
     transmission: TransmissionCheck | None = None
     pure_torque_stress: StressEstimate | None = None
     operating_stresses: tuple[StressEstimate, ...] = ()
+    beam_stress_levels: tuple[tuple[int, float], ...] = ()
+
+    @property
+    def beam_stress_change(self) -> float | None:
+        """Largest relative change of the beam network's own peak over
+        :attr:`beam_stress_levels` (half and twice its elements per beam): its
+        discretisation uncertainty; None without them."""
+        peaks = [p for _, p in self.beam_stress_levels]
+        if len(peaks) < 2:
+            return None
+        ref = self.analysis.peak_von_mises
+        return max(abs(p / ref - 1) for p in peaks)
 
     @property
     def operating_stress(self) -> StressEstimate | None:
@@ -379,6 +391,10 @@ class DesignReport:
             "model_stress": {
                 "model": a.model,
                 "peak_von_mises_Pa": a.peak_von_mises,
+                # beam networks: the same path at half and twice the elements per beam
+                "levels": [{"elements_per_beam": e, "peak_von_mises_Pa": p}
+                           for e, p in self.beam_stress_levels],
+                "discretisation_change": self.beam_stress_change,
                 "peak_location_m": [float(x) for x in a.peak_location],
                 "yield_safety_factor": a.yield_safety_factor,
                 "fatigue_safety_factor": a.fatigue_safety_factor,
@@ -676,7 +692,16 @@ def report(design: PivotDesign, model: ModelOptions | None = None,
         studies.append(submodel_stress_study(
             design, check_opt, sub_opt, max_dof=max_dof,
             progress=within(progress, "fillet check")))
+    beam_levels: tuple[tuple[int, float], ...] = ()
     if analysis.model == "beam":
+        # The beam network's own peak, with its discretisation: half and twice the
+        # elements per beam along the same path.
+        bm = model if isinstance(model, BeamModelOptions) else BeamModelOptions()
+        e0 = bm.elements_per_beam
+        beam_levels = tuple(
+            (e, analysis.peak_von_mises if e == e0 else
+             analyze(design, replace(bm, elements_per_beam=e), check_opt).peak_von_mises)
+            for e in sorted({max(1, e0 // 2), e0, 2 * e0}))
         # The studies are linear (plate, --compare's solid, the submodels): judged at the
         # design angle with the nonlinear beam network's stress ratio where it differs
         # by > 1 %.
@@ -704,7 +729,8 @@ def report(design: PivotDesign, model: ModelOptions | None = None,
                         comparisons=_compare(analysis, res, stress, transmission is not None),
                         tolerance=tol, models=models, fillet_check=check, stress=stress,
                         stress_studies=tuple(studies), transmission=transmission,
-                        pure_torque_stress=pure, operating_stresses=operating)
+                        pure_torque_stress=pure, operating_stresses=operating,
+                        beam_stress_levels=beam_levels)
 
 
 def field_analysis(rep: DesignReport) -> tuple[PivotAnalysis, str] | None:

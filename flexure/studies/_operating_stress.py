@@ -18,8 +18,9 @@ concentration of the fillets (study / beam network) to be the same under the ope
 loads as under the pure torque.  It is not: the pad loads add in-plane bending and
 shear, which the fillets concentrate more.  The linear 3D solid of the whole paper's
 pivot against its beam network, under the same rigid pad motions (the worst phase's,
-and its rotation alone), concentrates the pad loads' share of the peak 1.25-1.32 x as
-much as the torque's (``bench/bench_operating_scf.py``, bench/RESULTS.md).  So the
+and its rotation alone), concentrates the pad loads' share of the peak 1.25-1.34 x as
+much as the torque's, rising as the mesh is refined (``bench/bench_operating_scf.py``,
+bench/RESULTS.md).  So the
 band's upper end takes the pad loads' share -- the beam peak under the loads minus the
 beam peak of the pure torque at that phase's angle -- :data:`PAD_LOAD_CONCENTRATION`
 times as concentrated; the lower end and the value do not.
@@ -48,14 +49,16 @@ from flexure.studies._transmission import (
 if TYPE_CHECKING:
     from flexure.dynamics._resonance import ResonanceOptions
 
-__all__ = ["PAD_LOAD_CONCENTRATION", "OperatingScale", "beam_torque_curve",
+__all__ = ["PAD_LOAD_CONCENTRATION", "OperatingScale", "PadLoadCase", "beam_torque_curve",
            "beam_torque_peak", "operating_load_scale", "operating_stress",
-           "operating_stresses"]
+           "operating_stresses", "pad_load_case", "pad_load_factor"]
 
 #: The pad loads' share of the peak, concentrated at the fillets this many times as much
-#: as the torque's at the band's upper end: above the 1.25-1.32 measured in 3D on the
-#: paper's pivot (bench/RESULTS.md, "The stress concentration under the operating loads").
-PAD_LOAD_CONCENTRATION = 1.35
+#: as the torque's at the band's upper end: above the 1.25-1.34 measured in 3D on the
+#: paper's pivot, which rises with refinement (by 0.015-0.07 per halving of the fillet
+#: elements or doubling of the layers; bench/RESULTS.md, "The stress concentration under
+#: the operating loads").
+PAD_LOAD_CONCENTRATION = 1.45
 
 #: What the scaled estimate assumes, said wherever it is reported.
 ASSUMPTION = ("the value takes the fillets' stress concentration (the study's peak over "
@@ -227,3 +230,76 @@ def operating_load_scale(design: PivotDesign, angle: float,
     share = max(0.0, peak - _torque_share(curve, theta))
     return OperatingScale(peak / ref, (peak + (PAD_LOAD_CONCENTRATION - 1) * share) / ref,
                           t.recommended.mounting, res.stroke_amplitude)
+
+
+@dataclass(frozen=True, eq=False)
+class PadLoadCase:
+    """One phase of a design's operating loads, frozen for a search: the synthesis
+    holds the loads of its starting design while it varies the dimensions (the loads
+    follow the stroke, which the stiffness target fixes).
+
+    Attributes
+    ----------
+    angle : float, rad
+        The design angle of the pure-torque reference.
+    theta : float, rad
+        The stroke angle of the phase.
+    force, moment : (3,) float, N and N*m
+        The pad loads of the phase (pivot frame; ``moment[0]`` is replaced by the
+        prescribed rotation).
+    mounting : str
+    """
+
+    angle: float
+    theta: float
+    force: NDArray[np.float64]
+    moment: NDArray[np.float64]
+    mounting: str
+
+
+def pad_load_case(design: PivotDesign, angle: float,
+                  resonance_options: ResonanceOptions | None = None) -> PadLoadCase:
+    """The worst phase of ``design``'s recommended mounting under the quasi-static
+    operating loads (the steps of :func:`operating_load_scale`, without the reduced
+    dynamics).
+
+    Raises
+    ------
+    fem.ConvergenceError
+        The steady state or a phase of the beam network did not converge.
+    """
+    from flexure.dynamics._resonance import ResonanceOptions, resonance
+
+    ro = replace(resonance_options or ResonanceOptions(), target_amplitude=None)
+    a = analyze(design, BeamModelOptions(), AnalysisOptions(
+        max_rotation=angle, resonant_mass=ro.resonant_mass, resonant_arm=ro.arm,
+        drift=False, n_modes=0))
+    t = transmission_check(design, resonance(a, ro).solution, dynamics=False)
+    r = t.recommended.response
+    i = r.worst_phase
+    return PadLoadCase(angle, float(r.angle[i]), r.force[i].copy(), r.moment[i].copy(),
+                       t.recommended.mounting)
+
+
+def pad_load_factor(design: PivotDesign, case: PadLoadCase) -> float:
+    """The upper-end load scale of ``design`` under the frozen ``case`` (>= 1): its beam
+    peak there, the pad loads' share :data:`PAD_LOAD_CONCENTRATION` x as concentrated,
+    over its beam peak under the pure torque at ``case.angle`` (as
+    :func:`operating_stresses`' ``load_scale_upper`` for that one phase).
+
+    Raises
+    ------
+    fem.ConvergenceError
+        The beam network did not converge under the loads.
+    """
+    from flexure.models._operating import operating_response
+    from flexure.studies._transmission import CHECK_OPTIONS
+
+    resp = operating_response(design, [case.theta], case.force[None, :],
+                              case.moment[None, :], options=CHECK_OPTIONS,
+                              model_options=CHECK_MODEL)
+    curve = beam_torque_curve(design, case.angle)
+    ref = float(np.max(curve[1]))
+    peak = resp.peak_stress
+    share = max(0.0, peak - _torque_share(curve, case.theta))
+    return max(1.0, (peak + (PAD_LOAD_CONCENTRATION - 1) * share) / ref)

@@ -96,8 +96,11 @@ def plot_sweep(result: SweepLike, path: str | os.PathLike[str]) -> Path:
     fillet = result.column("fillet_peak_von_mises") / 1e6
     on_fillets = bool(np.any(np.isfinite(fillet)))
     stress = fillet if on_fillets else result.column("peak_von_mises") / 1e6
-    model = ("plate model at the fillets, one mesh" if on_fillets
-             else "beam network: no fillet concentration")
+    lower = result.column("fillet_peak_von_mises_lower") / 1e6
+    upper = result.column("fillet_peak_von_mises_upper") / 1e6
+    banded = on_fillets and bool(np.any(np.isfinite(upper)))
+    model = ("plate fillet study, pure torque" + (": value and band" if banded else "")
+             if on_fillets else "beam network: no fillet concentration")
     fig = Figure(figsize=(4.6 * len(names), 7.2), layout="constrained")
     axes = fig.subplots(2, len(names), squeeze=False, sharey="row")
     mat = result.base_design.material
@@ -115,6 +118,9 @@ def plot_sweep(result: SweepLike, path: str | os.PathLike[str]) -> Path:
                 top.plot(xs, k_lin[mask][order], "o-", color=colour, label=label)
                 top.plot(xs, k_sec[mask][order], "x--", color=colour, alpha=0.7)
                 bottom.plot(xs, stress[mask][order], "o-", color=colour, label=label)
+                if banded:
+                    bottom.fill_between(xs, lower[mask][order], upper[mask][order],
+                                        color=colour, alpha=0.2)
             if len(groups) > 1 or others:
                 top.legend(fontsize="x-small")
         else:
@@ -125,6 +131,8 @@ def plot_sweep(result: SweepLike, path: str | os.PathLike[str]) -> Path:
             sc = top.scatter(x, k_lin, c=c, s=14, cmap="viridis")
             top.scatter(x, k_sec, c=c, s=14, marker="x", cmap="viridis", alpha=0.6)
             bottom.scatter(x, stress, c=c, s=14, cmap="viridis")
+            if banded:
+                bottom.vlines(x, lower, upper, color="0.6", lw=1)
             if cbar_label is not None:
                 fig.colorbar(sc, ax=[top, bottom], label=cbar_label, shrink=0.6)
         for strength, label, style in ((mat.fatigue_strength, "fatigue strength", ":"),

@@ -677,8 +677,8 @@ def test_operating_loads_govern_the_paper_pivot_stress(
         assert getattr(op, end) == pytest.approx(getattr(pure, end) * op.load_scale,
                                                  rel=1e-12)
     # The upper end takes the pad loads' share of the beam peak (its peak less the pure
-    # torque's at that phase's angle, here from the report's own curve) 1.35 x as
-    # concentrated as the torque's: above the 1.25-1.32 the 3D solid measures on this
+    # torque's at that phase's angle, here from the report's own curve) 1.45 x as
+    # concentrated as the torque's: above the 1.25-1.34 the 3D solid measures on this
     # pivot (bench/bench_operating_scf.py).
     from flexure.studies._operating_stress import PAD_LOAD_CONCENTRATION
 
@@ -727,8 +727,25 @@ def test_synthesis_acceptance_checks_the_operating_loads_as_the_report(
     op = paper_report.operating_stress
     assert op is not None and check.value is not None
     assert check.value == pytest.approx(op.upper, rel=1e-2)
-    assert check.passed is (check.value <= 0.8e9)
-    assert not check.passed  # 0.99 GPa against 0.8: the paper's pivot is not accepted
+    assert check.passed == bool(check.value <= 0.8e9)
+    assert not check.passed  # 1.07 GPa against 0.8: the paper's pivot is not accepted
+
+
+def test_beam_network_peak_carries_its_discretisation(
+        paper_report: flexure.DesignReport) -> None:
+    # The beam network's own peak (not judged by: it cannot see the fillets) still states
+    # its discretisation: the same path with half and twice the elements per beam.  Cubic
+    # Hermite beams give exact nodal moments for end-loaded members in linear theory, and
+    # the peak sits at the beams' roots (nodes), so the co-rotational path's peak may only
+    # move by its geometric nonlinearity's discretisation: well under 0.1 %.
+    levels = dict(paper_report.beam_stress_levels)
+    assert sorted(levels) == [4, 8, 16]
+    assert levels[8] == paper_report.analysis.peak_von_mises
+    change = paper_report.beam_stress_change
+    assert change is not None and change < 1e-3
+    data = json.loads(report_json(paper_report))["model_stress"]
+    assert [lv["elements_per_beam"] for lv in data["levels"]] == [4, 8, 16]
+    assert data["discretisation_change"] == pytest.approx(change)
 
 
 def test_report_without_the_operating_loads_says_so() -> None:

@@ -81,24 +81,30 @@ def test_files_from_before_the_stress_columns_named_their_model(written, tmp_pat
 
 
 def test_fillet_stress_per_point_and_named_columns(tmp_path) -> None:
-    # Issue 11, item 5: the beam network cannot see the fillets; with fillet_stress each
-    # point also gets the plate's peak at the fillets.  On the paper's pivot that is the
-    # report's r/4 level, inside the report's governing band (the three-level study, an
-    # independent run of the plate) and well above the beam network's peak (the fillet
-    # concentration, ~1.7x in the README).
+    # Issue 11, items 1 and 5: the beam network cannot see the fillets; with
+    # fillet_stress each point also gets the plate's fillet study with its band.  On the
+    # paper's pivot that is the report's pure-torque figure (the same design judged the
+    # same way in a sweep and in a report), well above the beam network's peak (the
+    # fillet concentration, ~1.7x in the README), with the safety factors from the
+    # band's upper bound.
     paper = flexure.bhushan_tomlin()
     result = flexure.sweep(paper, {"beam_length": [paper.beam_length]},
                            options=CHEAP, geometry="layout", fillet_stress=True)
     row = result.rows[0]
     assert row.ok and row.fillet_peak_von_mises is not None and row.peak_von_mises
-    rep = flexure.report(paper, with_resonance=False)
-    assert rep.stress is not None
-    assert rep.stress.lower <= row.fillet_peak_von_mises <= rep.stress.upper
+    rep = flexure.report(paper, flexure.BeamModelOptions(), CHEAP, with_resonance=False)
+    st = rep.pure_torque_stress
+    assert st is not None
+    lo, up = row.fillet_peak_von_mises_lower, row.fillet_peak_von_mises_upper
+    assert lo is not None and up is not None
+    assert lo < row.fillet_peak_von_mises <= up
+    for got, want in ((lo, st.lower), (row.fillet_peak_von_mises, st.value), (up, st.upper)):
+        assert got == pytest.approx(want, rel=1e-9)
     assert row.fillet_peak_von_mises > 1.4 * row.peak_von_mises
     m = paper.material
-    assert row.fillet_fatigue_safety_factor == pytest.approx(
-        m.fatigue_strength / row.fillet_peak_von_mises)
+    assert row.fillet_fatigue_safety_factor == pytest.approx(m.fatigue_strength / up)
     header = result.to_csv(tmp_path / "s.csv").read_text().splitlines()[0].split(",")
     assert {"peak_von_mises_beam_Pa", "peak_von_mises_plate_fillets_Pa",
+            "peak_von_mises_plate_fillets_lower_Pa", "peak_von_mises_plate_fillets_upper_Pa",
             "fatigue_safety_factor_plate_fillets"} <= set(header)
     assert "peak_von_mises_Pa" not in header  # every stress column names its model

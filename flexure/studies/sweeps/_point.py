@@ -48,6 +48,8 @@ METRICS: dict[str, str] = {
     "yield_safety_factor": "yield_safety_factor_beam",
     "fatigue_safety_factor": "fatigue_safety_factor_beam",
     "fillet_peak_von_mises": "peak_von_mises_plate_fillets_Pa",
+    "fillet_peak_von_mises_lower": "peak_von_mises_plate_fillets_lower_Pa",
+    "fillet_peak_von_mises_upper": "peak_von_mises_plate_fillets_upper_Pa",
     "fillet_yield_safety_factor": "yield_safety_factor_plate_fillets",
     "fillet_fatigue_safety_factor": "fatigue_safety_factor_plate_fillets",
     "mass": "mass_kg",
@@ -86,10 +88,12 @@ class PointSettings:
         ``"layout"``: take them from the layout rectangles (about 0.1 % low in
         area: no fillets; about 0.4 s per design cheaper, no outline check).
     fillet_stress : bool
-        Also the peak von Mises at the fillets from the linear plate model with the
-        fillets refined (the report's middle level, fillet elements a quarter of the
-        radius: one mesh, no uncertainty band), scaled by the beam network's nonlinear
-        / linear stress ratio where it differs by more than 1 %; about 1-2 s a point.
+        Also the peak von Mises at the fillets from the report's plate fillet study
+        (:func:`flexure.models.fillet_stress_study`: fillet elements r/2, r/4, r/8, the
+        observed order and Roache's band), scaled by the beam network's nonlinear /
+        linear stress ratio where it differs by more than 1 %, with its band and the
+        safety factors from the band's upper bound; about 3-6 s a point.  The pure
+        torque at the design angle only: the operating loads are the report's.
     """
 
     options: AnalysisOptions
@@ -172,19 +176,24 @@ def _record(status: str, error: str, design: dict[str, Any] | None,
 
 def _fillet_metrics(design: PivotDesign, options: AnalysisOptions,
                     beam: Any) -> dict[str, float | None]:
-    """The plate's fillet peak (nonlinear-scaled as the report does) and its factors."""
-    from flexure.models._options import PlateModelOptions
-    from flexure.models._stress import nonlinear_scale, nonlinear_stress_ratio
+    """The plate's fillet study (nonlinear-scaled as the report does): value, band and
+    the safety factors from the band's upper bound."""
+    from flexure.models._stress import (
+        fillet_stress_study,
+        nonlinear_stress_ratio,
+        with_nonlinear_scale,
+    )
 
-    plate = analyze(design, PlateModelOptions(),
-                    dataclasses.replace(options, drift=False, n_modes=0))
-    peak = plate.peak_von_mises * nonlinear_scale(nonlinear_stress_ratio(beam))
+    st = with_nonlinear_scale(fillet_stress_study(design, options),
+                              nonlinear_stress_ratio(beam))
     m = design.material
-    return {"fillet_peak_von_mises": peak,
+    return {"fillet_peak_von_mises": st.value,
+            "fillet_peak_von_mises_lower": st.lower,
+            "fillet_peak_von_mises_upper": st.upper,
             "fillet_yield_safety_factor": (None if m.design_yield_strength is None
-                                           else m.design_yield_strength / peak),
+                                           else m.design_yield_strength / st.upper),
             "fillet_fatigue_safety_factor": (None if m.fatigue_strength is None
-                                             else m.fatigue_strength / peak)}
+                                             else m.fatigue_strength / st.upper)}
 
 
 def run_point(task: PointTask) -> dict[str, Any]:

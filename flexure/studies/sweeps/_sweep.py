@@ -83,9 +83,13 @@ class SweepRow:
     yield_safety_factor, fatigue_safety_factor : float
         From ``peak_von_mises``.
     fillet_peak_von_mises : float, Pa
-        With ``fillet_stress``: the linear plate's peak at the fillets (one mesh,
-        fillet elements r/4), scaled for nonlinearity where it exceeds 1 %.
+        With ``fillet_stress``: the plate fillet study's peak at the fillets (three
+        levels, r/2 to r/8), scaled for nonlinearity where it exceeds 1 %, under the pure
+        torque at the design angle.
+    fillet_peak_von_mises_lower, fillet_peak_von_mises_upper : float, Pa
+        Its uncertainty band (the observed order and Roache's GCI, as the report's).
     fillet_yield_safety_factor, fillet_fatigue_safety_factor : float
+        From the band's upper bound.
     mass : float, kg
         Mass of the pivot.
     footprint_width, footprint_height : float, m
@@ -112,6 +116,8 @@ class SweepRow:
     yield_safety_factor: float | None = None
     fatigue_safety_factor: float | None = None
     fillet_peak_von_mises: float | None = None
+    fillet_peak_von_mises_lower: float | None = None
+    fillet_peak_von_mises_upper: float | None = None
     fillet_yield_safety_factor: float | None = None
     fillet_fatigue_safety_factor: float | None = None
     mass: float | None = None

@@ -71,7 +71,8 @@ class CalibrationOptions:
     max_evaluations: int = 40
 
 
-def verify_design(design: PivotDesign, target: SynthesisTarget, plate: bool) -> Verification:
+def verify_design(design: PivotDesign, target: SynthesisTarget, plate: bool,
+                  pad_load: Any = None) -> Verification:
     """Re-analyse ``design``: the plate model (defaults) or the fine beam model.
 
     Parameters
@@ -81,6 +82,9 @@ def verify_design(design: PivotDesign, target: SynthesisTarget, plate: bool) -> 
     plate : bool
         Plate model (``PlateModelOptions()``) if True, else the beam model with
         16 elements per beam; both with 24 rotation steps to the target angle.
+    pad_load : PadLoadCase, optional
+        Also scale the peak by the design's operating loads' factor under it
+        (:func:`flexure.studies._operating_stress.pad_load_factor`).
 
     Returns
     -------
@@ -101,6 +105,11 @@ def verify_design(design: PivotDesign, target: SynthesisTarget, plate: bool) -> 
                         AnalysisOptions(max_rotation=target.angle, n_steps=8, drift=False,
                                         n_modes=0))
             k_ratio, s_ratio = nonlinear_ratios(b, target)
+        if pad_load is not None:
+            from flexure.studies._operating_stress import pad_load_factor
+
+            s_ratio *= pad_load_factor(design, pad_load)
+            label += "; x the operating loads' factor"
     except (FlexureError, fem.ConvergenceError, fem.ModelError) as exc:
         return Verification(label, math.nan, math.nan, math.nan, math.nan, False,
                             note=f"verification failed: {exc}")
@@ -139,17 +148,17 @@ def band_factor(design: PivotDesign, target: SynthesisTarget) -> float:
     return max(1.0, st.upper / st.levels[1].peak_von_mises)
 
 
-def operating_factor(design: PivotDesign, target: SynthesisTarget) -> float:
-    """The operating loads' stress scale of ``design`` (>= 1), the margin the calibration
-    keeps below the limit for the acceptance's "stress under the operating loads"; 1 if
-    it cannot be computed (the acceptance then fails the design, with the reason)."""
-    from flexure.studies._operating_stress import operating_load_scale
+def pad_load_of(design: PivotDesign, target: SynthesisTarget) -> Any:
+    """The operating loads' worst phase of ``design`` in ``target.transmission``
+    (:func:`flexure.studies._operating_stress.pad_load_case`), which the plate search and
+    its verification hold while they vary the design; None if it cannot be computed
+    (the acceptance then fails the design, with the reason)."""
+    from flexure.studies._operating_stress import pad_load_case
 
     try:
-        return max(1.0, operating_load_scale(design, target.angle,
-                                             target.transmission).scale_upper)
+        return pad_load_case(design, target.angle, target.transmission)
     except (FlexureError, fem.ConvergenceError, fem.ModelError):
-        return 1.0
+        return None
 
 
 def key_of(o: SearchOutcome) -> Key:
@@ -214,7 +223,8 @@ class Polished:
     message: str
 
 
-def polish(o: SearchOutcome, target: SynthesisTarget, opts: CalibrationOptions) -> Polished:
+def polish(o: SearchOutcome, target: SynthesisTarget, opts: CalibrationOptions,
+           pad_load: Any = None) -> Polished:
     """Search ``o``'s combination again with the plate model, from ``o``'s design.
 
     The same problem as the beam-model search (:func:`search_combo`: smallest
@@ -247,13 +257,13 @@ def polish(o: SearchOutcome, target: SynthesisTarget, opts: CalibrationOptions) 
         allowable_stress=target.allowable_stress * (1 - opts.stress_aim),
         stiffness=target.stiffness, max_evaluations=opts.max_evaluations,
         max_iterations=opts.polish_iterations, fe_step=5e-2, ftol=1e-4, key_digits=5,
-        smooth_stress_power=16.0)
+        smooth_stress_power=16.0, pad_load=pad_load)
     found = search_combo(plate_problem, target.tolerance * opts.stiffness_aim)
     message = f"plate search: {found.message}"
     if found.design is None:
-        v = verify_design(d0, target, plate=True)
+        v = verify_design(d0, target, plate=True, pad_load=pad_load)
         return Polished(o, replace(v, note=message), found.evaluations + 1, message)
-    design, v, n_repair = _repair(found.design, p, target, opts)
+    design, v, n_repair = _repair(found.design, p, target, opts, pad_load=pad_load)
     if n_repair:
         message += f"; scaled up in {n_repair} step(s) to meet the plate's stress limit"
     try:
@@ -266,7 +276,7 @@ def polish(o: SearchOutcome, target: SynthesisTarget, opts: CalibrationOptions) 
 
 
 def _repair(design: PivotDesign, p: ComboProblem, target: SynthesisTarget,
-            opts: CalibrationOptions, steps: int = 4
+            opts: CalibrationOptions, steps: int = 4, *, pad_load: Any = None
             ) -> tuple[PivotDesign, Verification, int]:
     """Scale a plate-search answer that misses the stress limit until it meets it.
 
@@ -279,7 +289,7 @@ def _repair(design: PivotDesign, p: ComboProblem, target: SynthesisTarget,
     Returns (design, its verification, analyses run after the first).
     """
     fam = p.family
-    v = verify_design(design, target, plate=True)
+    v = verify_design(design, target, plate=True, pad_load=pad_load)
     done = 0
     sigma_aim = target.allowable_stress * (1 - opts.stress_aim)
     while not v.feasible and done < steps and math.isfinite(v.peak_von_mises):
@@ -295,7 +305,7 @@ def _repair(design: PivotDesign, p: ComboProblem, target: SynthesisTarget,
             outline(nxt)
         except FlexureError:
             break
-        design, v = nxt, verify_design(nxt, target, plate=True)
+        design, v = nxt, verify_design(nxt, target, plate=True, pad_load=pad_load)
         done += 1
     return design, v, done
 
@@ -369,15 +379,16 @@ def _calibrate_one(o: SearchOutcome, extra: tuple[SynthesisTarget, CalibrationOp
     """Verify ``o`` with the plate model; polish it if it misses."""
     target0, opts = extra
     target = target0
-    band = op = 1.0
+    band, pad = 1.0, None
     if o.design is not None:
-        # Aim at the fillet study's upper bound under the operating loads: its ratio to
-        # the single plate level the calibration sees, and the operating loads' scale,
-        # measured at the start; the acceptance checks (._acceptance) judge the band of
-        # the final design.
-        band, op = band_factor(o.design, target0), operating_factor(o.design, target0)
-        target = replace(target0, allowable_stress=target0.allowable_stress / (band * op))
-    v = verify_design(o.design, target, plate=True) if o.design is not None else None
+        # Aim at the fillet study's upper bound (its ratio to the single plate level the
+        # calibration sees, measured at the start) under the operating loads (the start's
+        # worst phase, held: every plate evaluation is scaled by its own factor under
+        # it); the acceptance checks (._acceptance) judge the final design.
+        band, pad = band_factor(o.design, target0), pad_load_of(o.design, target0)
+        target = replace(target0, allowable_stress=target0.allowable_stress / band)
+    v = (verify_design(o.design, target, plate=True, pad_load=pad)
+         if o.design is not None else None)
     if v is None or v.feasible:
         assert v is not None
         return Polished(o, v, 1, "plate-verified as found")
@@ -390,18 +401,19 @@ def _calibrate_one(o: SearchOutcome, extra: tuple[SynthesisTarget, CalibrationOp
     moved = search_combo(_recalibrated(o, target, factors, opts),
                          target.tolerance * opts.stiffness_aim)
     start = moved if moved.design is not None and not moved.outline_error else o
-    done = polish(start, target, opts)
+    done = polish(start, target, opts, pad_load=pad)
     spent = done.evaluations + 1 + moved.evaluations
-    # The operating loads' scale grows with the pad's compliance (longer connectors):
-    # measured again at the polished design, and polished once more if it grew.
+    # The band changes with the design: measured again at the polished design, which is
+    # polished once more if it grew by more than half the stress aim.
     d1 = done.outcome.design
     if d1 is not None and done.verification.feasible:
-        op1 = operating_factor(d1, target0)
-        if op1 > op * (1 + opts.stress_aim):
+        band1 = band_factor(d1, target0)
+        if band1 > band * (1 + opts.stress_aim / 2):
             again = polish(done.outcome, replace(
-                target0, allowable_stress=target0.allowable_stress / (band * op1)), opts)
+                target0, allowable_stress=target0.allowable_stress / band1), opts,
+                pad_load=pad)
             if again.verification.feasible:
                 return replace(again, evaluations=spent + again.evaluations,
-                               message=again.message + "; polished again for the operating "
-                               f"loads' scale {op1:.4g} (was {op:.4g})")
+                               message=again.message + f"; polished again for the band "
+                               f"{band1:.4g} (was {band:.4g})")
     return replace(done, evaluations=spent)

@@ -100,6 +100,11 @@ class ComboProblem:
         The answer's L and w (and c) are snapped to this grid (far below the laser's
         resolution; odd float dimensions can leave slivers in the outline);
         the snapped design is analysed again and its outline built and checked.
+    pad_load : PadLoadCase or None
+        If given, the stress of every evaluation is multiplied by the design's
+        :func:`flexure.studies._operating_stress.pad_load_factor` under it (the
+        operating loads' scale of the stress's upper bound, at least 1), so that the
+        search meets the limit under the operating loads too.
     """
 
     family: Family
@@ -124,6 +129,7 @@ class ComboProblem:
     ftol: float = 1e-9
     key_digits: int = 12
     smooth_stress_power: float = 0.0
+    pad_load: Any = None
 
     @property
     def n_unknowns(self) -> int:
@@ -205,14 +211,21 @@ class _Evaluator:
             if len(self.fe_memo) >= self.budget:
                 raise _Abort(f"evaluation budget ({self.p.max_evaluations}) used up")
             try:
-                a = analyze(self.design(x), self.p.model, self.p.options)
+                design = self.design(x)
+                a = analyze(design, self.p.model, self.p.options)
+                scale = 1.0
+                if self.p.pad_load is not None:
+                    from flexure.studies._operating_stress import pad_load_factor
+
+                    scale = pad_load_factor(design, self.p.pad_load)
             except (FlexureError, fem.ModelError, fem.ConvergenceError) as exc:
                 self.failure = f"{type(exc).__name__} at L, w = {self.dims(x)}: {exc}"
                 raise _Abort(self.failure) from None
             k = a.stiffness_secant if self.p.measure == "secant" else a.stiffness_linear
-            self.fe_memo[key] = (k, a.peak_von_mises, a.stiffness_linear, a.stiffness_secant)
+            self.fe_memo[key] = (k, a.peak_von_mises * scale, a.stiffness_linear,
+                                 a.stiffness_secant)
             if self.p.smooth_stress_power:
-                self.smooth_memo[key] = smooth_peak(a, self.p.smooth_stress_power)
+                self.smooth_memo[key] = smooth_peak(a, self.p.smooth_stress_power) * scale
         return self.fe_memo[key]
 
     def geometry(self, x: NDArray[np.float64]) -> tuple[float, float]:

@@ -19,15 +19,19 @@ The search, for each design family (:data:`flexure.studies.synthesis._families.F
 3. with ``verify="auto"``, calibration of the best few combinations to the
    plate model (:mod:`flexure.studies.synthesis._calibration`: each that misses in the
    plate model is searched again, first with the beam model for targets scaled
-   by its own plate / beam ratios, then with the plate model itself;
-   optionally over several fillet radii);
+   by its own plate / beam ratios, then with the plate model itself; the plate's
+   stress in both is scaled by the design's operating loads' factor under the worst
+   phase of the starting design's operating loads, held fixed
+   (:func:`flexure.studies._operating_stress.pad_load_factor`); optionally over
+   several fillet radii);
 4. ranking (footprint area, then stress margin; or margin first) and
    verification of the best ``n_best`` with the plate model (``"auto"``) or
    the beam model with 16 elements per beam (``"beam"``); with ``"auto"``, a
    candidate is *accepted* when it also passes every check the report would make
    (:mod:`flexure.studies.synthesis._acceptance`: k_t at the target angle with the
-   nonlinear beam ratio, the fillet stress band's upper bound, the axis drift,
-   manufacturability).  ``"beam"`` and ``"none"`` give feasible candidates only
+   nonlinear beam ratio, the fillet stress band's upper bound, that bound under the
+   operating loads of ``transmission``, the axis drift, manufacturability).
+   ``"beam"`` and ``"none"`` give feasible candidates only
    (:attr:`SynthesisResult.best_feasible`), never accepted ones.
 
 The stiffness targeted is the **secant** stiffness T(angle) / angle by
