@@ -85,7 +85,8 @@ def test_readme_cli_tour_runs(tour: tuple[Path, list[tuple[str, int, str]]]) -> 
 @pytest.mark.long
 def test_readme_synthesized_design_meets_its_targets(
         tour: tuple[Path, list[tuple[str, int, str]]]) -> None:
-    # The design the README's synthesize line writes to cut (20 uN m/rad at 60 deg, 0.8 GPa)
+    # The design the README's synthesize line writes to cut (20 uN m/rad at 60 deg, 1 GPa
+    # under the operating loads of the paper's transmission: 0.8 GPa has no design there)
     # against models that took no part in its search and calibration, with the tolerances
     # of tests/flexure/test_synthesis.py::test_plate_verified_design_after_calibration
     # (the library path of the same synthesis, run with -m slow):
@@ -96,8 +97,8 @@ def test_readme_synthesized_design_meets_its_targets(
 
     folder, runs = tour
     line = next(c for c, _, _ in runs if c.startswith("flexure synthesize"))
-    assert "--stiffness '20uN*m/rad'" in line and "--max-stress 0.8GPa" in line
-    target, limit, angle = 20e-6, 0.8e9, 60.0
+    assert "--stiffness '20uN*m/rad'" in line and "--max-stress 1GPa" in line
+    target, limit, angle = 20e-6, 1e9, 60.0
     result = json.loads((folder / "synth" / "synthesis.json").read_text())
     tol = result["target"]["tolerance"]
     best = result["candidates"][result["best"]]
@@ -114,10 +115,13 @@ def test_readme_synthesized_design_meets_its_targets(
     secant = solid.stiffness_linear * beam.stiffness_secant / beam.stiffness_linear
     assert abs(secant / target - 1) <= tol + 0.005
     # - the report's own checks (issue 11, item 4): its governing stress band below the
-    #   limit, the nonlinear beam network's secant k_t within the tolerance plus the
-    #   plate / beam difference on the paper's pivot (0.6 %, test_cross_model.py);
-    rep = flexure.report(design, with_resonance=False)
+    #   limit, under the operating loads too, the nonlinear beam network's secant k_t
+    #   within the tolerance plus the plate / beam difference on the paper's pivot
+    #   (0.6 %, test_cross_model.py);
+    rep = flexure.report(design)
     assert rep.stress is not None and judge_below(rep.stress, limit) == "below"
+    assert rep.operating_stress is not None
+    assert judge_below(rep.operating_stress, limit) == "below"
     assert abs(rep.analysis.stiffness_secant / target - 1) <= tol + 0.01
     # - the reason for the plate: the beam network, blind to the fillets, reads the peak
     #   stress far lower than the fillet study (0.45 vs 0.78 GPa on the paper's pivot).

@@ -78,7 +78,7 @@ def test_failed_drift_path_is_reported_not_computed(monkeypatch: pytest.MonkeyPa
     ok = flexure.analyze(design, options=opt)
     monkeypatch.setattr(flexure.fem, "solve_frame_nonlinear", drift_fails)
     rep = flexure.report(design, options=opt, with_resonance=False, fillet_check=False)
-    assert len(calls) == 2
+    assert len(calls) >= 2  # then the beam peak's discretisation levels, which converge
     a = rep.analysis
     assert ok.axis_drift is not None and ok.not_computed == {}
     assert a.axis_drift is None

@@ -137,7 +137,9 @@ def test_plate_verified_design_after_calibration() -> None:
     # in the plate model, its own verification, and models that took no part in the
     # search agree.  (How the search gets there -- its calibration factors, the number
     # of passes -- moves with every numpy / scipy / triangle release and is not tested.)
-    target, limit = 20e-6, 0.8e9
+    # 1 GPa: under the operating loads of the paper's transmission 0.8 GPa has no
+    # design in this family (README); the verification below is of the pure torque.
+    target, limit = 20e-6, 1e9
     result = synthesize(target, angle=math.radians(60), max_stress=limit,
                         families=("serpentine",), beams=(8,), n_best=1,
                         calibration=CalibrationOptions(combinations=1))

@@ -84,7 +84,7 @@ class Acceptance:
     def summary(self) -> str:
         """One line: "accepted" or the failed checks with their figures."""
         if self.passed:
-            return "accepted: stiffness, fillet stress, drift and manufacturability pass"
+            return "accepted: " + ", ".join(c.name for c in self.checks) + " pass"
         return "rejected: " + "; ".join(f"{c.name} ({c.limit})" for c in self.failed)
 
     def as_dict(self) -> dict[str, Any]:

@@ -407,7 +407,13 @@ def search_combo(p: ComboProblem, tolerance: float) -> SearchOutcome:
             break
     assert snapped is not None
     x, k, s, kl, ks, fp = snapped
-    design = ev.design(x)
+    try:
+        # A snapped point can share its memo key with an evaluated neighbour and still
+        # be invalid itself (a width rounded onto 2 x the fillet radius).
+        design = ev.design(x)
+    except FlexureError as exc:
+        return SearchOutcome(p, None, evaluations=len(ev.fe_memo),
+                             message=f"{message}; snapped design invalid: {exc}")
     outline_error = ""
     try:
         outline(design)

@@ -468,6 +468,25 @@ def synthesize(target_stiffness: float, *, angle: float = math.radians(60.0),
         if p not in chosen:
             screened.append((p.family.name, p.n_beams, p.n_branches,
                              "not searched (larger estimated footprint)"))
+    if verify == "auto" and chosen:
+        # The acceptance judges the stress under the operating loads too: the searches
+        # hold the worst phase of the best combination's starting design (the loads
+        # follow the stroke, which the stiffness target fixes) and scale each design's
+        # stress by its own beam network's response to it.
+        from flexure.studies.synthesis._calibration import pad_load_of
+
+        pad = None
+        for p0 in chosen:  # the first combination whose starting design builds
+            try:
+                start = p0.family.design(p0.template, p0.start[0], p0.start[1],
+                                         p0.n_beams, p0.n_branches)
+            except FlexureError:
+                continue
+            pad = pad_load_of(start, target)
+            if pad is not None:
+                break
+        if pad is not None:
+            chosen = [replace(p, pad_load=pad) for p in chosen]
     outcomes: list[SearchOutcome] = _map(search_combo, chosen, jobs,
                                          _stage(progress, "search"), tolerance)
     n_evaluations = len(ideal) + sum(o.evaluations for o in outcomes)
