@@ -219,14 +219,17 @@ def test_synthesis_acceptance_with_the_3d_fillet_check(study) -> None:
                              tolerance=0.01)
     plate = accept_design(d, target, max_drift=1.0, submodel=sub)
     assert [c.name for c in plate.checks] == ["manufacturable", "stiffness",
-                                              "fillet stress", "axis drift"]
+                                              "fillet stress",
+                                              "stress under the operating loads",
+                                              "axis drift"]
     # a target the design meets (its own k_t at 60 deg), so that the 3D check runs
     target = dataclasses.replace(target, stiffness=plate.stiffness)
     acc = accept_design(d, target, max_drift=1.0, fillet_model="solid", submodel=sub)
     three_d = acc.checks[-1]
     assert three_d.name == "fillet stress (3D)" and three_d.passed and acc.passed
     assert three_d.value is not None
-    linear_upper = three_d.value / acc.stress_ratio
+    assert acc.operating_scale >= 1
+    linear_upper = three_d.value / (acc.stress_ratio * acc.operating_scale)
     assert linear_upper > whole.levels[-1].peak_von_mises
     assert "3D solid submodels" in three_d.source
     # Below the 3D figure the design is refused (here the plate check already refuses:

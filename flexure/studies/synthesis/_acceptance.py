@@ -154,9 +154,10 @@ def accept_design(design: PivotDesign, target: SynthesisTarget, *,
     torque = plate.stiffness_linear * beam.stiffness_secant / beam.stiffness_linear * angle
     if fillet_model == "solid" and all(c.passed for c in checks):
         # The 3D study under the governing load case, as the report judges it.
-        checks.append(_solid_check(design, target, scale * op_scale, submodel))
+        checks.append(_solid_check(design, target, scale * max(1.0, op_scale), submodel))
     return Acceptance(tuple(checks), stiffness=k, torque=torque, stress_upper=upper,
-                      stress_ratio=scale, stress=st, axis_drift=drift)
+                      stress_ratio=scale, stress=st, axis_drift=drift,
+                      operating_scale=op_scale)
 
 
 def _operating_check(design: PivotDesign, target: SynthesisTarget, upper: float

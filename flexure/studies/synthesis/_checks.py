@@ -62,6 +62,9 @@ class Acceptance:
     stress : StressEstimate or None
         The plate's fillet study.
     axis_drift : float, m
+    operating_scale : float
+        The operating loads' scale applied to the stress's upper bound, at least 1 (nan
+        if not computed).
     """
 
     checks: tuple[AcceptanceCheck, ...]
@@ -71,6 +74,7 @@ class Acceptance:
     stress_ratio: float = math.nan
     stress: StressEstimate | None = None
     axis_drift: float = math.nan
+    operating_scale: float = math.nan
 
     @property
     def passed(self) -> bool:
@@ -94,5 +98,6 @@ class Acceptance:
         return {"passed": self.passed, "stiffness_Nm_per_rad": num(self.stiffness),
                 "torque_Nm": num(self.torque), "stress_upper_Pa": num(self.stress_upper),
                 "nonlinear_stress_ratio": num(self.stress_ratio),
+                "operating_loads_scale": num(self.operating_scale),
                 "axis_drift_m": num(self.axis_drift),
                 "checks": [c.as_dict() for c in self.checks]}
