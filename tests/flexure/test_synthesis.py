@@ -179,14 +179,16 @@ def test_plate_verified_design_after_calibration() -> None:
     # test_cross_model.py) and an axis drift within the default 50 um.
     from flexure.models._stress import judge_below
 
-    rep = flexure.report(best.design, with_resonance=False)
+    rep = flexure.report(best.design)
     assert rep.stress is not None and judge_below(rep.stress, limit) == "below"
+    assert rep.operating_stress is not None  # the operating loads are a load case of it
+    assert judge_below(rep.operating_stress, limit) == "below"
     assert abs(rep.analysis.stiffness_secant / target - 1) <= result.target.tolerance + 0.01
     assert rep.analysis.axis_drift is not None and rep.analysis.axis_drift <= 50e-6
     acc = best.acceptance
     assert acc is not None and acc.passed
     assert {c.name for c in acc.checks} == {"manufacturable", "stiffness", "fillet stress",
-                                           "axis drift"}
+                                           "stress under the operating loads", "axis drift"}
 
 
 def test_acceptance_rejects_a_leaf_the_linear_plate_passes() -> None:
