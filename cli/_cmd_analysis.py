@@ -175,7 +175,7 @@ def _report(args: argparse.Namespace) -> int:
         from flexure.models._stress import judge_below, safety_factor
 
         words = {"below": "OK", "above": "NOT OK", "cannot tell": "cannot tell"}
-        case = (f", x {st.load_scale:.4g} (upper x {st.load_scale_upper or 1.0:.4g}) under "
+        case = (f", x {st.load_scale:.4g} (upper x {st.upper_load_scale:.4g}) under "
                 f"the {st.load_case}" if st.load_case else
                 ", pure torque; operating loads not checked" if rep.transmission is None
                 else ", pure torque")
@@ -219,7 +219,7 @@ def _report(args: argparse.Namespace) -> int:
                       if e is None else
                       f"fillet stress {e.value / 1e9:.3g} GPa (band {e.lower / 1e9:.3g}-"
                       f"{e.upper / 1e9:.3g}; the study x {e.load_scale:.4g}, upper x "
-                      f"{e.load_scale_upper or 1.0:.4g})")
+                      f"{e.upper_load_scale:.4g})")
             print(f"  {m.mounting + ':':20s}axis wander {m.response.peak_wander * 1e6:.3g} um, "
                   f"{stress}, buckling factor " + ("none found" if b is None else f"{b:.3g}"))
         print(f"  {rep.transmission.recommendation()}")

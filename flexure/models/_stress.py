@@ -160,6 +160,12 @@ class StressEstimate:
     load_scale_upper: float | None = None
 
     @property
+    def upper_load_scale(self) -> float:
+        """The load scale of the band's upper end: :attr:`load_scale_upper`, else
+        :attr:`load_scale`."""
+        return self.load_scale if self.load_scale_upper is None else self.load_scale_upper
+
+    @property
     def scale(self) -> float:
         """The factors applied to the study's value and band:
         :attr:`nonlinear_scale` x :attr:`load_scale`."""
@@ -191,8 +197,8 @@ class StressEstimate:
     @property
     def upper(self) -> float:
         """Upper end of the band (with the :attr:`allowance`), Pa."""
-        up = self.load_scale if self.load_scale_upper is None else self.load_scale_upper
-        return (self.uncertainty.upper + self._widening) * self.nonlinear_scale * up
+        return ((self.uncertainty.upper + self._widening) * self.nonlinear_scale
+                * self.upper_load_scale)
 
     @property
     def location(self) -> NDArray[np.float64]:
@@ -220,8 +226,7 @@ class StressEstimate:
             "nonlinear_scale": self.nonlinear_scale,
             "load_case": self.load_case or "pure torque at the design angle",
             "load_scale": self.load_scale,
-            "load_scale_upper": (self.load_scale if self.load_scale_upper is None
-                                 else self.load_scale_upper),
+            "load_scale_upper": self.upper_load_scale,
             **({"load": dict(self.load)} if self.load else {}),
             "allowance": self.allowance,
             "value_Pa": self.value,

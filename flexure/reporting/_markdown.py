@@ -286,7 +286,7 @@ def _load_case_lines(rep: DesignReport) -> list[str]:
             f"{_f(ld['beam_operating_peak_Pa'], 1e-6, 4)} MPa ({ld['history']} pad loads) "
             f"against {_f(ld['beam_pure_torque_peak_Pa'], 1e-6, 4)} MPa under the pure "
             f"torque ({ld['beam_model']}), so the study's value and lower end are scaled "
-            f"by {op.load_scale:.4g}, its upper end by {op.load_scale_upper or 1.0:.4g}: "
+            f"by {op.load_scale:.4g}, its upper end by {op.upper_load_scale:.4g}: "
             f"{_band(op)}. The pad loads' share of that beam peak is "
             f"{_f(ld['beam_pad_load_share_Pa'], 1e-6, 4)} MPa (its peak less the pure "
             f"torque's at {_f(abs(ld['operating_peak_angle_deg']), digits=3)} deg). "

@@ -281,8 +281,9 @@ class DesignReport:
         """The recommended mounting's of :attr:`operating_stresses` (None without)."""
         if self.transmission is None or not self.operating_stresses:
             return None
-        best = self.transmission.recommended.mounting
-        return next(e for e in self.operating_stresses if e.load["mounting"] == best)
+        from flexure.studies._operating_stress import recommended
+
+        return recommended(self.operating_stresses, self.transmission)
 
     @property
     def plate_bias(self) -> dict[str, Any] | None:
@@ -716,12 +717,11 @@ def report(design: PivotDesign, model: ModelOptions | None = None,
     if pure is not None and transmission is not None:
         # The paper's claim is for the stresses "during operation": the larger of the
         # pure torque's and the recommended mounting's under the operating loads.
-        from flexure.studies._operating_stress import operating_stresses
+        from flexure.studies._operating_stress import operating_stresses, recommended
 
         notify(progress, "stress under the operating loads", 0, None)
         operating = operating_stresses(pure, design, analysis.max_rotation, transmission)
-        best = next(e for e in operating
-                    if e.load["mounting"] == transmission.recommended.mounting)
+        best = recommended(operating, transmission)
         if best.upper > pure.upper:
             stress = best
     return DesignReport(design=design, summary=summarize(design), analysis=analysis,

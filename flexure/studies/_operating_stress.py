@@ -50,8 +50,8 @@ if TYPE_CHECKING:
     from flexure.dynamics._resonance import ResonanceOptions
 
 __all__ = ["PAD_LOAD_CONCENTRATION", "OperatingScale", "PadLoadCase", "beam_torque_curve",
-           "beam_torque_peak", "operating_load_scale", "operating_stress",
-           "operating_stresses", "pad_load_case", "pad_load_factor"]
+           "operating_load_scale", "operating_stress", "operating_stresses",
+           "pad_load_case", "pad_load_factor", "recommended"]
 
 #: The pad loads' share of the peak, concentrated at the fillets this many times as much
 #: as the torque's at the band's upper end: above the 1.25-1.34 measured in 3D on the
@@ -81,12 +81,6 @@ def beam_torque_curve(design: PivotDesign, angle: float
                                                                dtype=float)
 
 
-def beam_torque_peak(design: PivotDesign, angle: float) -> float:
-    """The beam network's peak von Mises under the pure torque at ``angle``, Pa: the
-    reference the operating peaks are divided by (:func:`beam_torque_curve`)."""
-    return float(np.max(beam_torque_curve(design, angle)[1]))
-
-
 def _torque_share(curve: tuple[NDArray[np.float64], NDArray[np.float64]],
                   theta: float) -> float:
     """The pure torque's beam peak at ``|theta|`` (rad), Pa: interpolated on ``curve``,
@@ -96,6 +90,34 @@ def _torque_share(curve: tuple[NDArray[np.float64], NDArray[np.float64]],
     if t <= angles[-1]:
         return float(np.interp(t, angles, peaks))
     return float(peaks[-1] * t / angles[-1])
+
+
+@dataclass(frozen=True)
+class _Scales:
+    """The load scales of one operating peak against the pure torque's curve."""
+
+    ref: float  # the pure torque's beam peak at the design angle, Pa
+    share: float  # the pad loads' share of the operating peak, Pa
+    scale: float  # operating peak / ref
+    scale_upper: float  # with the share PAD_LOAD_CONCENTRATION x as concentrated
+
+
+def _scales(curve: tuple[NDArray[np.float64], NDArray[np.float64]], peak: float,
+            theta: float) -> _Scales:
+    """The load scales of a beam peak ``peak`` (Pa) at the stroke angle ``theta`` (rad)
+    against the pure torque's ``curve`` (:func:`beam_torque_curve`).
+
+    Raises
+    ------
+    ValueError
+        The pure torque's peak is not a positive number (nothing to scale by)."""
+    ref = float(np.max(curve[1]))
+    if not (math.isfinite(ref) and ref > 0):
+        raise ValueError(f"the beam network's peak under the pure torque is {ref!r} Pa: "
+                         "no scale for the operating loads")
+    share = max(0.0, peak - _torque_share(curve, theta))
+    return _Scales(ref, share, peak / ref,
+                   (peak + (PAD_LOAD_CONCENTRATION - 1) * share) / ref)
 
 
 def _mounting_peak(m: MountingCheck) -> tuple[float, float, str]:
@@ -140,28 +162,31 @@ def operating_stresses(study: StressEstimate, design: PivotDesign, angle: float,
         and the pad loads' share, Pa.
     """
     curve = beam_torque_curve(design, angle) if torque_curve is None else torque_curve
-    ref = float(np.max(curve[1]))
-    if not (math.isfinite(ref) and ref > 0):
-        raise ValueError(f"the beam network's peak under the pure torque is {ref!r} Pa: "
-                         "no scale for the operating loads")
     out = []
     for m in transmission.mountings:
         peak, theta, which = _mounting_peak(m)
-        share = max(0.0, peak - _torque_share(curve, theta))
+        sc = _scales(curve, peak, theta)
         out.append(replace(
-            study, load_scale=peak / ref,
-            load_scale_upper=(peak + (PAD_LOAD_CONCENTRATION - 1) * share) / ref,
+            study, load_scale=sc.scale, load_scale_upper=sc.scale_upper,
             load_case=f"operating loads, {m.mounting}",
             load={"mounting": m.mounting, "history": which,
-                  "beam_operating_peak_Pa": peak, "beam_pure_torque_peak_Pa": ref,
+                  "beam_operating_peak_Pa": peak, "beam_pure_torque_peak_Pa": sc.ref,
                   "pure_torque_angle_deg": math.degrees(angle),
                   "operating_peak_angle_deg": math.degrees(theta),
-                  "beam_pad_load_share_Pa": share,
+                  "beam_pad_load_share_Pa": sc.share,
                   "pad_load_concentration_upper": PAD_LOAD_CONCENTRATION,
                   "beam_model": f"beam network, {CHECK_MODEL.elements_per_beam} "
                                 "elements per beam, nonlinear",
                   "assumption": ASSUMPTION}))
     return tuple(out)
+
+
+def recommended(estimates: tuple[StressEstimate, ...], transmission: TransmissionCheck
+                ) -> StressEstimate:
+    """Of :func:`operating_stresses`' ``estimates``, the recommended mounting's
+    (:attr:`TransmissionCheck.recommended`)."""
+    best = transmission.recommended.mounting
+    return next(e for e in estimates if e.load["mounting"] == best)
 
 
 def operating_stress(study: StressEstimate, design: PivotDesign, angle: float,
@@ -170,10 +195,8 @@ def operating_stress(study: StressEstimate, design: PivotDesign, angle: float,
                      = None) -> StressEstimate:
     """``study`` under the operating loads of the recommended mounting
     (:attr:`TransmissionCheck.recommended`); see :func:`operating_stresses`."""
-    best = transmission.recommended.mounting
-    names = [m.mounting for m in transmission.mountings]
-    return operating_stresses(study, design, angle, transmission,
-                              torque_curve=torque_curve)[names.index(best)]
+    return recommended(operating_stresses(study, design, angle, transmission,
+                                          torque_curve=torque_curve), transmission)
 
 
 @dataclass(frozen=True)
@@ -201,21 +224,13 @@ class OperatingScale:
     stroke_amplitude: float
 
 
-def operating_load_scale(design: PivotDesign, angle: float,
-                         resonance_options: ResonanceOptions | None = None
-                         ) -> OperatingScale:
-    """The operating loads' stress scale of ``design``, as ``flexure report`` finds it.
-
-    The report's steps without its fillet study: the default beam network to ``angle``,
-    eq. 1's steady state in the transmission ``resonance_options`` (default the paper's;
-    its amplitude target is not searched), :func:`transmission_check` with the reduced
-    dynamics, and the recommended mounting's peak over :func:`beam_torque_peak`.
-
-    Raises
-    ------
-    fem.ConvergenceError
-        The steady state or a phase of the beam network did not converge.
-    """
+def _check_in_operation(design: PivotDesign, angle: float,
+                        resonance_options: ResonanceOptions | None, *, dynamics: bool
+                        ) -> tuple[TransmissionCheck, float]:
+    """The report's steps to its operating-load check, without its fillet study: the
+    default beam network to ``angle``, eq. 1's steady state in the transmission
+    ``resonance_options`` (default the paper's; its amplitude target is not searched)
+    and :func:`transmission_check`.  Returns the check and the stroke amplitude, rad."""
     from flexure.dynamics._resonance import ResonanceOptions, resonance
 
     ro = replace(resonance_options or ResonanceOptions(), target_amplitude=None)
@@ -223,13 +238,27 @@ def operating_load_scale(design: PivotDesign, angle: float,
         max_rotation=angle, resonant_mass=ro.resonant_mass, resonant_arm=ro.arm,
         drift=False, n_modes=0))
     res = resonance(a, ro)
-    t = transmission_check(design, res.solution)
-    curve = beam_torque_curve(design, angle)
-    ref = float(np.max(curve[1]))
+    return (transmission_check(design, res.solution, dynamics=dynamics),
+            res.stroke_amplitude)
+
+
+def operating_load_scale(design: PivotDesign, angle: float,
+                         resonance_options: ResonanceOptions | None = None
+                         ) -> OperatingScale:
+    """The operating loads' stress scale of ``design``, as ``flexure report`` finds it.
+
+    The report's steps to its operating-load check (with the reduced dynamics), and
+    the recommended mounting's peak over the pure torque's (:func:`beam_torque_curve`).
+
+    Raises
+    ------
+    fem.ConvergenceError
+        The steady state or a phase of the beam network did not converge.
+    """
+    t, stroke = _check_in_operation(design, angle, resonance_options, dynamics=True)
     peak, theta, _ = _mounting_peak(t.recommended)
-    share = max(0.0, peak - _torque_share(curve, theta))
-    return OperatingScale(peak / ref, (peak + (PAD_LOAD_CONCENTRATION - 1) * share) / ref,
-                          t.recommended.mounting, res.stroke_amplitude)
+    sc = _scales(beam_torque_curve(design, angle), peak, theta)
+    return OperatingScale(sc.scale, sc.scale_upper, t.recommended.mounting, stroke)
 
 
 @dataclass(frozen=True, eq=False)
@@ -268,13 +297,7 @@ def pad_load_case(design: PivotDesign, angle: float,
     fem.ConvergenceError
         The steady state or a phase of the beam network did not converge.
     """
-    from flexure.dynamics._resonance import ResonanceOptions, resonance
-
-    ro = replace(resonance_options or ResonanceOptions(), target_amplitude=None)
-    a = analyze(design, BeamModelOptions(), AnalysisOptions(
-        max_rotation=angle, resonant_mass=ro.resonant_mass, resonant_arm=ro.arm,
-        drift=False, n_modes=0))
-    t = transmission_check(design, resonance(a, ro).solution, dynamics=False)
+    t, _ = _check_in_operation(design, angle, resonance_options, dynamics=False)
     r = t.recommended.response
     i = r.worst_phase
     return PadLoadCase(angle, float(r.angle[i]), r.force[i].copy(), r.moment[i].copy(),
@@ -298,8 +321,5 @@ def pad_load_factor(design: PivotDesign, case: PadLoadCase) -> float:
     resp = operating_response(design, [case.theta], case.force[None, :],
                               case.moment[None, :], options=CHECK_OPTIONS,
                               model_options=CHECK_MODEL)
-    curve = beam_torque_curve(design, case.angle)
-    ref = float(np.max(curve[1]))
-    peak = resp.peak_stress
-    share = max(0.0, peak - _torque_share(curve, case.theta))
-    return max(1.0, (peak + (PAD_LOAD_CONCENTRATION - 1) * share) / ref)
+    sc = _scales(beam_torque_curve(design, case.angle), resp.peak_stress, case.theta)
+    return max(1.0, sc.scale_upper)

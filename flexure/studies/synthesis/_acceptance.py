@@ -176,7 +176,8 @@ def _operating_check(design: PivotDesign, target: SynthesisTarget, upper: float
     except _ERRORS as exc:
         return AcceptanceCheck(name, False, None, f"not computed: {exc}",
                                "beam network under the operating loads"), math.nan
-    value = upper * max(1.0, op.scale_upper)
+    scale = max(1.0, op.scale_upper)
+    value = upper * scale
     return AcceptanceCheck(
         name, bool(value <= target.allowable_stress), value,
         f"upper bound {value / 1e6:.4g} MPa vs allowable "
@@ -185,7 +186,7 @@ def _operating_check(design: PivotDesign, target: SynthesisTarget, upper: float
         f"under the operating loads ({op.mounting}, stroke "
         f"+-{math.degrees(op.stroke_amplitude):.4g} deg), its pad loads' share "
         f"{PAD_LOAD_CONCENTRATION:g} x as concentrated, over its peak under the pure torque "
-        "(at least 1: the pure torque is a load case too)"), max(1.0, op.scale_upper)
+        "(at least 1: the pure torque is a load case too)"), scale
 
 
 def _solid_check(design: PivotDesign, target: SynthesisTarget, scale: float,
