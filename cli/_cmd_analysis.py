@@ -7,7 +7,12 @@ import dataclasses
 import math
 
 import flexure
-from flexure.cli._common import add_design_arguments, design_from_args
+from flexure.cli._common import (
+    add_design_arguments,
+    add_transmission_arguments,
+    design_from_args,
+    transmission_from_args,
+)
 from flexure.cli._progress import add_quiet_argument, progress_for
 
 __all__ = ["ARGUMENTS"]
@@ -50,14 +55,7 @@ def _report_arguments(p: argparse.ArgumentParser) -> None:
                         "2f, f, f/2 with L/2, L, 2L layers around --fillet-mesh-size and "
                         "--layers) for an uncertainty band and a stress verdict; refused "
                         "before any work if a level would not fit in memory")
-    p.add_argument("--mass", default="2mg", metavar="MASS",
-                   help="resonant mass m_r (default 2mg; ignored with --drive-frequency)")
-    p.add_argument("--arm", default="2.5mm", metavar="LENGTH", help="radius L of m_r")
-    p.add_argument("--z-max", default="0.8mm", metavar="LENGTH",
-                   help="actuator amplitude (default 0.8mm)")
-    p.add_argument("--wing-arm", default="4.4mm", metavar="LENGTH", help="L_w (default 4.4mm)")
-    p.add_argument("--drive-frequency", metavar="FREQ",
-                   help="drive frequency; m_r is then chosen to resonate there")
+    add_transmission_arguments(p)
     p.add_argument("--tolerance", metavar="SPEC",
                    help="manufacturing tolerances (1 sigma) to propagate, e.g. "
                         "kerf=5um,thickness=2um,youngs_modulus=10GPa")
@@ -134,14 +132,7 @@ def _report(args: argparse.Namespace) -> int:
     design = _with_temper(design_from_args(args), args.temper)
     q = flexure.parse_quantity
     angle = q(args.angle, "angle", field="--angle")
-    ropt = flexure.ResonanceOptions(
-        z_max=q(args.z_max, "length", field="--z-max"),
-        resonant_mass=q(args.mass, "mass", field="--mass"),
-        arm=q(args.arm, "length", field="--arm"),
-        wing_arm=q(args.wing_arm, "length", field="--wing-arm"),
-        drive_frequency=(None if args.drive_frequency is None
-                         else q(args.drive_frequency, "frequency", field="--drive-frequency")),
-    )
+    ropt = transmission_from_args(args)
     aopt = flexure.AnalysisOptions(max_rotation=angle, n_steps=args.steps,
                                    resonant_mass=ropt.resonant_mass, resonant_arm=ropt.arm)
     model = _model_options(args)

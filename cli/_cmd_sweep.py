@@ -22,6 +22,7 @@ from __future__ import annotations
 import argparse
 import dataclasses
 import math
+import shlex
 import sys
 from pathlib import Path
 from typing import Any
@@ -44,7 +45,14 @@ from flexure import (
     sweep,
     synthesize,
 )
-from flexure.cli._common import add_design_arguments, design_from_args, dump_json
+from flexure.cli._common import (
+    TRANSMISSION_DEFAULTS,
+    add_design_arguments,
+    add_transmission_arguments,
+    design_from_args,
+    dump_json,
+    transmission_from_args,
+)
 from flexure.cli._progress import add_quiet_argument, progress_for
 from flexure.studies.sweeps import MAX_POINTS
 
@@ -126,6 +134,7 @@ def _synthesize_arguments(p: argparse.ArgumentParser) -> None:
                    help="fillet stress the acceptance judges by: plate (fast estimate) or "
                         "solid (also the 3D submodel study of the hot fillets, as "
                         "`report --fillet-model solid`; minutes per candidate)")
+    add_transmission_arguments(p)
     p.add_argument("--calibrate", type=int, default=2, metavar="N",
                    help="combinations calibrated to the plate model (2)")
     p.add_argument("--jobs", type=int, default=1, metavar="N", help="worker processes (1)")
@@ -329,6 +338,7 @@ def _synthesize(args: argparse.Namespace) -> int:
     if args.calibrate < 0:
         raise DesignError(f"--calibrate {args.calibrate}: must be >= 0", field="calibrate")
     max_drift = parse_quantity(args.max_drift, "length", field="--max-drift")
+    transmission = transmission_from_args(args)
     with progress_for(args) as progress:
         result = synthesize(k, angle=angle, max_stress=max_stress, safety=args.safety,
                             strength=args.strength, stiffness=args.measure,
@@ -339,7 +349,7 @@ def _synthesize(args: argparse.Namespace) -> int:
                             templates=templates, fillet_radii=fillets,
                             calibration=CalibrationOptions(combinations=args.calibrate),
                             max_drift=max_drift, fillet_model=args.fillet_model,
-                            progress=progress)
+                            transmission=transmission, progress=progress)
     written: list[Path] = []
     if args.out:
         Path(args.out).mkdir(parents=True, exist_ok=True)
@@ -358,6 +368,10 @@ def _synthesize(args: argparse.Namespace) -> int:
         _print_synthesis(result, args.n_best)
         for path in written:
             print(f"wrote {path}")
+    if result.accepted and args.out and not args.json:
+        print("the report's own check: flexure report "
+              f"{shlex.quote(str(Path(args.out) / 'pivot.toml'))} "
+              + " ".join(_report_flags(args)))
     if unchecked:
         if not args.json:
             print(f"not verified (--verify {args.verify}): the search's best design, not "
@@ -371,6 +385,17 @@ def _synthesize(args: argparse.Namespace) -> int:
             print(f"flexure: error: {exc}", file=sys.stderr)
         return 1
     return 0
+
+
+def _report_flags(args: argparse.Namespace) -> list[str]:
+    """The ``flexure report`` options that judge a synthesised design as the acceptance
+    did: the angle and the transmission options given."""
+    flags = ["--angle", shlex.quote(args.angle)]
+    for option in ("mass", "arm", "z_max", "wing_arm", "drive_frequency"):
+        value = getattr(args, option)
+        if value is not None and value != TRANSMISSION_DEFAULTS.get(option):
+            flags += [f"--{option.replace('_', '-')}", shlex.quote(str(value))]
+    return flags
 
 
 def _print_synthesis(result: SynthesisResult, n_best: int) -> None:

@@ -1,12 +1,16 @@
-"""Synthesis: the smallest serpentine pivots with the paper's k_t and stress limit.
+"""Synthesis: the smallest serpentine pivots with the paper's k_t that pass every verdict.
 
 Run: ``python examples/synthesize_pivot.py [OUT_DIR] [--quick]`` -- searches for
-k_t = 20 uN*m/rad (secant stiffness at 60 deg) with the peak von Mises stress
-at or below 0.8 GPa along the stroke (the paper's limit), prints the ranked
-candidates with their verification by a finer model (the plate model, to
-which the best combinations are calibrated), and writes the best
-one's DXF cut file and design file into OUT_DIR (default ``synthesis-out``).
-``--quick``: only serpentines with 10 beams per branch.
+k_t = 20 uN*m/rad (secant stiffness at the stroke angle) with the peak von Mises
+stress, under the pure torque and under the transmission's operating loads, below
+full-hard 301's fatigue strength (552 MPa, the default limit), prints the ranked
+candidates with their verification by a finer model (the plate model, to which the
+best combinations are calibrated), and writes the accepted one's DXF cut file and
+design file into OUT_DIR (default ``synthesis-out``).  The stroke is +-40 deg
+(actuator amplitude 0.55 mm): under the paper's +-60 deg no serpentine of its template
+gets below the fatigue strength (README).
+``--quick``: only serpentines with 10 beams per branch, the paper's 0.8 GPa limit and a
+beam-model verification (nothing accepted: the search's best, not checked at the fillets).
 """
 
 from __future__ import annotations
@@ -20,11 +24,13 @@ import flexure
 
 
 def main(out: Path, quick: bool = False) -> None:
-    kwargs: dict[str, Any] = {}
+    kwargs: dict[str, Any] = {
+        "angle": math.radians(40), "transmission": flexure.ResonanceOptions(z_max=0.55e-3)}
     if quick:
-        kwargs = {"families": ("serpentine",), "beams": (10,), "n_best": 1,
+        kwargs = {"angle": math.radians(60), "max_stress": 0.8e9,
+                  "families": ("serpentine",), "beams": (10,), "n_best": 1,
                   "verify": "beam"}
-    result = flexure.synthesize(20e-6, angle=math.radians(60), max_stress=0.8e9, **kwargs)
+    result = flexure.synthesize(20e-6, **kwargs)
     for i, c in enumerate(result.candidates[:5]):
         v = c.verification
         check = "" if v is None else f"; {v.model}: k_t {v.stiffness_error:+.2%}"
@@ -38,7 +44,7 @@ def main(out: Path, quick: bool = False) -> None:
     best = result.best if not quick else result.best_feasible
     paper = flexure.summarize(flexure.bhushan_tomlin()).footprint
     print(f"best footprint {best.area * 1e6:.3g} mm^2 vs the paper's pivot "
-          f"{paper[0] * paper[1] * 1e6:.3g} mm^2 (0.45 GPa in the beam model, 0.78 GPa at "
+          f"{paper[0] * paper[1] * 1e6:.3g} mm^2 (0.45 GPa in the beam model, 0.80 GPa at "
           "its fillets in the plate model)")
     for path in result.export(out, formats=["dxf"], candidate=best):
         print(f"wrote {path}")

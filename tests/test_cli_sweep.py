@@ -97,7 +97,7 @@ def test_synthesize_failed_verification_exits_1_without_cut_files(tmp_path, caps
     # (see tests/flexure/test_synthesis.py), so nothing is offered to cut, but the
     # record of the search is written.
     out = tmp_path / "syn"
-    rc = main(["synthesize", "--stiffness", "20uN*m/rad", "--max-stress", "0.8GPa",
+    rc = main(["synthesize", "--stiffness", "20uN*m/rad", "--angle", "40deg", "--z-max", "0.55mm",
                "--families", "serpentine", "--max-beams", "8", "--candidates", "1",
                "--n-best", "1", "--calibrate", "0", "--out", str(out)])
     captured = capsys.readouterr()
@@ -128,7 +128,33 @@ def test_synthesize_template_and_fillets_are_parsed(tmp_path, monkeypatch) -> No
     assert {k for k in seen["templates"]} == {"serpentine", "serpentine-along"}
     assert seen["templates"]["serpentine"].gap == pytest.approx(0.15e-3)
     assert seen["calibration"].combinations == 1
+    # the paper's transmission unless told: report's options, the same defaults
+    paper = flexure.ResonanceOptions()
+    t = seen["transmission"]
+    assert (t.z_max, t.resonant_mass, t.arm, t.wing_arm, t.drive_frequency) == (
+        pytest.approx(paper.z_max), pytest.approx(paper.resonant_mass),
+        pytest.approx(paper.arm), pytest.approx(paper.wing_arm), None)
+    rc = main(["synthesize", "--stiffness", "20uN*m/rad", "--z-max", "0.55mm", "--mass", "3mg",
+               "--arm", "2mm", "--wing-arm", "5mm", "--drive-frequency", "150Hz"])
+    t = seen["transmission"]
+    assert rc == 2 and (t.z_max, t.resonant_mass, t.arm, t.wing_arm, t.drive_frequency) == (
+        pytest.approx(0.55e-3), pytest.approx(3e-6), pytest.approx(2e-3),
+        pytest.approx(5e-3), pytest.approx(150.0))
     assert main(["synthesize", "--stiffness", "20uN*m/rad", "--fillets", "20"]) == 2
+
+
+def test_report_command_of_a_synthesis_carries_its_transmission() -> None:
+    # The line synthesize prints for the report's own check repeats the angle and the
+    # transmission options given (and none left at the paper's defaults).
+    import argparse
+
+    from flexure.cli._cmd_sweep import _report_flags
+
+    args = argparse.Namespace(angle="40deg", mass="2mg", arm="2.5mm", z_max="0.55mm",
+                              wing_arm="4.4mm", drive_frequency=None)
+    assert _report_flags(args) == ["--angle", "40deg", "--z-max", "0.55mm"]
+    args.drive_frequency = "150 Hz"
+    assert _report_flags(args)[-2:] == ["--drive-frequency", "'150 Hz'"]
 
 
 def test_synthesize_rejects_a_sharp_corner_fillet(capsys) -> None:

@@ -85,22 +85,26 @@ def test_readme_cli_tour_runs(tour: tuple[Path, list[tuple[str, int, str]]]) -> 
 @pytest.mark.long
 def test_readme_synthesized_design_meets_its_targets(
         tour: tuple[Path, list[tuple[str, int, str]]]) -> None:
-    # The design the README's synthesize line writes to cut (20 uN m/rad at 60 deg, 1 GPa
-    # under the operating loads of the paper's transmission: 0.8 GPa has no design there)
-    # against models that took no part in its search and calibration, with the tolerances
-    # of tests/flexure/test_synthesis.py::test_plate_verified_design_after_calibration
-    # (the library path of the same synthesis, run with -m slow):
+    # The design the README's synthesize line writes to cut (20 uN m/rad at +-40 deg under
+    # the operating loads of a 0.55 mm actuator amplitude, below full-hard 301's fatigue
+    # strength: under the paper's +-60 deg no design gets there) against models that took
+    # no part in its search and calibration, with the tolerances of
+    # tests/flexure/test_synthesis.py::test_plate_verified_design_after_calibration (the
+    # library path of the same synthesis, run with -m slow):
     import json
 
     from flexure.models._options import SolidModelOptions
-    from flexure.models._stress import judge_below
 
     folder, runs = tour
     line = next(c for c, _, _ in runs if c.startswith("flexure synthesize"))
-    assert "--stiffness '20uN*m/rad'" in line and "--max-stress 1GPa" in line
-    target, limit, angle = 20e-6, 1e9, 60.0
+    assert "--stiffness '20uN*m/rad'" in line and "--angle 40deg" in line
+    assert "--z-max 0.55mm" in line and "--max-stress" not in line
+    target, angle = 20e-6, 40.0
     result = json.loads((folder / "synth" / "synthesis.json").read_text())
     tol = result["target"]["tolerance"]
+    limit = result["target"]["allowable_stress_Pa"]
+    assert limit == pytest.approx(552e6)  # the default: the fatigue strength (materials-301.md)
+    assert result["target"]["transmission"]["z_max_m"] == pytest.approx(0.55e-3)
     best = result["candidates"][result["best"]]
     assert best["accepted"] is True
     design = flexure.load_design(folder / "synth" / "pivot.toml")
@@ -114,18 +118,24 @@ def test_readme_synthesized_design_meets_its_targets(
         max_rotation=math.radians(angle), drift=False, n_modes=0))
     secant = solid.stiffness_linear * beam.stiffness_secant / beam.stiffness_linear
     assert abs(secant / target - 1) <= tol + 0.005
-    # - the report's own checks (issue 11, item 4): its governing stress band below the
-    #   limit, under the operating loads too, the nonlinear beam network's secant k_t
-    #   within the tolerance plus the plate / beam difference on the paper's pivot
-    #   (0.6 %, test_cross_model.py);
-    rep = flexure.report(design)
-    assert rep.stress is not None and judge_below(rep.stress, limit) == "below"
-    assert rep.operating_stress is not None
-    assert judge_below(rep.operating_stress, limit) == "below"
-    assert abs(rep.analysis.stiffness_secant / target - 1) <= tol + 0.01
+    # - the report the tour's next line ran, the way synthesize says to check it: every
+    #   verdict on the design passes (issue 11): its governing stress band (the larger of
+    #   the pure torque and the operating loads) below the limit, yield and fatigue OK
+    #   from the band's upper bound, the nonlinear beam network's secant k_t within the
+    #   tolerance plus the plate / beam difference on the paper's pivot (0.6 %,
+    #   test_cross_model.py), the drift within the default 50 um;
+    check = next(c for c, _, _ in runs if c.startswith("flexure report synth/pivot.toml"))
+    assert "--angle 40deg" in check and "--z-max 0.55mm" in check
+    rep = json.loads((folder / "synth" / "report" / "report.json").read_text())
+    assert rep["peak_von_mises_upper_Pa"] < limit
+    assert rep["peak_stress_load_case"] is not None
+    assert rep["yield_verdict"] == "below" and rep["fatigue_verdict"] == "below"
+    assert rep["stress_operating"], "the operating loads were checked"
+    assert abs(rep["stiffness_secant_Nm_per_rad"] / target - 1) <= tol + 0.01
+    assert rep["axis_drift_m"] is not None and rep["axis_drift_m"] <= 50e-6
     # - the reason for the plate: the beam network, blind to the fillets, reads the peak
-    #   stress far lower than the fillet study (0.45 vs 0.78 GPa on the paper's pivot).
-    assert beam.peak_von_mises < rep.stress.value / 1.2
+    #   stress far lower than the fillet study (0.45 vs 0.80 GPa on the paper's pivot).
+    assert beam.peak_von_mises < rep["peak_von_mises_Pa"] / 1.2
 
 
 def test_readme_test_command_is_the_ci_command() -> None:

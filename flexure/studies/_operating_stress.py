@@ -288,20 +288,25 @@ class PadLoadCase:
 
 def pad_load_case(design: PivotDesign, angle: float,
                   resonance_options: ResonanceOptions | None = None) -> PadLoadCase:
-    """The worst phase of ``design``'s recommended mounting under the quasi-static
-    operating loads (the steps of :func:`operating_load_scale`, without the reduced
-    dynamics).
+    """The worst phase of ``design``'s recommended mounting under its operating loads:
+    the steps of :func:`operating_load_scale`, and of the quasi-static and the reduced
+    dynamics' load histories the one with the larger beam peak (as the report's
+    operating stress takes), so that :func:`pad_load_factor` of ``design`` under its own
+    case is its :attr:`OperatingScale.scale_upper`.
 
     Raises
     ------
     fem.ConvergenceError
         The steady state or a phase of the beam network did not converge.
     """
-    t, _ = _check_in_operation(design, angle, resonance_options, dynamics=False)
-    r = t.recommended.response
+    t, _ = _check_in_operation(design, angle, resonance_options, dynamics=True)
+    m = t.recommended
+    r = m.response
+    if m.dynamic_response is not None and m.dynamic_response.peak_stress > r.peak_stress:
+        r = m.dynamic_response
     i = r.worst_phase
     return PadLoadCase(angle, float(r.angle[i]), r.force[i].copy(), r.moment[i].copy(),
-                       t.recommended.mounting)
+                       m.mounting)
 
 
 def pad_load_factor(design: PivotDesign, case: PadLoadCase) -> float:

@@ -731,6 +731,33 @@ def test_synthesis_acceptance_checks_the_operating_loads_as_the_report(
     assert not check.passed  # 1.07 GPa against 0.8: the paper's pivot is not accepted
 
 
+def test_frozen_pad_load_case_reproduces_the_operating_scale() -> None:
+    # The synthesis scales each design's stress by pad_load_factor under a frozen phase of
+    # the operating loads; under the design's own worst phase that factor must be the
+    # report's upper load scale (operating_load_scale), which takes the larger of the
+    # quasi-static and the reduced-dynamics histories.  Two computations: the transmission
+    # check's peak over all phases, and one phase's loads applied again to the network.
+    # At +-40 deg (actuator 0.55 mm) the reduced dynamics governs the paper's pivot; when
+    # the case held the quasi-static phase only, the factor read 1.35 for the acceptance's
+    # 1.73 on a synthesised design.
+    from flexure.studies._operating_stress import (
+        _check_in_operation,
+        operating_load_scale,
+        pad_load_case,
+        pad_load_factor,
+    )
+
+    design, angle = flexure.bhushan_tomlin(), math.radians(40)
+    transmission = flexure.ResonanceOptions(z_max=0.55e-3)
+    t, _ = _check_in_operation(design, angle, transmission, dynamics=True)
+    m = t.recommended
+    assert m.dynamic_response is not None
+    assert m.dynamic_response.peak_stress > m.response.peak_stress  # the branch under test
+    case = pad_load_case(design, angle, transmission)
+    op = operating_load_scale(design, angle, transmission)
+    assert pad_load_factor(design, case) == pytest.approx(op.scale_upper, rel=1e-6)
+
+
 def test_beam_network_peak_carries_its_discretisation(
         paper_report: flexure.DesignReport) -> None:
     # The beam network's own peak (not judged by: it cannot see the fillets) still states

@@ -213,21 +213,28 @@ def test_synthesis_acceptance_with_the_3d_fillet_check(study) -> None:
     _, whole, _ = study
     d = bending_leaf()
     sub = SubmodelStudyOptions(fillet_mesh_size=10e-6, layers=2, mesh_size=50e-6)
+    # strengths far above any stress here, so that every other check passes
+    strong = dataclasses.replace(d.material, yield_strength=1e11, ultimate_strength=1e11,
+                                 compressive_yield_strength=1e11, fatigue_strength=1e11)
     target = SynthesisTarget(stiffness=1.0, measure="secant", angle=math.radians(60),
                              allowable_stress=1e11, stress_basis="test",
-                             thickness=d.thickness, material=d.material, footprint=None,
+                             thickness=d.thickness, material=strong, footprint=None,
                              tolerance=0.01)
     plate = accept_design(d, target, max_drift=1.0, submodel=sub)
     assert [c.name for c in plate.checks] == ["manufacturable", "stiffness",
                                               "fillet stress",
                                               "stress under the operating loads",
+                                              "yield safety", "fatigue safety",
                                               "axis drift"]
     # a target the design meets (its own k_t at 60 deg), so that the 3D check runs
     target = dataclasses.replace(target, stiffness=plate.stiffness)
     acc = accept_design(d, target, max_drift=1.0, fillet_model="solid", submodel=sub)
-    three_d = acc.checks[-1]
+    three_d, *strengths = acc.checks[-3:]
     assert three_d.name == "fillet stress (3D)" and three_d.passed and acc.passed
+    # the report's yield and fatigue verdicts then on the 3D figure, which governs
+    assert [c.name for c in strengths] == ["yield safety (3D)", "fatigue safety (3D)"]
     assert three_d.value is not None
+    assert strengths[0].value == pytest.approx(1e11 / three_d.value)
     assert acc.operating_scale >= 1
     linear_upper = three_d.value / (acc.stress_ratio * acc.operating_scale)
     assert linear_upper > whole.levels[-1].peak_von_mises

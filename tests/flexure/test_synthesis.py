@@ -96,6 +96,44 @@ def test_bad_targets_raise() -> None:
     assert set(FAMILIES) >= {"serpentine", "leaf-across", "leaf-along"}
 
 
+def test_a_limit_no_accepted_design_can_meet_is_refused_before_any_work() -> None:
+    # Accepted means every verdict of `flexure report` passes, yield and fatigue included
+    # (issue 11): a limit above full-hard 301's fatigue strength (552 MPa, AZoM via
+    # materials-301.md) or design yield (793 MPa, the compressive yield), or a temper
+    # without a fatigue strength, would send the search to designs it must reject.
+    for kwargs, field, text in (
+            ({"max_stress": 0.8e9}, "max_stress", "fatigue strength of AISI 301 stainless "
+             "steel (full-hard), 552 MPa"),
+            ({"safety": 1.0, "strength": "yield"}, "max_stress", "552 MPa"),
+            ({"temper": "1/2-hard"}, "temper", "no fatigue strength")):
+        with pytest.raises(flexure.DesignError) as exc:
+            synthesize(20e-6, families=("serpentine",), beams=(8,), **kwargs)
+        assert exc.value.field == field and text in str(exc.value), str(exc.value)
+        assert "\n" not in str(exc.value)
+    # The same limits are fine where nothing is accepted (verify "beam" / "none"), and
+    # the fatigue strength itself is the default limit.
+    from flexure.studies.synthesis._synthesis import _check_reachable
+
+    _check_reachable(flexure.steel_301("full-hard"), 552e6)
+    _check_reachable(flexure.steel_301("3/4-hard"), 600e6)
+
+
+def test_strength_checks_are_the_reports_verdicts() -> None:
+    # The report's yield / fatigue "OK" is the governing upper bound strictly below the
+    # strength (flexure.models._stress.judge_below); its factor is strength / bound.
+    from flexure.studies.synthesis._acceptance import strength_checks
+
+    m = flexure.steel_301("full-hard")  # design yield 793 MPa, fatigue 552 MPa
+    by = {c.name: c for c in strength_checks(m, 600e6)}
+    assert by["yield safety"].passed and by["yield safety"].value == pytest.approx(793 / 600)
+    assert not by["fatigue safety"].passed
+    assert by["fatigue safety"].value == pytest.approx(552 / 600)
+    assert not any(c.passed for c in strength_checks(m, 793e6))  # at the strength: not OK
+    soft = {c.name: c for c in strength_checks(flexure.steel_301("1/2-hard"), 100e6)}
+    assert soft["yield safety"].passed
+    assert not soft["fatigue safety"].passed and soft["fatigue safety"].value is None
+
+
 def test_fillet_radii_below_the_laser_spot_radius_raise() -> None:
     # A sharp corner (0) has no finite peak stress to verify, and a round spot of
     # min_feature = 25 um cannot cut a corner tighter than its radius, 12.5 um.  Checked
@@ -106,13 +144,12 @@ def test_fillet_radii_below_the_laser_spot_radius_raise() -> None:
 
     for radii in ([0.0], [20e-6, 12e-6]):
         with pytest.raises(flexure.DesignError) as exc:
-            synthesize(20e-6, max_stress=0.8e9, fillet_radii=radii)
+            synthesize(20e-6, fillet_radii=radii)
         assert exc.value.field == "fillet_radii"
         assert "\n" not in str(exc.value) and "12.5 um" in str(exc.value)
     sharp = dataclasses.replace(flexure.bhushan_tomlin(), fillet_radius=0.0)
     with pytest.raises(flexure.DesignError) as exc:
-        synthesize(20e-6, max_stress=0.8e9, templates={"serpentine": sharp},
-                   families=("serpentine",))
+        synthesize(20e-6, templates={"serpentine": sharp}, families=("serpentine",))
     assert exc.value.field == "fillet_radius" and "\n" not in str(exc.value)
     # the limit follows the template's min_feature; the paper's 20 um fillet at 25 um
     # features (and the README's --fillets 20um,35um) pass, as does exactly 12.5 um
@@ -137,12 +174,17 @@ def test_plate_verified_design_after_calibration() -> None:
     # in the plate model, its own verification, and models that took no part in the
     # search agree.  (How the search gets there -- its calibration factors, the number
     # of passes -- moves with every numpy / scipy / triangle release and is not tested.)
-    # 1 GPa: under the operating loads of the paper's transmission 0.8 GPa has no
-    # design in this family (README); the verification below is of the pure torque.
-    target, limit = 20e-6, 1e9
-    result = synthesize(target, angle=math.radians(60), max_stress=limit,
-                        families=("serpentine",), beams=(8,), n_best=1,
-                        calibration=CalibrationOptions(combinations=1))
+    # Accepted means every verdict of the report passes, fatigue included: under the
+    # paper's transmission (+-60 deg) no serpentine of this template gets below full-hard
+    # 301's fatigue strength (README), so the target is a +-40 deg stroke (actuator
+    # amplitude 0.55 mm) at the default limit, that fatigue strength.
+    target, angle = 20e-6, math.radians(40)
+    transmission = flexure.ResonanceOptions(z_max=0.55e-3)
+    result = synthesize(target, angle=angle, families=("serpentine",), beams=(8,), n_best=1,
+                        calibration=CalibrationOptions(combinations=1),
+                        transmission=transmission)
+    limit = result.target.allowable_stress
+    assert limit == pytest.approx(552e6)  # materials-301.md, full hard
     best = result.best
     v = best.verification
     assert v is not None and v.model.startswith("plate"), v
@@ -152,8 +194,8 @@ def test_plate_verified_design_after_calibration() -> None:
     # Re-analysed through the public API in the plate model (a new mesh and solve),
     # the design meets the same targets.
     again = flexure.analyze(best.design, flexure.PlateModelOptions(),
-                            flexure.AnalysisOptions(max_rotation=math.radians(60),
-                                                    drift=False, n_modes=0))
+                            flexure.AnalysisOptions(max_rotation=angle, drift=False,
+                                                    n_modes=0))
     assert abs(again.stiffness_linear / target - 1) <= result.target.tolerance
     assert again.peak_von_mises <= limit
     # An independent model: the linear quadratic-tet solid (h = 50 um, 2 layers), which
@@ -166,7 +208,7 @@ def test_plate_verified_design_after_calibration() -> None:
     # reads the same design's peak stress far lower (0.45 vs 0.78 GPa on the paper's
     # pivot, README), so its stress could not have been trusted.
     beam = flexure.analyze(best.design, options=flexure.AnalysisOptions(
-        max_rotation=math.radians(60), drift=False, n_modes=0))
+        max_rotation=angle, drift=False, n_modes=0))
     assert beam.peak_von_mises < v.peak_von_mises / 1.2
     kf, sf = result.calibration
     d = result.as_dict()
@@ -179,16 +221,21 @@ def test_plate_verified_design_after_calibration() -> None:
     # test_cross_model.py) and an axis drift within the default 50 um.
     from flexure.models._stress import judge_below
 
-    rep = flexure.report(best.design)
+    rep = flexure.report(best.design, options=flexure.AnalysisOptions(max_rotation=angle),
+                         resonance_options=transmission)
     assert rep.stress is not None and judge_below(rep.stress, limit) == "below"
     assert rep.operating_stress is not None  # the operating loads are a load case of it
     assert judge_below(rep.operating_stress, limit) == "below"
     assert abs(rep.analysis.stiffness_secant / target - 1) <= result.target.tolerance + 0.01
     assert rep.analysis.axis_drift is not None and rep.analysis.axis_drift <= 50e-6
+    # ... and the report's yield and fatigue verdicts, on its governing figure, are OK.
+    doc = rep.as_dict()
+    assert doc["yield_verdict"] == "below" and doc["fatigue_verdict"] == "below"
     acc = best.acceptance
     assert acc is not None and acc.passed
     assert {c.name for c in acc.checks} == {"manufacturable", "stiffness", "fillet stress",
-                                           "stress under the operating loads", "axis drift"}
+                                           "stress under the operating loads", "axis drift",
+                                           "yield safety", "fatigue safety"}
 
 
 def test_acceptance_rejects_a_leaf_the_linear_plate_passes() -> None:
@@ -212,8 +259,11 @@ def test_acceptance_rejects_a_leaf_the_linear_plate_passes() -> None:
     failed = {c.name for c in acc.failed}
     # The stress under the operating loads is the fillet stress's bound scaled by at
     # least 1, so it fails with it.
+    # The report's yield and fatigue verdicts fail with them (1.4 GPa against full-hard
+    # 301's 793 MPa design yield and 552 MPa fatigue strength, materials-301.md).
     assert not acc.passed and failed == {"stiffness", "fillet stress", "axis drift",
-                                         "stress under the operating loads"}
+                                         "stress under the operating loads",
+                                         "yield safety", "fatigue safety"}
     stiff = next(c for c in acc.checks if c.name == "stiffness")
     assert stiff.value == pytest.approx(beam.stiffness_secant, rel=0.05)
 
@@ -222,8 +272,11 @@ def test_verification_failure_is_not_a_design() -> None:
     # Without calibration (no combination calibrated) the beam-model optimum goes to
     # the plate verification as it is and fails there (stress margin ~ -29 %): the
     # result must not offer it as the best design.
-    result = synthesize(20e-6, max_stress=0.8e9, families=("serpentine",), beams=(8,),
-                        n_best=1, calibration=CalibrationOptions(combinations=0))
+    # The default limit, full-hard 301's fatigue strength (552 MPa), for the +-40 deg
+    # stroke of test_plate_verified_design_after_calibration.
+    result = synthesize(20e-6, angle=math.radians(40), families=("serpentine",), beams=(8,),
+                        n_best=1, calibration=CalibrationOptions(combinations=0),
+                        transmission=flexure.ResonanceOptions(z_max=0.55e-3))
     c = result.candidates[0]
     assert c.feasible and c.verification is not None and not c.verification.feasible
     assert not c.accepted and not result.accepted

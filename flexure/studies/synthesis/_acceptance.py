@@ -20,6 +20,10 @@ candidate is *accepted* only when the checks of :func:`accept_design` pass
   the paper's) over its peak under the pure torque
   (:func:`flexure.studies._operating_stress.operating_load_scale`, the report's load
   case "operating loads"), at or below the allowable stress;
+* **yield safety** and **fatigue safety** -- the report's yield and fatigue verdicts:
+  the governing upper bound (the larger of the two above) below the material's design
+  yield strength and its fatigue strength.  A material without a fatigue strength
+  fails (the report's verdict would be "unknown", not OK);
 * **axis drift** of the nonlinear beam network along the stroke, at most
   ``max_drift``;
 * **manufacturable** -- the outline builds, and the fillets are at least the laser
@@ -28,16 +32,19 @@ candidate is *accepted* only when the checks of :func:`accept_design` pass
   by), once every check above passed: **fillet stress (3D)** -- the upper bound of the
   3D submodel study of the hot fillets
   (:func:`flexure.models._submodel_study.submodel_stress_study`), scaled like the
-  plate's, at or below the allowable stress.
+  plate's, at or below the allowable stress; and the yield and fatigue verdicts on it
+  (**yield safety (3D)**, **fatigue safety (3D)**), the figure the report then governs by.
 """
 
 from __future__ import annotations
 
 import math
+from dataclasses import replace
 from typing import TYPE_CHECKING
 
 from flexure import fem
 from flexure._errors import FlexureError
+from flexure.design._materials import Material
 from flexure.design._pivots import MIN_FILLET, PivotDesign
 from flexure.design._summary import outline
 from flexure.models._dispatch import analyze
@@ -50,7 +57,7 @@ from flexure.studies.synthesis._results import SynthesisTarget
 if TYPE_CHECKING:
     from flexure.models._submodel_study import SubmodelStudyOptions
 
-__all__ = ["DEFAULT_MAX_DRIFT", "accept_design"]
+__all__ = ["DEFAULT_MAX_DRIFT", "accept_design", "strength_checks"]
 
 #: Largest axis drift along the stroke accepted by default, m (a few per cent of the
 #: paper's 2.5 mm arm; the paper's pivot drifts ~4 um at 60 deg).
@@ -141,6 +148,8 @@ def accept_design(design: PivotDesign, target: SynthesisTarget, *,
         f"stress ratio {scale:.4g} (at least 1)"))
     op_check, op_scale = _operating_check(design, target, upper)
     checks.append(op_check)
+    checks.extend(strength_checks(target.material, upper * max(1.0, op_scale)
+                                  if math.isfinite(op_scale) else upper))
     drift = beam.axis_drift
     if drift is None or not math.isfinite(drift):
         reason = beam.not_computed.get("axis_drift", "not computed")
@@ -154,10 +163,39 @@ def accept_design(design: PivotDesign, target: SynthesisTarget, *,
     torque = plate.stiffness_linear * beam.stiffness_secant / beam.stiffness_linear * angle
     if fillet_model == "solid" and all(c.passed for c in checks):
         # The 3D study under the governing load case, as the report judges it.
-        checks.append(_solid_check(design, target, scale * max(1.0, op_scale), submodel))
+        solid = _solid_check(design, target, scale * max(1.0, op_scale), submodel)
+        checks.append(solid)
+        if solid.value is not None:  # the 3D figure governs, as in the report
+            checks.extend(replace(c, name=f"{c.name} (3D)", source=f"3D: {c.source}")
+                          for c in strength_checks(target.material, solid.value))
     return Acceptance(tuple(checks), stiffness=k, torque=torque, stress_upper=upper,
                       stress_ratio=scale, stress=st, axis_drift=drift,
                       operating_scale=op_scale)
+
+
+def strength_checks(material: Material, governing: float) -> list[AcceptanceCheck]:
+    """The report's yield and fatigue verdicts on the governing upper bound ``governing``
+    (Pa): each passes only when the bound is below the strength (``flexure report``'s
+    "OK"); an unknown strength fails, its verdict being "unknown".  ``value`` is the
+    safety factor, strength / bound."""
+    out = []
+    name = material.name + (f" ({material.temper})" if material.temper else "")
+    for check, strength, what in (
+            ("yield safety", material.design_yield_strength, "design yield strength"),
+            ("fatigue safety", material.fatigue_strength, "fatigue strength")):
+        if strength is None:
+            out.append(AcceptanceCheck(
+                check, False, None, f"{name} has no {what}: the report's verdict on it "
+                "is 'unknown'", "material data"))
+            continue
+        ok = bool(governing < strength)
+        out.append(AcceptanceCheck(
+            check, ok, strength / governing,
+            f"safety factor {strength / governing:.3g} (needs > 1): the governing upper "
+            f"bound {governing / 1e6:.4g} MPa vs the {what} {strength / 1e6:.4g} MPa",
+            f"the larger upper bound of the fillet stress and the stress under the "
+            f"operating loads; {name}"))
+    return out
 
 
 def _operating_check(design: PivotDesign, target: SynthesisTarget, upper: float

@@ -403,17 +403,28 @@ def _calibrate_one(o: SearchOutcome, extra: tuple[SynthesisTarget, CalibrationOp
     start = moved if moved.design is not None and not moved.outline_error else o
     done = polish(start, target, opts, pad_load=pad)
     spent = done.evaluations + 1 + moved.evaluations
-    # The band changes with the design: measured again at the polished design, which is
-    # polished once more if it grew by more than half the stress aim.
+    # The band and the operating loads change with the design: both are measured again at
+    # the polished design, which is polished once more if the band grew by more than half
+    # the stress aim or if, under its own loads' worst phase, it misses the limit (its
+    # stroke, and so its pad loads, differ from the start's).
     d1 = done.outcome.design
     if d1 is not None and done.verification.feasible:
         band1 = band_factor(d1, target0)
+        pad1 = pad_load_of(d1, target0) if pad is not None else None
+        target1 = replace(target0, allowable_stress=target0.allowable_stress / band1)
+        why = []
         if band1 > band * (1 + opts.stress_aim / 2):
-            again = polish(done.outcome, replace(
-                target0, allowable_stress=target0.allowable_stress / band1), opts,
-                pad_load=pad)
+            why.append(f"the band {band1:.4g} (was {band:.4g})")
+        if pad1 is not None:
+            spent += 1
+            if not verify_design(d1, target1, plate=True, pad_load=pad1).feasible:
+                why.append("its own operating loads")
+        if why:
+            again = polish(done.outcome, target1, opts,
+                           pad_load=pad1 if pad1 is not None else pad)
+            spent += again.evaluations
             if again.verification.feasible:
-                return replace(again, evaluations=spent + again.evaluations,
-                               message=again.message + f"; polished again for the band "
-                               f"{band1:.4g} (was {band:.4g})")
+                return replace(again, evaluations=spent,
+                               message=again.message + "; polished again for "
+                               + " and ".join(why))
     return replace(done, evaluations=spent)

@@ -19,10 +19,12 @@ class AcceptanceCheck:
     ----------
     name : str
         ``"stiffness"``, ``"fillet stress"``, ``"stress under the operating loads"``,
-        ``"fillet stress (3D)"``, ``"axis drift"`` or ``"manufacturable"``.
+        ``"fillet stress (3D)"``, ``"yield safety"``, ``"fatigue safety"`` (and
+        their ``" (3D)"`` twins), ``"axis drift"`` or ``"manufacturable"``.
     passed : bool
     value : float or None
-        The checked figure in SI (N*m/rad, Pa, m), None for a yes/no check.
+        The checked figure in SI (N*m/rad, Pa, m; a safety factor for the strengths),
+        None for a yes/no check.
     limit : str
         The criterion, in words with its numbers.
     source : str

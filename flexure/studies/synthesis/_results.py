@@ -61,6 +61,17 @@ class SynthesisTarget:
     transmission: ResonanceOptions | None = None
 
 
+def _transmission_dict(options: ResonanceOptions | None) -> dict[str, Any]:
+    """The transmission of the operating-load check (None: the paper's), JSON-ready."""
+    if options is None:
+        from flexure.dynamics._resonance import ResonanceOptions
+
+        options = ResonanceOptions()
+    return {"z_max_m": options.z_max, "resonant_mass_kg": options.resonant_mass,
+            "arm_m": options.arm, "wing_arm_m": options.wing_arm,
+            "drive_frequency_Hz": options.drive_frequency}
+
+
 @dataclass(frozen=True, eq=False)
 class Verification:
     """A candidate re-analysed with a finer (or different) model.
@@ -297,7 +308,8 @@ class SynthesisResult:
                 "stress_basis": t.stress_basis, "thickness_m": t.thickness,
                 "material": t.material.name, "temper": t.material.temper,
                 "footprint_m": None if t.footprint is None else list(t.footprint),
-                "tolerance": t.tolerance},
+                "tolerance": t.tolerance,
+                "transmission": _transmission_dict(t.transmission)},
             "rank_by": self.rank_by,
             "best": None if not self.accepted else self.candidates.index(self.best),
             "calibration": {"stiffness_factor": self.calibration[0],

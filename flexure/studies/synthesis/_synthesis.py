@@ -117,6 +117,32 @@ def _allowable(material: Material, max_stress: float | None, safety: float | Non
     return value / sf, f"{basis} strength {value / 1e6:.6g} MPa / safety {sf:g}"
 
 
+def _check_reachable(material: Material, allowable: float) -> None:
+    """Raise DesignError (one line) when no design meeting ``allowable`` could be accepted.
+
+    The acceptance requires the report's yield and fatigue verdicts to pass
+    (:func:`~flexure.studies.synthesis._acceptance.strength_checks`): a limit above the
+    design yield or the fatigue strength, or a material without a fatigue strength,
+    would send the search to designs it must then reject."""
+    name = material.name + (f" ({material.temper})" if material.temper else "")
+    if material.fatigue_strength is None:
+        raise DesignError(
+            f"{name} has no fatigue strength, so `flexure report`'s fatigue verdict on any "
+            "design is 'unknown' and the acceptance could pass none: choose a temper with "
+            "fatigue data (full-hard, 3/4-hard), or verify = 'beam' for a design that is "
+            "not accepted", field="temper")
+    for what, strength in (("fatigue strength", material.fatigue_strength),
+                           ("design yield strength", material.design_yield_strength)):
+        if strength is not None and allowable > strength * (1 + 1e-12):
+            raise DesignError(
+                f"max_stress = {allowable / 1e6:.4g} MPa (the stress limit) is above the "
+                f"{what} of {name}, "
+                f"{strength / 1e6:.4g} MPa: an accepted design must pass the report's "
+                f"yield and fatigue verdicts, so ask at most {strength / 1e6:.4g} MPa (the "
+                "default is the fatigue strength, safety 1), or verify = 'beam' for a "
+                "design that is not accepted", field="max_stress")
+
+
 def _smallest_fillet(template: PivotDesign) -> float:
     """Smallest fillet radius the synthesis accepts for ``template``'s cut, m.
 
@@ -424,6 +450,8 @@ def synthesize(target_stiffness: float, *, angle: float = math.radians(60.0),
                               field="footprint")
     mat = material if material is not None else steel_301(temper)
     allow, basis = _allowable(mat, max_stress, safety, strength)
+    if verify == "auto":
+        _check_reachable(mat, allow)
     if transmission is not None:
         from flexure.dynamics._resonance import ResonanceOptions
 
