@@ -8,7 +8,8 @@ beam analysis, the stroke resonance (eq. 1), the operating-load check (both
 mountings), the plate fillet check (one plate analysis and the three-level stress
 study), writing the files with and without the pictures; then the whole
 ``flexure.report`` + ``write_report`` for comparison, and the CLI wall time
-(``python -m flexure report``, a fresh interpreter).
+(``python -m flexure report``, a fresh interpreter; by default with the fillet check in a
+worker process on a 2-core machine, and with ``--jobs 1`` without).
 """
 
 from __future__ import annotations
@@ -67,7 +68,8 @@ def main() -> None:
         t, _ = _best(lambda: flexure.write_report(flexure.report(design),
                                                   os.path.join(tmp, "c")), 1)
         rows.append(("flexure.report + write_report, in process", t))
-        for extra in ([], ["--no-plots"], ["--no-plots", "--no-operating-loads"]):
+        for extra in ([], ["--no-plots"], ["--no-plots", "--no-operating-loads"],
+                      ["--jobs", "1"], ["--jobs", "1", "--no-plots"]):
             cmd = [sys.executable, "-m", "flexure", "report", "--quiet", "--out",
                    os.path.join(tmp, "d"), *extra]
             t1 = time.perf_counter()

@@ -66,6 +66,10 @@ def _report_arguments(p: argparse.ArgumentParser) -> None:
                         "three levels; minutes; states the plate's bias)")
     p.add_argument("--no-fillet-check", action="store_true",
                    help="beam model: skip the plate model's check of the fillet stress (~2 s)")
+    p.add_argument("--jobs", type=int, default=None, metavar="N",
+                   help="processes: with 2 or more the fillet check runs beside the "
+                        "resonance and the operating loads (default: 2 if 2 cores are "
+                        "free to this process, else 1)")
     p.add_argument("--no-plots", action="store_true",
                    help="write no pictures (PNG): the report's numbers and files only")
     p.add_argument("--no-operating-loads", action="store_true",
@@ -128,6 +132,19 @@ def _with_temper(design: flexure.PivotDesign, temper: str | None) -> flexure.Piv
     return dataclasses.replace(design, material=flexure.steel_301(temper))
 
 
+def _jobs(jobs: int | None) -> int:
+    """``--jobs``, checked; default 2 where this process may run on 2 cores, else 1."""
+    if jobs is None:
+        import os
+
+        cores = len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") \
+            else (os.cpu_count() or 1)
+        return 2 if cores >= 2 else 1
+    if jobs < 1:
+        raise flexure.DesignError(f"--jobs {jobs}: must be >= 1", field="jobs")
+    return jobs
+
+
 def _report(args: argparse.Namespace) -> int:
     design = _with_temper(design_from_args(args), args.temper)
     q = flexure.parse_quantity
@@ -143,7 +160,7 @@ def _report(args: argparse.Namespace) -> int:
                              operating_loads=not args.no_operating_loads,
                              solid_study=args.stress_study,
                              fillet_model=args.fillet_model,
-                             progress=progress)
+                             jobs=_jobs(args.jobs), progress=progress)
         if progress is not None:
             progress("writing the report", 0, None)
         written = flexure.write_report(rep, args.out, plots=not args.no_plots)

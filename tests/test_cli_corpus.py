@@ -141,6 +141,7 @@ CORPUS = [
     'pitch --damping-ratio -1',
     'pitch --wing-arm "nan mm"',
     'report --angle 0deg',
+    'report --jobs 0',
     'report --angle=-10deg',
     'report --angle "nan deg"',
     'report --angle "inf deg"',

@@ -121,9 +121,9 @@ def test_readme_synthesized_design_meets_its_targets(
     # - the report the tour's next line ran, the way synthesize says to check it: every
     #   verdict on the design passes (issue 11): its governing stress band (the larger of
     #   the pure torque and the operating loads) below the limit, yield and fatigue OK
-    #   from the band's upper bound, the nonlinear beam network's secant k_t within the
-    #   tolerance plus the plate / beam difference on the paper's pivot (0.6 %,
-    #   test_cross_model.py), the drift within the default 50 um;
+    #   from the band's upper bound, the drift within the default 50 um (the report's k_t
+    #   is its beam network's, which reads this wide-beamed design 3-7 % stiff: it cannot
+    #   see the junctions' compliance; the independent k_t check is the solid's above);
     check = next(c for c, _, _ in runs if c.startswith("flexure report synth/pivot.toml"))
     assert "--angle 40deg" in check and "--z-max 0.55mm" in check
     rep = json.loads((folder / "synth" / "report" / "report.json").read_text())
@@ -131,7 +131,6 @@ def test_readme_synthesized_design_meets_its_targets(
     assert rep["peak_stress_load_case"] is not None
     assert rep["yield_verdict"] == "below" and rep["fatigue_verdict"] == "below"
     assert rep["stress_operating"], "the operating loads were checked"
-    assert abs(rep["stiffness_secant_Nm_per_rad"] / target - 1) <= tol + 0.01
     assert rep["axis_drift_m"] is not None and rep["axis_drift_m"] <= 50e-6
     # - the reason for the plate: the beam network, blind to the fillets, reads the peak
     #   stress far lower than the fillet study (0.45 vs 0.80 GPa on the paper's pivot).

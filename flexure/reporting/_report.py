@@ -15,6 +15,7 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
+from flexure._errors import DesignError
 from flexure._progress import Progress, notify, within
 from flexure._validate import check_choice
 from flexure.design._file import design_to_dict
@@ -568,6 +569,7 @@ def report(design: PivotDesign, model: ModelOptions | None = None,
            solid_study: bool = False,
            fillet_model: str = "plate",
            submodel: SubmodelStudyOptions | None = None,
+           jobs: int = 1,
            progress: Progress | None = None) -> DesignReport:
     """Analyse a design and put it in the paper's transmission.
 
@@ -620,6 +622,10 @@ def report(design: PivotDesign, model: ModelOptions | None = None,
     submodel : SubmodelStudyOptions, optional
         The levels, discs and global solid of that study (defaults: fillet elements r/4,
         r/8, r/16 with 2, 4, 8 layers).
+    jobs : int
+        Processes (>= 1).  With 2 or more, the beam model's plate fillet check (its r/4
+        plate and the refinement study) runs in a worker process while this one runs
+        the resonance and the operating loads: the same computations, the same numbers.
     progress : Progress, optional
         ``progress(stage, done, total)`` through every step: the analysis (stages of
         :func:`flexure.analyze`), ``"stroke model"`` (:func:`resonance`),
@@ -651,30 +657,39 @@ def report(design: PivotDesign, model: ModelOptions | None = None,
 
         for level in solid_study_levels(design, model):  # refuse before the work, not after
             check_model_resources(design, level)
+    if isinstance(jobs, bool) or not isinstance(jobs, int) or jobs < 1:
+        raise DesignError(f"jobs = {jobs!r} must be an integer >= 1", field="jobs")
     analysis = analyze(design, model or BeamModelOptions(), aopt, progress=progress)
-    res = resonance(analysis, ropt, progress=progress) if with_resonance else None
-    transmission = None
-    if res is not None and operating_loads:
-        transmission = transmission_check(design, res.solution, progress=progress)
-    tol = None
-    if tolerances:
-        tol = tolerance_analysis(design, tolerances, model=model, options=aopt,
-                                 resonance_options=ropt, progress=progress)
-    models = compare_models(design, aopt, progress=progress) if compare else None
-    from flexure.models._options import PlateModelOptions
-
-    check = None
-    studies: list[StressEstimate] = []
     check_opt = replace(aopt, drift=False, n_modes=0)
-    if fillet_check and analysis.model == "beam" and design.fillet_radius > 0:
-        if models is None:
-            check = analyze(design, PlateModelOptions(), check_opt,
-                            progress=within(progress, "fillet check"))
-        notify(progress, "fillet check: stress refinement study", 0, None)
-        # The comparison's plate model is the same r / 4 plate analysis: reused.
-        studies.append(fillet_stress_study(
-            design, check_opt, analysis=check if models is None else models.plate))
-    elif analysis.model == "plate" and design.fillet_radius > 0:
+    plate_check = (fillet_check and analysis.model == "beam" and design.fillet_radius > 0)
+    with _Background(jobs > 1 and plate_check and not compare) as background:
+        background.submit(_plate_fillet_check, design, check_opt)
+        res = resonance(analysis, ropt, progress=progress) if with_resonance else None
+        transmission = None
+        if res is not None and operating_loads:
+            transmission = transmission_check(design, res.solution, progress=progress)
+        tol = None
+        if tolerances:
+            tol = tolerance_analysis(design, tolerances, model=model, options=aopt,
+                                     resonance_options=ropt, progress=progress)
+        models = compare_models(design, aopt, progress=progress) if compare else None
+        from flexure.models._options import PlateModelOptions
+
+        check = None
+        studies: list[StressEstimate] = []
+        if plate_check and background.running:
+            notify(progress, "fillet check: plate study (in a worker process)", 0, None)
+            check, study = background.result()
+            studies.append(study)
+        elif plate_check:
+            if models is None:
+                check = analyze(design, PlateModelOptions(), check_opt,
+                                progress=within(progress, "fillet check"))
+            notify(progress, "fillet check: stress refinement study", 0, None)
+            # The comparison's plate model is the same r / 4 plate analysis: reused.
+            studies.append(fillet_stress_study(
+                design, check_opt, analysis=check if models is None else models.plate))
+    if analysis.model == "plate" and design.fillet_radius > 0:
         popt = model if isinstance(model, PlateModelOptions) else PlateModelOptions()
         if popt.refine_fillets:
             notify(progress, "stress refinement study", 0, None)
@@ -731,6 +746,57 @@ def report(design: PivotDesign, model: ModelOptions | None = None,
                         stress_studies=tuple(studies), transmission=transmission,
                         pure_torque_stress=pure, operating_stresses=operating,
                         beam_stress_levels=beam_levels)
+
+
+def _plate_fillet_check(design: PivotDesign, options: AnalysisOptions
+                        ) -> tuple[PivotAnalysis, StressEstimate]:
+    """The beam report's fillet check: the plate at r/4 and the refinement study on it."""
+    from flexure.models._options import PlateModelOptions
+
+    check = analyze(design, PlateModelOptions(), options)
+    return check, fillet_stress_study(design, options, analysis=check)
+
+
+class _Background:
+    """One task in one worker process, if ``enabled`` (else :meth:`submit` does nothing
+    and :attr:`running` is False).  Leaving the block stops the worker if its result was
+    not taken (an error or Ctrl-C in this process: not worth waiting for)."""
+
+    def __init__(self, enabled: bool) -> None:
+        self.enabled = enabled
+        self._pool: Any = None
+        self._future: Any = None
+
+    def __enter__(self) -> _Background:
+        return self
+
+    def submit(self, function: Any, *args: Any) -> None:
+        if not self.enabled:
+            return
+        import concurrent.futures as cf
+
+        from flexure.studies._workers import ignore_interrupt
+
+        self._pool = cf.ProcessPoolExecutor(max_workers=1, initializer=ignore_interrupt)
+        self._future = self._pool.submit(function, *args)
+
+    @property
+    def running(self) -> bool:
+        return self._future is not None
+
+    def result(self) -> Any:
+        out = self._future.result()
+        self._future = None
+        self._pool.shutdown(wait=True)
+        self._pool = None
+        return out
+
+    def __exit__(self, *exc: object) -> None:
+        if self._pool is not None:
+            from flexure.studies._workers import stop_workers
+
+            stop_workers(self._pool)
+            self._pool = None
 
 
 def field_analysis(rep: DesignReport) -> tuple[PivotAnalysis, str] | None:

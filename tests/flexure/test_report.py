@@ -731,6 +731,23 @@ def test_synthesis_acceptance_checks_the_operating_loads_as_the_report(
     assert not check.passed  # 1.07 GPa against 0.8: the paper's pivot is not accepted
 
 
+def test_report_with_a_worker_process_gives_the_same_numbers(
+        paper_report: flexure.DesignReport) -> None:
+    # jobs=2 runs the plate fillet check in a worker process beside the resonance and the
+    # operating loads: the same computations, so the same floats, bit for bit.
+    rep = flexure.report(flexure.bhushan_tomlin(), jobs=2)
+    a, b = paper_report, rep
+    assert a.stress is not None and b.stress is not None
+    assert b.stress.value == a.stress.value and b.stress.upper == a.stress.upper
+    assert b.stress.load_case == a.stress.load_case
+    assert [lv.peak_von_mises for lv in b.pure_torque_stress.levels] == \
+        [lv.peak_von_mises for lv in a.pure_torque_stress.levels]
+    assert b.fillet_check is not None and a.fillet_check is not None
+    assert b.fillet_check.stiffness_linear == a.fillet_check.stiffness_linear
+    with pytest.raises(flexure.DesignError, match="jobs"):
+        flexure.report(flexure.bhushan_tomlin(), jobs=0)
+
+
 def test_frozen_pad_load_case_reproduces_the_operating_scale() -> None:
     # The synthesis scales each design's stress by pad_load_factor under a frozen phase of
     # the operating loads; under the design's own worst phase that factor must be the
