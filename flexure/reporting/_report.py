@@ -675,6 +675,22 @@ def report(design: PivotDesign, model: ModelOptions | None = None,
         models = compare_models(design, aopt, progress=progress) if compare else None
         from flexure.models._options import PlateModelOptions
 
+        # The beam network's own peak, with its discretisation (half and twice the
+        # elements per beam along the same path), and the pure torque's beam curve the
+        # operating stress scales by: while the worker, if any, runs the fillet check.
+        beam_levels: tuple[tuple[int, float], ...] = ()
+        if analysis.model == "beam":
+            bm = model if isinstance(model, BeamModelOptions) else BeamModelOptions()
+            e0 = bm.elements_per_beam
+            beam_levels = tuple(
+                (e, analysis.peak_von_mises if e == e0 else
+                 analyze(design, replace(bm, elements_per_beam=e), check_opt).peak_von_mises)
+                for e in sorted({max(1, e0 // 2), e0, 2 * e0}))
+        torque_curve = None
+        if transmission is not None and plate_check:
+            from flexure.studies._operating_stress import beam_torque_curve
+
+            torque_curve = beam_torque_curve(design, analysis.max_rotation)
         check = None
         studies: list[StressEstimate] = []
         if plate_check and background.running:
@@ -708,16 +724,7 @@ def report(design: PivotDesign, model: ModelOptions | None = None,
         studies.append(submodel_stress_study(
             design, check_opt, sub_opt, max_dof=max_dof,
             progress=within(progress, "fillet check")))
-    beam_levels: tuple[tuple[int, float], ...] = ()
     if analysis.model == "beam":
-        # The beam network's own peak, with its discretisation: half and twice the
-        # elements per beam along the same path.
-        bm = model if isinstance(model, BeamModelOptions) else BeamModelOptions()
-        e0 = bm.elements_per_beam
-        beam_levels = tuple(
-            (e, analysis.peak_von_mises if e == e0 else
-             analyze(design, replace(bm, elements_per_beam=e), check_opt).peak_von_mises)
-            for e in sorted({max(1, e0 // 2), e0, 2 * e0}))
         # The studies are linear (plate, --compare's solid, the submodels): judged at the
         # design angle with the nonlinear beam network's stress ratio where it differs
         # by > 1 %.
@@ -735,7 +742,8 @@ def report(design: PivotDesign, model: ModelOptions | None = None,
         from flexure.studies._operating_stress import operating_stresses, recommended
 
         notify(progress, "stress under the operating loads", 0, None)
-        operating = operating_stresses(pure, design, analysis.max_rotation, transmission)
+        operating = operating_stresses(pure, design, analysis.max_rotation, transmission,
+                                       torque_curve=torque_curve)
         best = recommended(operating, transmission)
         if best.upper > pure.upper:
             stress = best
@@ -757,17 +765,33 @@ def _plate_fillet_check(design: PivotDesign, options: AnalysisOptions
     return check, fillet_stress_study(design, options, analysis=check)
 
 
+def _one_blas_thread(function: Any, *args: Any) -> Any:
+    """``function(*args)`` with the BLAS libraries limited to one thread (the worker's
+    half of :class:`_Background`)."""
+    from threadpoolctl import threadpool_limits
+
+    with threadpool_limits(1):
+        return function(*args)
+
+
 class _Background:
     """One task in one worker process, if ``enabled`` (else :meth:`submit` does nothing
-    and :attr:`running` is False).  Leaving the block stops the worker if its result was
-    not taken (an error or Ctrl-C in this process: not worth waiting for)."""
+    and :attr:`running` is False).  While the block runs, this process and the worker
+    each use one BLAS thread: two processes of two BLAS threads each on two cores cost
+    more than they gain (bench/RESULTS.md).  Leaving the block stops the worker if its
+    result was not taken (an error or Ctrl-C in this process: not worth waiting for)."""
 
     def __init__(self, enabled: bool) -> None:
         self.enabled = enabled
         self._pool: Any = None
         self._future: Any = None
+        self._limits: Any = None
 
     def __enter__(self) -> _Background:
+        if self.enabled:
+            from threadpoolctl import threadpool_limits
+
+            self._limits = threadpool_limits(1)
         return self
 
     def submit(self, function: Any, *args: Any) -> None:
@@ -778,7 +802,7 @@ class _Background:
         from flexure.studies._workers import ignore_interrupt
 
         self._pool = cf.ProcessPoolExecutor(max_workers=1, initializer=ignore_interrupt)
-        self._future = self._pool.submit(function, *args)
+        self._future = self._pool.submit(_one_blas_thread, function, *args)
 
     @property
     def running(self) -> bool:
@@ -797,6 +821,9 @@ class _Background:
 
             stop_workers(self._pool)
             self._pool = None
+        if self._limits is not None:
+            self._limits.restore_original_limits()
+            self._limits = None
 
 
 def field_analysis(rep: DesignReport) -> tuple[PivotAnalysis, str] | None:

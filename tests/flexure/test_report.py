@@ -734,16 +734,20 @@ def test_synthesis_acceptance_checks_the_operating_loads_as_the_report(
 def test_report_with_a_worker_process_gives_the_same_numbers(
         paper_report: flexure.DesignReport) -> None:
     # jobs=2 runs the plate fillet check in a worker process beside the resonance and the
-    # operating loads: the same computations, so the same floats, bit for bit.
+    # operating loads: the same computations, each process with one BLAS thread instead of
+    # two, which changes the order of a few floating-point sums (the last digit, ~1e-16).
     rep = flexure.report(flexure.bhushan_tomlin(), jobs=2)
     a, b = paper_report, rep
     assert a.stress is not None and b.stress is not None
-    assert b.stress.value == a.stress.value and b.stress.upper == a.stress.upper
+    assert a.pure_torque_stress is not None and b.pure_torque_stress is not None
+    assert b.stress.value == pytest.approx(a.stress.value, rel=1e-12)
+    assert b.stress.upper == pytest.approx(a.stress.upper, rel=1e-12)
     assert b.stress.load_case == a.stress.load_case
-    assert [lv.peak_von_mises for lv in b.pure_torque_stress.levels] == \
-        [lv.peak_von_mises for lv in a.pure_torque_stress.levels]
+    assert [lv.peak_von_mises for lv in b.pure_torque_stress.levels] == pytest.approx(
+        [lv.peak_von_mises for lv in a.pure_torque_stress.levels], rel=1e-12)
     assert b.fillet_check is not None and a.fillet_check is not None
-    assert b.fillet_check.stiffness_linear == a.fillet_check.stiffness_linear
+    assert b.fillet_check.stiffness_linear == pytest.approx(a.fillet_check.stiffness_linear,
+                                                            rel=1e-12)
     with pytest.raises(flexure.DesignError, match="jobs"):
         flexure.report(flexure.bhushan_tomlin(), jobs=0)
 
