@@ -172,6 +172,14 @@ def _report(args: argparse.Namespace) -> int:
     a, r = rep.analysis, rep.resonance
     print(f"{design.kind} pivot, {a.model} model, to {math.degrees(a.max_rotation):.4g} deg")
     print(f"  k_t (linear)        {a.stiffness_linear * 1e6:.4g} uN*m/rad")
+    gap = rep.plate_stiffness_gap
+    if gap is not None and rep.fillet_check is not None:
+        from flexure.reporting._report import STIFFNESS_MODEL_GAP
+
+        print(f"  k_t (plate check)   {rep.fillet_check.stiffness_linear * 1e6:.4g} uN*m/rad "
+              f"({gap:+.1%} from the beam network"
+              + ("; its k_t, torque and stroke are off by about that much)"
+                 if abs(gap) > STIFFNESS_MODEL_GAP else ")"))
     print(f"  torque at max       {a.torque_at_max * 1e6:.4g} uN*m")
     st = rep.stress
     change = rep.beam_stress_change

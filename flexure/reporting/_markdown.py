@@ -16,6 +16,7 @@ from flexure.models._stress import (
 )
 from flexure.reporting._report import (
     SHARP_CORNERS_NOTE,
+    STIFFNESS_MODEL_GAP,
     DesignReport,
     estimate_qualifier,
     field_analysis,
@@ -195,6 +196,21 @@ def _operating_text(rep: DesignReport, pictures: Sequence[str] = ()) -> list[str
     return lines
 
 
+def _plate_stiffness(rep: DesignReport) -> list[str]:
+    """The Verdict's line on the plate's k_t beside the beam network's."""
+    gap = rep.plate_stiffness_gap
+    if gap is None:
+        return []
+    assert rep.fillet_check is not None
+    line = (f"- The fillet check's plate model (junctions and pads resolved, linear) reads "
+            f"k_t = {_f(rep.fillet_check.stiffness_linear, 1e6)} uN*m/rad, {gap:+.1%} from "
+            "the beam network's")
+    if abs(gap) > STIFFNESS_MODEL_GAP:
+        line += (": **the beam network's k_t, torque and stroke (which use it) are off by "
+                 "about that much for this design**")
+    return [line + "."]
+
+
 def _stress_verdict(rep: DesignReport) -> list[str]:
     """The Verdict's stress bullets: the governing study's band and the rule's verdicts."""
     a, m, st = rep.analysis, rep.design.material, rep.stress
@@ -348,6 +364,7 @@ def markdown(rep: DesignReport, pictures: Sequence[str] = (), *,
     lines += [
         f"- Stiffness k_t = **{_f(a.stiffness_linear, 1e6)} uN*m/rad** (linear), torque at "
         f"{deg:.4g} deg = **{_f(a.torque_at_max, 1e6)} uN*m**.",
+        *_plate_stiffness(rep),
         *_stress_verdict(rep),
     ]
     sharp = sharp_corners(d)

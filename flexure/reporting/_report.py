@@ -50,7 +50,7 @@ if TYPE_CHECKING:
     from flexure.models._submodel_study import SubmodelStudyOptions
 
 __all__ = ["FILLET_MODELS", "PAPER_CLAIMS", "PLATE_ESTIMATE", "PURE_TORQUE_ONLY",
-           "SHARP_CORNERS_NOTE",
+           "SHARP_CORNERS_NOTE", "STIFFNESS_MODEL_GAP",
            "DesignReport", "ModelComparison", "PaperClaim", "compare_models",
            "estimate_qualifier", "field_analysis", "load_qualifier", "report", "sharp_corners",
            "stress_source", "versions"]
@@ -278,6 +278,17 @@ class DesignReport:
         return max(abs(p / ref - 1) for p in peaks)
 
     @property
+    def plate_stiffness_gap(self) -> float | None:
+        """The fillet check's plate k_t over the beam network's, less 1 (linear k_t;
+        None without a plate fillet check beside a beam analysis).  The plate resolves
+        the junctions and pads the network models as rigid joints; beyond
+        :data:`STIFFNESS_MODEL_GAP` the report says the network's k_t is off."""
+        c = self.fillet_check
+        if c is None or self.analysis.model != "beam":
+            return None
+        return c.stiffness_linear / self.analysis.stiffness_linear - 1
+
+    @property
     def operating_stress(self) -> StressEstimate | None:
         """The recommended mounting's of :attr:`operating_stresses` (None without)."""
         if self.transmission is None or not self.operating_stresses:
@@ -424,6 +435,7 @@ class DesignReport:
             "model_comparison": None if self.models is None else self.models.rows(a),
             "fillet_check": None if self.fillet_check is None else {
                 "model": self.fillet_check.model,
+                "stiffness_change_from_beam": self.plate_stiffness_gap,
                 "mesh": self.fillet_check.details.get("mesh"),
                 "stiffness_linear_Nm_per_rad": self.fillet_check.stiffness_linear,
                 "peak_von_mises_Pa": self.fillet_check.peak_von_mises,
@@ -466,6 +478,9 @@ def estimate_qualifier(stress: StressEstimate | None) -> str:
     return f" ({PLATE_ESTIMATE})" if stress is not None and stress.model == "plate" else ""
 
 
+#: The beam network / plate k_t difference beyond which the report says the network's
+#: k_t (and the torque and stroke that use it) is off for the design.
+STIFFNESS_MODEL_GAP = 0.02
 #: Said of a stress verdict when the operating loads were not checked.
 PURE_TORQUE_ONLY = "pure torque only: the operating loads not checked"
 

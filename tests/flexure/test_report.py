@@ -752,6 +752,38 @@ def test_report_with_a_worker_process_gives_the_same_numbers(
         flexure.report(flexure.bhushan_tomlin(), jobs=0)
 
 
+def test_report_states_the_plate_k_t_beside_the_beam_network(
+        paper_report: flexure.DesignReport) -> None:
+    # The beam network models the junctions as rigid joints.  On the paper's pivot its k_t
+    # is within 2 % of the plate's (0.6 %, test_cross_model.py): stated, no warning.
+    import dataclasses
+
+    from flexure.reporting._markdown import markdown
+
+    gap = paper_report.plate_stiffness_gap
+    assert gap is not None and abs(gap) < 0.02
+    text = markdown(paper_report)
+    assert "The fillet check's plate model" in text and "are off by" not in text
+    assert json.loads(report_json(paper_report))["fillet_check"][
+        "stiffness_change_from_beam"] == pytest.approx(gap)
+    # A wide-beamed design the synthesis accepted (+-40 deg, README): beams 217 um wide
+    # and connectors 510 um long.  The linear TetP2 solid (50 um, 2 layers), a model
+    # independent of both, sides with the plate (within 1.5 %), and the beam network
+    # reads > 3 % stiff: the report says its k_t is off.
+    wide = dataclasses.replace(flexure.bhushan_tomlin(), beam_length=2.1532e-3,
+                               beam_width=217.3e-6, connector_length=510.1e-6)
+    rep = flexure.report(wide, with_resonance=False, options=flexure.AnalysisOptions(
+        max_rotation=math.radians(40), n_modes=0))
+    gap = rep.plate_stiffness_gap
+    assert gap is not None and gap < -0.03
+    assert rep.fillet_check is not None
+    solid = flexure.analyze(wide, flexure.SolidModelOptions(nonlinear=False, mesh_size=50e-6),
+                            flexure.AnalysisOptions(drift=False, n_modes=0, n_steps=2))
+    assert solid.stiffness_linear == pytest.approx(rep.fillet_check.stiffness_linear,
+                                                   rel=0.015)
+    assert "are off by about that much for this design" in markdown(rep)
+
+
 def test_frozen_pad_load_case_reproduces_the_operating_scale() -> None:
     # The synthesis scales each design's stress by pad_load_factor under a frozen phase of
     # the operating loads; under the design's own worst phase that factor must be the
