@@ -15,7 +15,7 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from flexure._errors import DesignError
+from flexure._errors import DesignError, FlexureError
 from flexure._progress import Progress, notify, within
 from flexure._validate import check_choice
 from flexure.design._file import design_to_dict
@@ -824,7 +824,14 @@ class _Background:
         return self._future is not None
 
     def result(self) -> Any:
-        out = self._future.result()
+        from concurrent.futures.process import BrokenProcessPool
+
+        try:
+            out = self._future.result()
+        except BrokenProcessPool as exc:
+            raise FlexureError("the worker process of the fillet check ended abruptly "
+                               f"(killed, or out of memory?): {exc}; run with jobs = 1 "
+                               "(--jobs 1) to keep it in this process") from exc
         self._future = None
         self._pool.shutdown(wait=True)
         self._pool = None

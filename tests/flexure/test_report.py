@@ -784,6 +784,23 @@ def test_report_states_the_plate_k_t_beside_the_beam_network(
     assert "are off by about that much for this design" in markdown(rep)
 
 
+def _worker_dies(*_args: object) -> None:
+    import os
+
+    os._exit(3)
+
+
+def test_a_worker_that_dies_is_an_error_not_a_number(monkeypatch) -> None:
+    # A fillet check whose worker process is killed (the OOM killer, a signal) must end the
+    # report with one clear error, never a report without its fillet stress.
+    import flexure.reporting._report as report_module
+
+    monkeypatch.setattr(report_module, "_plate_fillet_check", _worker_dies)
+    with pytest.raises(flexure.FlexureError, match="ended abruptly"):
+        flexure.report(flexure.bhushan_tomlin(), with_resonance=False, jobs=2,
+                       options=flexure.AnalysisOptions(n_modes=0, drift=False))
+
+
 def test_frozen_pad_load_case_reproduces_the_operating_scale() -> None:
     # The synthesis scales each design's stress by pad_load_factor under a frozen phase of
     # the operating loads; under the design's own worst phase that factor must be the
