@@ -9,8 +9,8 @@ from typing import Any
 import flexure
 from flexure import json_ready
 
-__all__ = ["TRANSMISSION_DEFAULTS", "add_design_arguments", "add_transmission_arguments", "design_from_args",
-           "dump_json", "transmission_from_args"]
+__all__ = ["TRANSMISSION_DEFAULTS", "add_design_arguments", "add_transmission_arguments",
+           "design_from_args", "dump_json", "transmission_from_args"]
 
 DEFAULT_PRESET = "bhushan-tomlin"
 #: Defaults of the transmission options (the paper's set-up), as typed on the command line.
