@@ -389,8 +389,10 @@ def _synthesize(args: argparse.Namespace) -> int:
 
 def _report_flags(args: argparse.Namespace) -> list[str]:
     """The ``flexure report`` options that judge a synthesised design as the acceptance
-    did: the angle and the transmission options given."""
+    did: the angle, the transmission options given and the fillet model."""
     flags = ["--angle", shlex.quote(args.angle)]
+    if getattr(args, "fillet_model", "plate") != "plate":
+        flags += ["--fillet-model", shlex.quote(args.fillet_model)]
     for option in ("mass", "arm", "z_max", "wing_arm", "drive_frequency"):
         value = getattr(args, option)
         if value is not None and value != TRANSMISSION_DEFAULTS.get(option):

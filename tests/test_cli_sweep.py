@@ -155,6 +155,9 @@ def test_report_command_of_a_synthesis_carries_its_transmission() -> None:
     assert _report_flags(args) == ["--angle", "40deg", "--z-max", "0.55mm"]
     args.drive_frequency = "150 Hz"
     assert _report_flags(args)[-2:] == ["--drive-frequency", "'150 Hz'"]
+    # the 3D acceptance is the report's --fillet-model solid
+    args.fillet_model = "solid"
+    assert _report_flags(args)[2:4] == ["--fillet-model", "solid"]
 
 
 def test_synthesize_rejects_a_sharp_corner_fillet(capsys) -> None:
