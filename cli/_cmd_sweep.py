@@ -391,7 +391,7 @@ def _report_flags(args: argparse.Namespace) -> list[str]:
     """The ``flexure report`` options that judge a synthesised design as the acceptance
     did: the angle, the transmission options given and the fillet model."""
     flags = ["--angle", shlex.quote(args.angle)]
-    if getattr(args, "fillet_model", "plate") != "plate":
+    if args.fillet_model != "plate":
         flags += ["--fillet-model", shlex.quote(args.fillet_model)]
     for option in ("mass", "arm", "z_max", "wing_arm", "drive_frequency"):
         value = getattr(args, option)

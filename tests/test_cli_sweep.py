@@ -151,7 +151,7 @@ def test_report_command_of_a_synthesis_carries_its_transmission() -> None:
     from flexure.cli._cmd_sweep import _report_flags
 
     args = argparse.Namespace(angle="40deg", mass="2mg", arm="2.5mm", z_max="0.55mm",
-                              wing_arm="4.4mm", drive_frequency=None)
+                              wing_arm="4.4mm", drive_frequency=None, fillet_model="plate")
     assert _report_flags(args) == ["--angle", "40deg", "--z-max", "0.55mm"]
     args.drive_frequency = "150 Hz"
     assert _report_flags(args)[-2:] == ["--drive-frequency", "'150 Hz'"]

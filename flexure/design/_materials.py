@@ -98,6 +98,11 @@ class Material:
         }
 
     @property
+    def label(self) -> str:
+        """The name with the temper, if any: ``"AISI 301 stainless steel (full-hard)"``."""
+        return self.name + (f" ({self.temper})" if self.temper else "")
+
+    @property
     def design_yield_strength(self) -> float | None:
         """Yield strength used against von Mises stress, Pa.
 

@@ -640,7 +640,8 @@ def report(design: PivotDesign, model: ModelOptions | None = None,
     jobs : int
         Processes (>= 1).  With 2 or more, the beam model's plate fillet check (its r/4
         plate and the refinement study) runs in a worker process while this one runs
-        the resonance and the operating loads: the same computations, the same numbers.
+        the resonance and the operating loads: the same computations, each process on
+        one BLAS thread, so the numbers agree with ``jobs=1`` to rounding.
     progress : Progress, optional
         ``progress(stage, done, total)`` through every step: the analysis (stages of
         :func:`flexure.analyze`), ``"stroke model"`` (:func:`resonance`),
@@ -712,14 +713,14 @@ def report(design: PivotDesign, model: ModelOptions | None = None,
             notify(progress, "fillet check: plate study (in a worker process)", 0, None)
             check, study = background.result()
             studies.append(study)
+        elif plate_check and models is None:
+            check, study = _plate_fillet_check(design, check_opt, progress)
+            studies.append(study)
         elif plate_check:
-            if models is None:
-                check = analyze(design, PlateModelOptions(), check_opt,
-                                progress=within(progress, "fillet check"))
+            assert models is not None
             notify(progress, "fillet check: stress refinement study", 0, None)
             # The comparison's plate model is the same r / 4 plate analysis: reused.
-            studies.append(fillet_stress_study(
-                design, check_opt, analysis=check if models is None else models.plate))
+            studies.append(fillet_stress_study(design, check_opt, analysis=models.plate))
     if analysis.model == "plate" and design.fillet_radius > 0:
         popt = model if isinstance(model, PlateModelOptions) else PlateModelOptions()
         if popt.refine_fillets:
@@ -771,12 +772,16 @@ def report(design: PivotDesign, model: ModelOptions | None = None,
                         beam_stress_levels=beam_levels)
 
 
-def _plate_fillet_check(design: PivotDesign, options: AnalysisOptions
+def _plate_fillet_check(design: PivotDesign, options: AnalysisOptions,
+                        progress: Progress | None = None
                         ) -> tuple[PivotAnalysis, StressEstimate]:
-    """The beam report's fillet check: the plate at r/4 and the refinement study on it."""
+    """The beam report's fillet check: the plate at r/4 and the refinement study on it
+    (in this process or in the worker, which reports no progress)."""
     from flexure.models._options import PlateModelOptions
 
-    check = analyze(design, PlateModelOptions(), options)
+    check = analyze(design, PlateModelOptions(), options,
+                    progress=within(progress, "fillet check"))
+    notify(progress, "fillet check: stress refinement study", 0, None)
     return check, fillet_stress_study(design, options, analysis=check)
 
 

@@ -148,8 +148,9 @@ def accept_design(design: PivotDesign, target: SynthesisTarget, *,
         f"stress ratio {scale:.4g} (at least 1)"))
     op_check, op_scale = _operating_check(design, target, upper)
     checks.append(op_check)
-    checks.extend(strength_checks(target.material, upper * max(1.0, op_scale)
-                                  if math.isfinite(op_scale) else upper))
+    # the governing upper bound: the operating loads' (scaled by at least 1), if computed
+    checks.extend(strength_checks(target.material, upper if op_check.value is None
+                                  else op_check.value))
     drift = beam.axis_drift
     if drift is None or not math.isfinite(drift):
         reason = beam.not_computed.get("axis_drift", "not computed")
@@ -163,7 +164,7 @@ def accept_design(design: PivotDesign, target: SynthesisTarget, *,
     torque = plate.stiffness_linear * beam.stiffness_secant / beam.stiffness_linear * angle
     if fillet_model == "solid" and all(c.passed for c in checks):
         # The 3D study under the governing load case, as the report judges it.
-        solid = _solid_check(design, target, scale * max(1.0, op_scale), submodel)
+        solid = _solid_check(design, target, scale * op_scale, submodel)
         checks.append(solid)
         if solid.value is not None:  # the 3D figure governs, as in the report
             checks.extend(replace(c, name=f"{c.name} (3D)", source=f"3D: {c.source}")
@@ -179,7 +180,7 @@ def strength_checks(material: Material, governing: float) -> list[AcceptanceChec
     "OK"); an unknown strength fails, its verdict being "unknown".  ``value`` is the
     safety factor, strength / bound."""
     out = []
-    name = material.name + (f" ({material.temper})" if material.temper else "")
+    name = material.label
     for check, strength, what in (
             ("yield safety", material.design_yield_strength, "design yield strength"),
             ("fatigue safety", material.fatigue_strength, "fatigue strength")):

@@ -124,7 +124,7 @@ def _check_reachable(material: Material, allowable: float) -> None:
     (:func:`~flexure.studies.synthesis._acceptance.strength_checks`): a limit above the
     design yield or the fatigue strength, or a material without a fatigue strength,
     would send the search to designs it must then reject."""
-    name = material.name + (f" ({material.temper})" if material.temper else "")
+    name = material.label
     if material.fatigue_strength is None:
         raise DesignError(
             f"{name} has no fatigue strength, so `flexure report`'s fatigue verdict on any "
