@@ -20,6 +20,11 @@ concentration of the pad loads' share (operating less pure torque, in each model
 the pure torque's: what ``PAD_LOAD_CONCENTRATION`` bounds.
 
     python bench/bench_operating_scf.py --fillet 10e-6 --layers 2
+    python bench/bench_operating_scf.py --design synth/pivot.toml --angle 40 --z-max 0.55e-3
+
+With ``--design`` (a design file) and ``--angle``/``--z-max``, another design in its own
+transmission; its phase is that of the larger of the quasi-static and reduced-dynamics
+load histories, the one the report's operating stress takes.
 """
 
 from __future__ import annotations
@@ -27,6 +32,7 @@ from __future__ import annotations
 import argparse
 import math
 import time
+from dataclasses import replace
 
 import numpy as np
 
@@ -36,6 +42,7 @@ from flexure.dynamics._resonance import ResonanceOptions, resonance
 from flexure.models._beam_model import build_beam_model
 from flexure.models._continuum import fem_material, free_cell_average, prepare_mesh
 from flexure.models._solid import _tet_volumes, build_solid
+from flexure.studies._operating_stress import _check_in_operation
 from flexure.studies._transmission import CHECK_MODEL, transmission_check
 
 
@@ -51,16 +58,29 @@ def main() -> None:
     ap.add_argument("--fillet", type=float, nargs="+", default=[10e-6],
                     help="fillet element sizes, m")
     ap.add_argument("--layers", type=int, nargs="+", default=[2])
+    ap.add_argument("--design", help="design file (TOML); default the paper's pivot")
+    ap.add_argument("--angle", type=float, default=60.0, help="design angle, deg")
+    ap.add_argument("--z-max", type=float, default=None, help="actuator amplitude, m")
     args = ap.parse_args()
 
-    design = flexure.bhushan_tomlin()
+    design = flexure.load_design(args.design) if args.design else flexure.bhushan_tomlin()
     t0 = time.perf_counter()
-    a = flexure.analyze(design, flexure.BeamModelOptions(),
-                        flexure.AnalysisOptions(drift=False, n_modes=0))
-    res = resonance(a, ResonanceOptions(target_amplitude=None))
-    check = transmission_check(design, res.solution, dynamics=False)
+    ro = ResonanceOptions()
+    if args.z_max is not None:
+        ro = replace(ro, z_max=args.z_max)
+    if args.design is None and args.angle == 60.0 and args.z_max is None:
+        # The paper's pivot as first measured: the quasi-static history.
+        a = flexure.analyze(design, flexure.BeamModelOptions(),
+                            flexure.AnalysisOptions(drift=False, n_modes=0))
+        res = resonance(a, replace(ro, target_amplitude=None))
+        check = transmission_check(design, res.solution, dynamics=False)
+    else:
+        check, _ = _check_in_operation(design, math.radians(args.angle), ro, dynamics=True)
     m = check.recommended
     r = m.response
+    if m.dynamic_response is not None and m.dynamic_response.peak_stress > r.peak_stress:
+        r = m.dynamic_response
+        print("the reduced dynamics' history governs")
     i = r.worst_phase
     theta, d, phi = float(r.angle[i]), r.pad_displacement[i], r.pad_rotation[i]
     print(f"worst phase of {m.mounting}: theta = {math.degrees(theta):.4g} deg, "

@@ -157,6 +157,14 @@ class Outline:
         """Total number of arc segments."""
         return sum(c.n_arcs for c in self.contours)
 
+    def __reduce__(self) -> tuple[object, tuple[object, ...]]:
+        """Pickle support (e.g. back from a worker process): manifold3d's
+        ``CrossSection`` does not pickle, so its polygons are sent and the section is
+        rebuilt from them."""
+        polygons = [np.asarray(p, dtype=np.float64) for p in self.section.to_polygons()]
+        return (_rebuilt_outline, (polygons, self.contours, self.fillet_radius, self.kerf,
+                                   self.min_feature))
+
     def flatten(self, sagitta_tolerance: float) -> list[NDArray[np.float64]]:
         """All contours as polylines, arcs re-discretised.
 
@@ -173,3 +181,10 @@ class Outline:
             One closed polyline per contour (same order and orientation).
         """
         return [c.flatten(sagitta_tolerance) for c in self.contours]
+
+
+def _rebuilt_outline(polygons: list[NDArray[np.float64]], contours: tuple[Contour, ...],
+                     fillet_radius: float, kerf: float, min_feature: float) -> Outline:
+    """The :class:`Outline` of :meth:`Outline.__reduce__`."""
+    return Outline(m3d.CrossSection([np.ascontiguousarray(p) for p in polygons]), contours,
+                   fillet_radius, kerf, min_feature)

@@ -108,6 +108,19 @@ def test_readme_synthesized_design_meets_its_targets(
     best = result["candidates"][result["best"]]
     assert best["accepted"] is True
     design = flexure.load_design(folder / "synth" / "pivot.toml")
+    # - the README says which design that is: its figures, as printed (3 digits), are the
+    #   design written, within their rounding;
+    said = re.search(r"the synthesis meets: (\d+) beams of ([\d.]+) mm x ([\d.]+) um, "
+                     r"([\d.]+) x ([\d.]+) mm", " ".join(README.split()))
+    assert said, "the README states the tour's design"
+    n, length, width, fx, fy = said.groups()
+    assert design.n_beams == int(n)
+    for stated, actual in ((length, design.beam_length * 1e3),
+                           (width, design.beam_width * 1e6),
+                           (fx, best["footprint_m"][0] * 1e3),
+                           (fy, best["footprint_m"][1] * 1e3)):
+        decimals = len(stated.partition(".")[2])
+        assert abs(float(stated) - actual) <= 0.51 * 10.0 ** -decimals, (stated, actual)
     # - the linear quadratic-tet solid (h = 50 um, 2 layers), which agrees with the plate
     #   on k_t to 0.5 % on the presets (tests/flexure/test_cross_model.py): the target
     #   within the tolerance plus that model difference, times the nonlinear beam

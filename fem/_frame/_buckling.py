@@ -86,7 +86,7 @@ def frame_buckling(
     *,
     state: FrameState | None = None,
     state_loads: FrameLoadCase | None = None,
-    dense_limit: int = 600,
+    dense_limit: int = 200,
 ) -> BucklingResult:
     """Lowest critical load factors and modes of ``(K + lambda K_G(loads)) phi = 0``.
 
@@ -109,7 +109,8 @@ def frame_buckling(
     dense_limit : int
         Dense generalised eigensolver (``scipy.linalg.eigh`` / ``eig``) up to this many
         free DOFs, else ARPACK (``eigsh`` / ``eigs`` on ``-K_G phi = mu K phi``, largest
-        ``mu = 1/lambda``).
+        ``mu = 1/lambda``): a few of the lowest factors cost far less than the dense
+        solver's whole spectrum (bench/RESULTS.md, "The report's split").
 
     Returns
     -------

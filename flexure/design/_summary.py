@@ -14,7 +14,7 @@ from flexure._errors import DesignError
 from flexure.design._layout import Layout, layout
 from flexure.design._pivots import LeafPivot, PivotDesign, SerpentinePivot
 
-__all__ = ["DesignSummary", "outline", "summarize"]
+__all__ = ["DesignSummary", "outline", "remember_outline", "summarize"]
 
 
 def outline(design: PivotDesign, *, cutting: bool = False,
@@ -40,14 +40,37 @@ def outline(design: PivotDesign, *, cutting: bool = False,
     # are read-only: built once per design and process (the analysis, its fillet check,
     # the resource estimate and the report's files all ask for it).
     try:
-        return _cached_outline(design, cutting)
+        seeded = _REMEMBERED.get((design, cutting))
     except TypeError:  # unhashable field values: build without the cache
         return _build_outline(design, cutting, layout(design) if lay is None else lay)
+    return seeded if seeded is not None else _cached_outline(design, cutting)
 
 
 @functools.lru_cache(maxsize=16)
 def _cached_outline(design: PivotDesign, cutting: bool) -> geometry.Outline:
     return _build_outline(design, cutting, layout(design))
+
+
+#: Outlines built elsewhere (a worker process) for designs of this process, at most
+#: :data:`_REMEMBER_MAX` (the oldest dropped first).
+_REMEMBERED: dict[tuple[PivotDesign, bool], geometry.Outline] = {}
+_REMEMBER_MAX = 16
+
+
+def remember_outline(design: PivotDesign, out: geometry.Outline, *,
+                     cutting: bool = False) -> None:
+    """Let :func:`outline` return ``out`` for ``design``: an outline a worker process
+    built for it (and sent back), instead of building it again here (~1 s for the
+    paper's pivot).  ``out`` must be ``outline(design, cutting=cutting)``; a design with
+    unhashable fields is not remembered."""
+    try:
+        key = (design, cutting)
+        hash(key)
+    except TypeError:
+        return
+    while len(_REMEMBERED) >= _REMEMBER_MAX:
+        _REMEMBERED.pop(next(iter(_REMEMBERED)))
+    _REMEMBERED[key] = out
 
 
 def _build_outline(design: PivotDesign, cutting: bool, lay: Layout) -> geometry.Outline:

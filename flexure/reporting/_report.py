@@ -20,7 +20,7 @@ from flexure._progress import Progress, notify, within
 from flexure._validate import check_choice
 from flexure.design._file import design_to_dict
 from flexure.design._pivots import PivotDesign
-from flexure.design._summary import DesignSummary, summarize
+from flexure.design._summary import DesignSummary, outline, remember_outline, summarize
 from flexure.dynamics._resonance import ResonanceOptions, ResonanceSummary, resonance
 from flexure.models._dispatch import analyze
 from flexure.models._options import (
@@ -46,6 +46,7 @@ from flexure.studies._tolerance import ToleranceAnalysis, check_tolerances, tole
 from flexure.studies._transmission import TransmissionCheck, transmission_check
 
 if TYPE_CHECKING:
+    from flexure import geometry
     from flexure.models._convergence import MeshConvergence
     from flexure.models._submodel_study import SubmodelStudyOptions
 
@@ -679,7 +680,7 @@ def report(design: PivotDesign, model: ModelOptions | None = None,
     check_opt = replace(aopt, drift=False, n_modes=0)
     plate_check = (fillet_check and analysis.model == "beam" and design.fillet_radius > 0)
     with _Background(jobs > 1 and plate_check and not compare) as background:
-        background.submit(_plate_fillet_check, design, check_opt)
+        background.submit(_worker_fillet_check, design, check_opt)
         res = resonance(analysis, ropt, progress=progress) if with_resonance else None
         transmission = None
         if res is not None and operating_loads:
@@ -711,7 +712,8 @@ def report(design: PivotDesign, model: ModelOptions | None = None,
         studies: list[StressEstimate] = []
         if plate_check and background.running:
             notify(progress, "fillet check: plate study (in a worker process)", 0, None)
-            check, study = background.result()
+            check, study, built = background.result()
+            remember_outline(design, built)  # the worker built it: not again here
             studies.append(study)
         elif plate_check and models is None:
             check, study = _plate_fillet_check(design, check_opt, progress)
@@ -783,6 +785,14 @@ def _plate_fillet_check(design: PivotDesign, options: AnalysisOptions,
                     progress=within(progress, "fillet check"))
     notify(progress, "fillet check: stress refinement study", 0, None)
     return check, fillet_stress_study(design, options, analysis=check)
+
+
+def _worker_fillet_check(design: PivotDesign, options: AnalysisOptions
+                         ) -> tuple[PivotAnalysis, StressEstimate, geometry.Outline]:
+    """:func:`_plate_fillet_check` in the worker process, and the outline it built for
+    the mesh (which the report's summary and files need too)."""
+    check, study = _plate_fillet_check(design, options)
+    return check, study, outline(design)
 
 
 def _one_blas_thread(function: Any, *args: Any) -> Any:

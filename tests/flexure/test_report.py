@@ -748,8 +748,38 @@ def test_report_with_a_worker_process_gives_the_same_numbers(
     assert b.fillet_check is not None and a.fillet_check is not None
     assert b.fillet_check.stiffness_linear == pytest.approx(a.fillet_check.stiffness_linear,
                                                             rel=1e-12)
+    # The summary from the outline the worker built and sent back: the same exact area.
+    assert b.summary.outline_area == a.summary.outline_area
     with pytest.raises(flexure.DesignError, match="jobs"):
         flexure.report(flexure.bhushan_tomlin(), jobs=0)
+
+
+def test_an_outline_sent_back_by_a_worker_is_used_not_built_again(
+        monkeypatch: pytest.MonkeyPatch) -> None:
+    # remember_outline (issue 13): the report's worker builds the outline for its mesh
+    # and sends it back, so that this process does not build it again (~1 s).  An
+    # outline remembered for a design is the one outline() returns; the 16 most recent
+    # are kept.
+    import dataclasses
+    import pickle
+
+    from flexure.design import _summary
+    from flexure.design._layout import layout
+
+    d = dataclasses.replace(flexure.bhushan_tomlin(), beam_width=98.7e-6)
+    sent = pickle.loads(pickle.dumps(_summary._build_outline(d, False, layout(d))))
+    _summary.remember_outline(d, sent)
+
+    def built_again(*args: object) -> None:
+        raise AssertionError("the outline was built again")
+
+    monkeypatch.setattr(_summary, "_build_outline", built_again)
+    assert _summary.outline(d) is sent
+    assert flexure.summarize(d).outline_area == sent.area
+    for k in range(_summary._REMEMBER_MAX):
+        _summary.remember_outline(dataclasses.replace(d, beam_width=(99 + k) * 1e-6), sent)
+    with pytest.raises(AssertionError, match="built again"):
+        _summary.outline(d)
 
 
 def test_report_states_the_plate_k_t_beside_the_beam_network(

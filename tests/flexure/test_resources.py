@@ -109,6 +109,7 @@ def _clear_caches() -> None:
     from flexure.models import _resources
 
     _summary._cached_outline.cache_clear()
+    _summary._REMEMBERED.clear()
     _resources._cached_estimate.cache_clear()
     _estimate._estimate_mesh.cache_clear()
 

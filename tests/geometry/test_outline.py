@@ -278,3 +278,28 @@ def test_plain_rectangle_passes_min_feature_regardless_of_float_noise() -> None:
     rect = np.array([[x1, y0], [x1, y1], [x0, y1], [x0, y0]])
     out = g.build_outline([rect], min_feature=25e-6)
     assert out.area == pytest.approx((x1 - x0) * (y1 - y0), rel=1e-9)
+
+
+def test_an_outline_survives_pickling(serpentine: g.Outline) -> None:
+    # The report's worker process sends its outline back (issue 13): manifold3d's
+    # CrossSection does not pickle, so Outline sends the section's polygons.  The copy
+    # has the same polygons, vertex for vertex, the same exact contours, the area of the
+    # closed form of the fixture (SERPENTINE_AREA), and it meshes to the same triangles.
+    import pickle
+
+    copy = pickle.loads(pickle.dumps(serpentine))
+    assert copy.area == pytest.approx(SERPENTINE_AREA, rel=REL)
+    before, after = serpentine.section.to_polygons(), copy.section.to_polygons()
+    assert len(before) == len(after)
+    for p, q in zip(before, after, strict=True):
+        np.testing.assert_array_equal(np.asarray(p), np.asarray(q))
+    for c, d in zip(serpentine.contours, copy.contours, strict=True):
+        np.testing.assert_array_equal(c.vertices, d.vertices)
+        np.testing.assert_array_equal(c.bulges, d.bulges)
+        assert c.is_hole == d.is_hole
+    assert (copy.fillet_radius, copy.kerf, copy.min_feature) == (
+        serpentine.fillet_radius, serpentine.kerf, serpentine.min_feature)
+    h = 50e-6
+    m1, m2 = g.mesh_outline(serpentine, h), g.mesh_outline(copy, h)
+    np.testing.assert_array_equal(m1.triangles, m2.triangles)
+    np.testing.assert_array_equal(m1.points, m2.points)
