@@ -369,9 +369,8 @@ def _synthesize(args: argparse.Namespace) -> int:
         for path in written:
             print(f"wrote {path}")
     if result.accepted and args.out and not args.json:
-        print("the report's own check: flexure report "
-              f"{shlex.quote(str(Path(args.out) / 'pivot.toml'))} "
-              + " ".join(_report_flags(args)))
+        for line in _report_commands(args):
+            print(line)
     if unchecked:
         if not args.json:
             print(f"not verified (--verify {args.verify}): the search's best design, not "
@@ -385,6 +384,19 @@ def _synthesize(args: argparse.Namespace) -> int:
             print(f"flexure: error: {exc}", file=sys.stderr)
         return 1
     return 0
+
+
+def _report_commands(args: argparse.Namespace) -> list[str]:
+    """What synthesize prints after an accepted design: the ``flexure report`` command
+    that judges it as the acceptance did, and, if the acceptance judged the fillets with
+    the plate (a fast estimate whose bias against a model valid at the fillet is not
+    measured), the same with ``--fillet-model solid``."""
+    command = " ".join(["flexure report", shlex.quote(str(Path(args.out) / "pivot.toml")),
+                        *_report_flags(args)])
+    lines = [f"the report's own check: {command}"]
+    if args.fillet_model != "solid":
+        lines.append(f"its 3D check of the fillets (minutes): {command} --fillet-model solid")
+    return lines
 
 
 def _report_flags(args: argparse.Namespace) -> list[str]:

@@ -158,6 +158,17 @@ def test_report_command_of_a_synthesis_carries_its_transmission() -> None:
     # the 3D acceptance is the report's --fillet-model solid
     args.fillet_model = "solid"
     assert _report_flags(args)[2:4] == ["--fillet-model", "solid"]
+    # After a design accepted on the plate's estimate, the 3D check of it is offered too.
+    from flexure.cli._cmd_sweep import _report_commands
+
+    args.fillet_model, args.drive_frequency, args.out = "plate", None, "my designs"
+    own, solid = _report_commands(args)
+    assert own == ("the report's own check: flexure report 'my designs/pivot.toml' "
+                   "--angle 40deg --z-max 0.55mm")
+    assert solid.endswith("flexure report 'my designs/pivot.toml' --angle 40deg --z-max "
+                          "0.55mm --fillet-model solid")
+    args.fillet_model = "solid"
+    assert len(_report_commands(args)) == 1
 
 
 def test_synthesize_rejects_a_sharp_corner_fillet(capsys) -> None:
