@@ -21,6 +21,7 @@ the pure torque's: what ``PAD_LOAD_CONCENTRATION`` bounds.
 
     python bench/bench_operating_scf.py --fillet 10e-6 --layers 2
     python bench/bench_operating_scf.py --design synth/pivot.toml --angle 40 --z-max 0.55e-3
+    python bench/bench_operating_scf.py --submodel [--design ...]
 
 With ``--design`` (a design file) and ``--angle``/``--z-max``, another design in its own
 transmission; its phase is that of the larger of the quasi-static and reduced-dynamics
@@ -61,6 +62,10 @@ def main() -> None:
     ap.add_argument("--design", help="design file (TOML); default the paper's pivot")
     ap.add_argument("--angle", type=float, default=60.0, help="design angle, deg")
     ap.add_argument("--z-max", type=float, default=None, help="actuator amplitude, m")
+    ap.add_argument("--submodel", action="store_true",
+                    help="the report's 3D submodel study under both motions (one branch "
+                         "where the motion is its own mirror image) instead of the whole "
+                         "solid at --fillet / --layers")
     args = ap.parse_args()
 
     design = flexure.load_design(args.design) if args.design else flexure.bhushan_tomlin()
@@ -102,6 +107,35 @@ def main() -> None:
     print(f"beam network (linear, {CHECK_MODEL.elements_per_beam} el/beam): "
           + ", ".join(f"{k} {v / 1e6:.4g} MPa" for k, v in beam.items())
           + f"; operating / pure {beam['operating'] / beam['pure torque']:.4f}")
+
+    if args.submodel:
+        from flexure.models._submodel import PadMotion
+        from flexure.models._submodel_study import submodel_motion_study
+
+        studies = {}
+        for name, (dd, om) in cases.items():
+            t1 = time.perf_counter()
+            studies[name] = est = submodel_motion_study(design, PadMotion(dd, om, centre))
+            g = est.details["global_solid"]
+            print(f"submodel study, {name}: global {g['dof']} DOF ({g['symmetry_copies']} "
+                  f"copies), levels " + ", ".join(
+                      f"{lv.mesh_size * 1e6:.3g} um / {lv.layers} layers "
+                      f"{lv.peak_von_mises / 1e6:.4g} MPa" for lv in est.levels)
+                  + f"; band {est.lower / 1e6:.4g}-{est.upper / 1e6:.4g} MPa "
+                  f"({time.perf_counter() - t1:.0f} s)")
+        pure_s, op_s = studies["pure torque"], studies["operating"]
+        for k, (a_lv, b_lv) in enumerate(zip(pure_s.levels, op_s.levels, strict=True)):
+            k_pure = a_lv.peak_von_mises / beam["pure torque"]
+            k_op = b_lv.peak_von_mises / beam["operating"]
+            k_pad = ((b_lv.peak_von_mises - a_lv.peak_von_mises)
+                     / (beam["operating"] - beam["pure torque"]))
+            print(f"level {k}: K pure {k_pure:.4f}, K operating {k_op:.4f}, ratio "
+                  f"{k_op / k_pure:.4f}; pad loads' share {k_pad / k_pure:.4f} x the "
+                  "pure torque's")
+        beam_ratio = beam["operating"] / beam["pure torque"]
+        print(f"extrapolated: K operating / K pure {op_s.value / pure_s.value / beam_ratio:.4f}"
+              f"; upper ends {op_s.upper / pure_s.upper / beam_ratio:.4f}")
+        return
 
     for f in args.fillet:
         for layers in args.layers:

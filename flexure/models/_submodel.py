@@ -26,6 +26,7 @@ submodel against the fully refined solid.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -34,6 +35,7 @@ from numpy.typing import NDArray
 
 from flexure import fem, geometry
 from flexure._errors import DesignError
+from flexure.design._pivots import PivotDesign
 from flexure.models._continuum import (
     fem_material,
     field_source,
@@ -43,8 +45,53 @@ from flexure.models._continuum import (
 from flexure.models._results import PivotAnalysis
 from flexure.models._solid import build_solid
 
-__all__ = ["Disc", "SubmodelDriver", "SubmodelResult", "cut_disc", "solid_submodel",
-           "solve_disc", "submodel_driver", "submodel_sheet"]
+__all__ = ["Disc", "PadMotion", "SubmodelDriver", "SubmodelResult", "cut_disc",
+           "solid_submodel", "solve_disc", "submodel_driver", "submodel_sheet"]
+
+
+@dataclass(frozen=True, eq=False)
+class PadMotion:
+    """A small rigid motion of the output pad: ``u(x) = displacement + rotation x (x -
+    centre)`` (linearised, as the linear solid's pad rotation).
+
+    Attributes
+    ----------
+    displacement : (3,) float, m
+        Of the point ``centre``.
+    rotation : (3,) float, rad
+        Rotation vector (the stroke's turn about the x axis and any tilt).
+    centre : (3,) float, m
+        The reference point.
+    """
+
+    displacement: NDArray[np.float64]
+    rotation: NDArray[np.float64]
+    centre: NDArray[np.float64]
+
+    def __post_init__(self) -> None:
+        for name in ("displacement", "rotation", "centre"):
+            v = np.asarray(getattr(self, name), dtype=float)
+            if v.shape != (3,) or not np.all(np.isfinite(v)):
+                raise DesignError(f"{name} must be 3 finite numbers, got {v!r}", field=name)
+            object.__setattr__(self, name, v)
+
+    @classmethod
+    def turn(cls, theta: float) -> PadMotion:
+        """The pure stroke: ``theta`` (rad) about the x axis through the origin."""
+        return cls(np.zeros(3), np.array([float(theta), 0.0, 0.0]), np.zeros(3))
+
+    def values(self, points: NDArray[np.float64]) -> NDArray[np.float64]:
+        """Displacements (k, 3) m at ``points`` (k, 3) m."""
+        x = np.asarray(points, dtype=float)
+        return np.asarray(self.displacement + np.cross(self.rotation, x - self.centre),
+                          dtype=float)
+
+    def mirrored(self, q: NDArray[np.float64]) -> PadMotion:
+        """The motion seen through the orthogonal map ``q`` (3, 3): the motion ``u'``
+        with ``u'(q x) = q u(x)`` (a rotation vector maps as an axial vector)."""
+        q = np.asarray(q, dtype=float)
+        return PadMotion(q @ self.displacement, np.linalg.det(q) * (q @ self.rotation),
+                         q @ self.centre)
 
 
 @dataclass(frozen=True, eq=False)
@@ -135,29 +182,52 @@ class SubmodelDriver:
 
     Attributes
     ----------
-    analysis : PivotAnalysis
-        The global linear solid analysis.
+    analysis : PivotAnalysis or None
+        The global linear solid analysis (None: a global solid under ``pad_motion``).
     model : fem.SolidModel
         Its model, rebuilt (for interpolating its displacement at any point).
     displacement : (n, 3) float, m
         Its nodal displacement at ``theta``.
     theta : float, rad
-        The output pad's rotation of the fields.
+        The output pad's rotation of the fields (about the x axis).
     mesh_size : float, m
         Its far-field in-plane element edge (the submodels' too).
     symmetry : bool
         One of two mirror branches solved (the submodels' sheet alike).
     fillet_mesh_size : float, m
         Its fillet element edge (the fillet radius if its mesh is uniform).
+    design : PivotDesign, optional
+        The design, where there is no ``analysis``.
+    global_peak_von_mises : float, Pa
+        The global solid's peak, where there is no ``analysis``.
+    pad_motion : PadMotion, optional
+        The output pad's motion, where it is not the turn ``theta`` about the x axis.
     """
 
-    analysis: PivotAnalysis
+    analysis: PivotAnalysis | None
     model: Any
     displacement: NDArray[np.float64]
     theta: float
     mesh_size: float
     symmetry: bool
     fillet_mesh_size: float
+    design: PivotDesign | None = None
+    global_peak_von_mises: float = math.nan
+    pad_motion: PadMotion | None = None
+
+    @property
+    def pivot(self) -> PivotDesign:
+        """The design (of :attr:`analysis`, or :attr:`design` without one)."""
+        if self.analysis is not None:
+            return self.analysis.design
+        assert self.design is not None
+        return self.design
+
+    @property
+    def peak(self) -> float:
+        """The global solid's peak von Mises, Pa."""
+        return (self.analysis.peak_von_mises if self.analysis is not None
+                else self.global_peak_von_mises)
 
 
 def submodel_driver(global_analysis: PivotAnalysis) -> SubmodelDriver:
@@ -198,7 +268,7 @@ def submodel_sheet(driver: SubmodelDriver, fillet_mesh_size: float,
     branch (a :class:`~flexure.models._continuum.PivotMesh`: the 2D mesh every submodel
     disc of that size is cut from)."""
     h = driver.mesh_size if mesh_size is None else float(mesh_size)
-    return prepare_mesh(driver.analysis.design, h, symmetry=driver.symmetry,
+    return prepare_mesh(driver.pivot, h, symmetry=driver.symmetry,
                         fillet_mesh_size=fillet_mesh_size, refine_fillets=True)
 
 
@@ -279,7 +349,7 @@ def solve_disc(driver: SubmodelDriver, pm: Any, disc: Disc, fillet_mesh_size: fl
     import skfem
 
     t0 = time.perf_counter()
-    design = driver.analysis.design
+    design = driver.pivot
     c, radius, loc, cut_vertices = disc.centre, disc.radius, disc.mesh, disc.cut_vertices
     tet = geometry.extrude_mesh(loc, design.thickness, layers=layers, grading=layer_grading)
     mesh = skfem.MeshTet(tet.points.T.copy(), tet.tets.T.copy())
@@ -300,7 +370,10 @@ def solve_disc(driver: SubmodelDriver, pm: Any, disc: Disc, fillet_mesh_size: fl
     if pm.driven_tag in present:  # the output pad's linearised rotation about x
         dn = np.unique(probe.edofs[:, tags == pm.driven_tag])
         nodes.append(dn)
-        values.append(driver.theta * np.cross([1.0, 0.0, 0.0], probe.points[dn]))
+        if driver.pad_motion is None:
+            values.append(driver.theta * np.cross([1.0, 0.0, 0.0], probe.points[dn]))
+        else:
+            values.append(driver.pad_motion.values(probe.points[dn]))
     clamped = tuple(t for t in pads if t != pm.driven_tag)
     pn = np.concatenate(nodes)
     pv = np.vstack(values)
@@ -323,7 +396,7 @@ def solve_disc(driver: SubmodelDriver, pm: Any, disc: Disc, fillet_mesh_size: fl
         centre=c, radius=radius, fillet_mesh_size=fillet_mesh_size, layers=layers,
         layer_grading=layer_grading, dof=int(sol.ndof), peak_von_mises=float(vm[i]),
         peak_location=np.array(sol.points[i]),
-        global_peak_von_mises=driver.analysis.peak_von_mises,
+        global_peak_von_mises=driver.peak,
         details={"cut_nodes": len(cut_nodes), "triangles": len(loc.triangles),
                  "wall_time_s": time.perf_counter() - t0})
 

@@ -47,9 +47,17 @@ from flexure.models._stress import (
     StressLevel,
     stress_levels_estimate,
 )
-from flexure.models._submodel import cut_disc, solve_disc, submodel_driver, submodel_sheet
+from flexure.models._submodel import (
+    PadMotion,
+    SubmodelDriver,
+    cut_disc,
+    solve_disc,
+    submodel_driver,
+    submodel_sheet,
+)
 
 __all__ = ["SUBMODEL_MODEL", "FilletSite", "SubmodelStudyOptions", "hot_fillets",
+           "hot_spots", "motion_global_solid", "submodel_motion_study",
            "submodel_stress_study"]
 
 @dataclass(frozen=True)
@@ -189,8 +197,15 @@ def hot_fillets(analysis: PivotAnalysis, separation: float, screen: float,
     src = field_source(analysis)
     if src is None or src.von_mises is None:
         raise DesignError("hot fillets need a plate or solid analysis run in this process")
-    vm = np.asarray(src.von_mises, dtype=float)
-    xy = np.asarray(src.result.points, dtype=float)[:, :2]
+    return hot_spots(np.asarray(src.result.points, dtype=float)[:, :2],
+                     np.asarray(src.von_mises, dtype=float), separation, screen, max_fillets)
+
+
+def hot_spots(xy: NDArray[np.float64], vm: NDArray[np.float64], separation: float,
+              screen: float, max_fillets: int
+              ) -> tuple[list[tuple[NDArray[np.float64], float]], float]:
+    """:func:`hot_fillets` of a nodal field: points ``xy`` (n, 2) m in the sheet plane
+    and their von Mises ``vm`` (n,) Pa."""
     order = np.argsort(-vm, kind="stable")
     spots: list[tuple[NDArray[np.float64], float]] = []
     top = float(vm[order[0]])
@@ -268,8 +283,139 @@ def submodel_stress_study(design: PivotDesign, options: AnalysisOptions | None =
     notify(progress, "submodel study: global solid", 0, None)
     g = analyze(design, gopt, opt)
     driver = submodel_driver(g)
+    src = field_source(g)
+    assert src is not None and src.von_mises is not None
+    gmesh = g.details["mesh"]
+    global_solid = {"model": "solid (linear, quadratic tetrahedra, uniform mesh)",
+                    "mesh_size_m": gmesh.get("mesh_size_m"), "layers": gmesh.get("layers"),
+                    "dof": gmesh.get("dof"), "peak_von_mises_Pa": g.peak_von_mises}
+    return _study(design, driver, np.asarray(src.result.points, dtype=float)[:, :2],
+                  np.asarray(src.von_mises, dtype=float), global_solid, st, max_dof,
+                  progress)
+
+
+def submodel_motion_study(design: PivotDesign, motion: PadMotion,
+                          study: SubmodelStudyOptions | None = None, *,
+                          max_dof: int | None = None, progress: Progress | None = None
+                          ) -> StressEstimate:
+    """:func:`submodel_stress_study` with the output pad moved rigidly by ``motion``
+    (e.g. a phase of the operating loads: the stroke's turn, the pad's displacement and
+    tilt) instead of turned about the x axis.
+
+    The global solid is the linear solid of :meth:`SubmodelStudyOptions.global_model`
+    with every node of the output pad prescribed.  One of two mirror branches is solved
+    where the motion is its own mirror image (the branches touch only through the
+    prescribed pads, so each is then the other's mirror), else the whole pivot.
+
+    Returns
+    -------
+    StressEstimate
+        As :func:`submodel_stress_study`'s; ``details["global_solid"]`` says whether one
+        branch was solved (``"symmetry_copies"``) and holds the motion.
+
+    Raises
+    ------
+    DesignError
+        No fillets.
+    flexure.ResourceError
+        The global solid (whole pivot where the motion is not symmetric) or a submodel
+        would not fit.
+    """
+    if design.fillet_radius <= 0:
+        raise DesignError("the submodel stress study refines fillets: the design has none",
+                          field="fillet_radius")
+    if not isinstance(motion, PadMotion):
+        raise DesignError(f"motion must be a PadMotion, got {motion!r}", field="motion")
+    st = study or SubmodelStudyOptions()
+    notify(progress, "submodel study: global solid", 0, None)
+    driver, xy, vm, global_solid = motion_global_solid(design, motion,
+                                                       st.global_model(max_dof))
+    return _study(design, driver, xy, vm, global_solid, st, max_dof, progress)
+
+
+def motion_global_solid(design: PivotDesign, motion: PadMotion, gopt: SolidModelOptions,
+                        *, symmetry: bool = True
+                        ) -> tuple[SubmodelDriver, NDArray[np.float64], NDArray[np.float64],
+                                   dict[str, Any]]:
+    """The global solid of :func:`submodel_motion_study` (``gopt``: its mesh size,
+    layers and grading; uniform mesh), one of two mirror branches where ``symmetry`` and
+    the motion is its own mirror image, else the whole pivot.
+
+    Returns
+    -------
+    driver : SubmodelDriver
+    xy : (n, 2) float, m
+        Its nodes in the sheet plane.
+    von_mises : (n,) float, Pa
+        Its nodal von Mises (flexible cells' average).
+    details : dict
+        JSON-ready: mesh, DOF, ``symmetry_copies``, peak, the motion.
+    """
+    from flexure import fem, geometry
+    from flexure.models._continuum import fem_material, free_cell_average, prepare_mesh
+    from flexure.models._solid import _tet_volumes
+
+    # (each checked to fit before it is meshed)
+    pm = prepare_mesh(design, gopt.mesh_size, symmetry=True, refine_fillets=False,
+                      resources=gopt)
+    if pm.copies == 2 and not (symmetry and _mirror_invariant(motion, pm.mirror)):
+        whole = replace(gopt, symmetry=False)
+        pm = prepare_mesh(design, gopt.mesh_size, symmetry=False, refine_fillets=False,
+                          resources=whole)
+    tet = geometry.extrude_mesh(pm.tri, design.thickness, layers=gopt.layers,
+                                grading=gopt.layer_grading)
+    material = fem_material(design)
+    probe = fem.SolidModel((tet.points, tet.tets), material, cell_tags=tet.cell_tags,
+                           clamped_regions=pm.clamped_tags)
+    tags = np.asarray(tet.cell_tags)
+    driven = np.unique(probe.edofs[:, tags == pm.driven_tag])
+    model = fem.SolidModel((tet.points, tet.tets), material, cell_tags=tet.cell_tags,
+                           clamped_regions=pm.clamped_tags,
+                           prescribed=(driven, motion.values(probe.points[driven])))
+    del probe
+    res = fem.solve_solid(model)
+    cells = np.asarray(res.cells)
+    fix = free_cell_average(cells, _tet_volumes(res.points, cells), tags != 0,
+                            len(res.points))
+    vm = np.asarray(res.von_mises, dtype=float) * fix
+    peak = float(np.max(vm))
+    driver = SubmodelDriver(
+        analysis=None, model=model, displacement=np.asarray(res.displacement, dtype=float),
+        theta=float(motion.rotation[0]), mesh_size=float(pm.mesh_size),
+        symmetry=pm.copies == 2, fillet_mesh_size=float(design.fillet_radius),
+        design=design, global_peak_von_mises=peak, pad_motion=motion)
+    global_solid = {"model": "solid (linear, quadratic tetrahedra, uniform mesh), output "
+                             "pad moved rigidly",
+                    "mesh_size_m": pm.mesh_size, "layers": gopt.layers,
+                    "dof": int(res.ndof), "symmetry_copies": pm.copies,
+                    "peak_von_mises_Pa": peak,
+                    "pad_displacement_m": [float(v) for v in motion.displacement],
+                    "pad_rotation_rad": [float(v) for v in motion.rotation],
+                    "pad_centre_m": [float(v) for v in motion.centre]}
+    return driver, np.asarray(res.points, dtype=float)[:, :2], vm, global_solid
+
+
+def _mirror_invariant(motion: PadMotion, mirror: NDArray[np.float64]) -> bool:
+    """Whether ``motion`` is its own image under the reflection x -> -x that takes one
+    mirror branch to the other (``mirror`` (2,) of
+    :func:`flexure.models._continuum.prepare_mesh` is (-1, 1)).  The other map, the half
+    turn about the x axis, is not used: False."""
+    if not np.array_equal(np.asarray(mirror, dtype=float), [-1.0, 1.0]):
+        return False
+    image = motion.mirrored(np.diag([-1.0, 1.0, 1.0]))
+    pts = motion.centre + 1e-3 * np.vstack([np.zeros(3), np.eye(3)])  # mm around it
+    u, v = motion.values(pts), image.values(pts)
+    return bool(np.max(np.abs(u - v)) <= 1e-9 * max(float(np.max(np.abs(u))), 1e-300))
+
+
+def _study(design: PivotDesign, driver: SubmodelDriver, xy: NDArray[np.float64],
+           vm: NDArray[np.float64], global_solid: dict[str, Any],
+           st: SubmodelStudyOptions, max_dof: int | None, progress: Progress | None
+           ) -> StressEstimate:
+    """The submodels of the hot fillets of the global field (``xy`` (n, 2) m, ``vm``
+    (n,) Pa) on the three levels, driven by ``driver``."""
     radius = st.disc_radius(design)
-    spots, next_peak = hot_fillets(g, radius, st.screen, st.max_fillets)
+    spots, next_peak = hot_spots(xy, vm, radius, st.screen, st.max_fillets)
     levels = st.levels(design)
     # Every disc of every level is sized from its 2D mesh (cheap) and refused if it would
     # not fit, before the first is extruded and solved (minutes of work).
@@ -293,12 +439,8 @@ def submodel_stress_study(design: PivotDesign, options: AnalysisOptions | None =
                         estimate=_level_estimate(design, sizes, res, st.driver_allowance))
              for (c, v), res in zip(spots, results, strict=True)]
     gov = max(sites, key=lambda s: s.estimate.upper)
-    gmesh = g.details["mesh"]
     details = {
-        "global_solid": {"model": "solid (linear, quadratic tetrahedra, uniform mesh)",
-                         "mesh_size_m": gmesh.get("mesh_size_m"),
-                         "layers": gmesh.get("layers"), "dof": gmesh.get("dof"),
-                         "peak_von_mises_Pa": g.peak_von_mises},
+        "global_solid": global_solid,
         "disc_radius_m": radius,
         "driver_allowance": st.driver_allowance,
         "layer_grading": st.layer_grading,
