@@ -363,7 +363,10 @@ def solve_disc(driver: SubmodelDriver, pm: Any, disc: Disc, fillet_mesh_size: fl
     pads = tuple(t for t in (*pm.clamped_tags, pm.driven_tag) if t in present)
     probe = fem.SolidModel(mesh, fem_material(design), cell_tags=tags,
                            clamped_facets=cut_facets)
-    cut_nodes = probe.clamped_nodes
+    # The cut's nodes in pad cells move with their pad (below): not interpolated, since a
+    # coarse global mesh may not reach where the finer disc's pad cells do.
+    in_pads = np.unique(probe.edofs[:, np.isin(tags, pads)]) if pads else np.zeros(0, int)
+    cut_nodes = np.setdiff1d(probe.clamped_nodes, in_pads)
     interp = _probes(driver.model.basis, np.ascontiguousarray(probe.points[cut_nodes].T))
     u_cut = np.column_stack([interp @ driver.displacement[:, i] for i in range(3)])
     nodes, values = [cut_nodes], [u_cut]
