@@ -19,8 +19,9 @@ loads as under the pure torque.  It is not: the pad loads add in-plane bending a
 shear, which the fillets concentrate more.  The linear 3D solid of the whole paper's
 pivot against its beam network, under the same rigid pad motions (the worst phase's,
 and its rotation alone), concentrates the pad loads' share of the peak 1.25-1.34 x as
-much as the torque's, rising as the mesh is refined; on the README tour's +-40 deg
-design 0.85 x (``bench/bench_operating_scf.py``, bench/RESULTS.md).  So the
+much as the torque's, rising as the mesh is refined, and 1.36 x with the report's 3D
+submodel levels; on the README tour's +-40 deg design 0.87 x
+(``bench/bench_operating_scf.py``, bench/RESULTS.md).  So the
 band's upper end takes the pad loads' share -- the beam peak under the loads minus the
 beam peak of the pure torque at that phase's angle -- :data:`PAD_LOAD_CONCENTRATION`
 times as concentrated; the lower end and the value do not.
@@ -54,11 +55,11 @@ __all__ = ["PAD_LOAD_CONCENTRATION", "OperatingScale", "PadLoadCase", "beam_torq
            "pad_load_case", "pad_load_factor", "recommended"]
 
 #: The pad loads' share of the peak, concentrated at the fillets this many times as much
-#: as the torque's at the band's upper end: above the 1.25-1.34 measured in 3D on the
-#: paper's pivot, which rises with refinement (by 0.015-0.07 per halving of the fillet
-#: elements or doubling of the layers), and the 0.85 of the README tour's +-40 deg design
-#: at the coarsest of those meshes (bench/RESULTS.md, "The stress concentration under the
-#: operating loads", "The README tour's design in 3D").
+#: as the torque's at the band's upper end: above the 1.36 measured on the paper's pivot
+#: with the report's 3D submodel levels (1.25-1.34 in the whole solid at coarser meshes),
+#: and the 0.87 of the README tour's +-40 deg design (bench/RESULTS.md, "The stress
+#: concentration under the operating loads", "The pad loads' concentration with the
+#: report's submodel levels").
 PAD_LOAD_CONCENTRATION = 1.45
 
 #: What the scaled estimate assumes, said wherever it is reported.
