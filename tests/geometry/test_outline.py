@@ -285,6 +285,9 @@ def test_an_outline_survives_pickling(serpentine: g.Outline) -> None:
     # CrossSection does not pickle, so Outline sends the section's polygons.  The copy
     # has the same polygons, vertex for vertex, the same exact contours, the area of the
     # closed form of the fixture (SERPENTINE_AREA), and it meshes to the same triangles.
+    # (Vertex for vertex to 1e-15 m: manifold3d 3.x rounds a new section to ~5e-9 of its
+    # units, which the copy's rebuilding in micrometres keeps below that; 4.x does not
+    # round, and the scaling costs an ulp.)
     import pickle
 
     copy = pickle.loads(pickle.dumps(serpentine))
@@ -292,7 +295,7 @@ def test_an_outline_survives_pickling(serpentine: g.Outline) -> None:
     before, after = serpentine.section.to_polygons(), copy.section.to_polygons()
     assert len(before) == len(after)
     for p, q in zip(before, after, strict=True):
-        np.testing.assert_array_equal(np.asarray(p), np.asarray(q))
+        np.testing.assert_allclose(np.asarray(q), np.asarray(p), rtol=0, atol=1e-15)
     for c, d in zip(serpentine.contours, copy.contours, strict=True):
         np.testing.assert_array_equal(c.vertices, d.vertices)
         np.testing.assert_array_equal(c.bulges, d.bulges)
