@@ -188,6 +188,7 @@ def _rebuilt_outline(polygons: list[NDArray[np.float64]], contours: tuple[Contou
     """The :class:`Outline` of :meth:`Outline.__reduce__`.  The section is rebuilt in
     micrometres and scaled back: manifold3d 3.x rounds a new section's vertices to ~5e-9
     of its units (nm in metres), in micrometres to ~5e-15 m, i.e. to the same vertices."""
-    um = [np.ascontiguousarray(np.asarray(p, dtype=np.float64) * 1e6) for p in polygons]
-    return Outline(m3d.CrossSection(um).scale((1e-6, 1e-6)), contours, fillet_radius, kerf,
-                   min_feature)
+    from flexure.geometry._polyops import section_from_rings
+
+    um = section_from_rings([np.asarray(p, dtype=np.float64) * 1e6 for p in polygons])
+    return Outline(um.scale((1e-6, 1e-6)), contours, fillet_radius, kerf, min_feature)

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-import functools
+from collections import OrderedDict
 from dataclasses import dataclass
 from typing import Any
 
@@ -38,39 +38,39 @@ def outline(design: PivotDesign, *, cutting: bool = False,
     """
     # The outline is a function of the (frozen, hashable) design alone, and its arrays
     # are read-only: built once per design and process (the analysis, its fillet check,
-    # the resource estimate and the report's files all ask for it).
+    # the resource estimate and the report's files all ask for it), or sent back by a
+    # worker process that built it (remember_outline).
+    key = (design, cutting)
     try:
-        seeded = _REMEMBERED.get((design, cutting))
-    except TypeError:  # unhashable field values: build without the cache
+        out = _OUTLINES.get(key)
+    except TypeError:  # unhashable field values: build without the store
         return _build_outline(design, cutting, layout(design) if lay is None else lay)
-    return seeded if seeded is not None else _cached_outline(design, cutting)
+    if out is None:
+        out = _build_outline(design, cutting, layout(design) if lay is None else lay)
+    remember_outline(design, out, cutting=cutting)
+    return out
 
 
-@functools.lru_cache(maxsize=16)
-def _cached_outline(design: PivotDesign, cutting: bool) -> geometry.Outline:
-    return _build_outline(design, cutting, layout(design))
-
-
-#: Outlines built elsewhere (a worker process) for designs of this process, at most
-#: :data:`_REMEMBER_MAX` (the oldest dropped first).
-_REMEMBERED: dict[tuple[PivotDesign, bool], geometry.Outline] = {}
-_REMEMBER_MAX = 16
+#: The outlines of this process, the most recently used last: at most
+#: :data:`_OUTLINES_MAX`, the least recently used dropped first.
+_OUTLINES: OrderedDict[tuple[PivotDesign, bool], geometry.Outline] = OrderedDict()
+_OUTLINES_MAX = 16
 
 
 def remember_outline(design: PivotDesign, out: geometry.Outline, *,
                      cutting: bool = False) -> None:
-    """Let :func:`outline` return ``out`` for ``design``: an outline a worker process
-    built for it (and sent back), instead of building it again here (~1 s for the
-    paper's pivot).  ``out`` must be ``outline(design, cutting=cutting)``; a design with
-    unhashable fields is not remembered."""
+    """Let :func:`outline` return ``out`` for ``design`` (most recently used): e.g. an
+    outline a worker process built for it and sent back, instead of building it again
+    here (~1 s for the paper's pivot).  ``out`` must be ``outline(design,
+    cutting=cutting)``; a design with unhashable fields is not remembered."""
+    key = (design, cutting)
     try:
-        key = (design, cutting)
-        hash(key)
+        _OUTLINES[key] = out
     except TypeError:
         return
-    while len(_REMEMBERED) >= _REMEMBER_MAX:
-        _REMEMBERED.pop(next(iter(_REMEMBERED)))
-    _REMEMBERED[key] = out
+    _OUTLINES.move_to_end(key)
+    while len(_OUTLINES) > _OUTLINES_MAX:
+        _OUTLINES.popitem(last=False)
 
 
 def _build_outline(design: PivotDesign, cutting: bool, lay: Layout) -> geometry.Outline:

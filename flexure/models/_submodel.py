@@ -26,7 +26,6 @@ submodel against the fully refined solid.
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -183,7 +182,8 @@ class SubmodelDriver:
     Attributes
     ----------
     analysis : PivotAnalysis or None
-        The global linear solid analysis (None: a global solid under ``pad_motion``).
+        The global linear solid analysis (None: a global solid built under a pad motion,
+        :func:`flexure.models._submodel_study.motion_global_solid`).
     model : fem.SolidModel
         Its model, rebuilt (for interpolating its displacement at any point).
     displacement : (n, 3) float, m
@@ -196,12 +196,12 @@ class SubmodelDriver:
         One of two mirror branches solved (the submodels' sheet alike).
     fillet_mesh_size : float, m
         Its fillet element edge (the fillet radius if its mesh is uniform).
-    design : PivotDesign, optional
-        The design, where there is no ``analysis``.
+    design : PivotDesign
     global_peak_von_mises : float, Pa
-        The global solid's peak, where there is no ``analysis``.
-    pad_motion : PadMotion, optional
-        The output pad's motion, where it is not the turn ``theta`` about the x axis.
+        The global solid's peak.
+    pad_motion : PadMotion
+        The output pad's motion (the turn ``theta`` about the x axis, or a phase of the
+        operating loads).
     """
 
     analysis: PivotAnalysis | None
@@ -211,23 +211,9 @@ class SubmodelDriver:
     mesh_size: float
     symmetry: bool
     fillet_mesh_size: float
-    design: PivotDesign | None = None
-    global_peak_von_mises: float = math.nan
-    pad_motion: PadMotion | None = None
-
-    @property
-    def pivot(self) -> PivotDesign:
-        """The design (of :attr:`analysis`, or :attr:`design` without one)."""
-        if self.analysis is not None:
-            return self.analysis.design
-        assert self.design is not None
-        return self.design
-
-    @property
-    def peak(self) -> float:
-        """The global solid's peak von Mises, Pa."""
-        return (self.analysis.peak_von_mises if self.analysis is not None
-                else self.global_peak_von_mises)
+    design: PivotDesign
+    global_peak_von_mises: float
+    pad_motion: PadMotion
 
 
 def submodel_driver(global_analysis: PivotAnalysis) -> SubmodelDriver:
@@ -258,7 +244,9 @@ def submodel_driver(global_analysis: PivotAnalysis) -> SubmodelDriver:
     return SubmodelDriver(analysis=a, model=model_g,
                           displacement=np.asarray(res.displacement, dtype=float),
                           theta=theta, mesh_size=float(gmesh["mesh_size_m"]),
-                          symmetry=src.mesh.copies == 2, fillet_mesh_size=float(f_global))
+                          symmetry=src.mesh.copies == 2, fillet_mesh_size=float(f_global),
+                          design=design, global_peak_von_mises=a.peak_von_mises,
+                          pad_motion=PadMotion.turn(theta))
 
 
 def submodel_sheet(driver: SubmodelDriver, fillet_mesh_size: float,
@@ -268,7 +256,7 @@ def submodel_sheet(driver: SubmodelDriver, fillet_mesh_size: float,
     branch (a :class:`~flexure.models._continuum.PivotMesh`: the 2D mesh every submodel
     disc of that size is cut from)."""
     h = driver.mesh_size if mesh_size is None else float(mesh_size)
-    return prepare_mesh(driver.pivot, h, symmetry=driver.symmetry,
+    return prepare_mesh(driver.design, h, symmetry=driver.symmetry,
                         fillet_mesh_size=fillet_mesh_size, refine_fillets=True)
 
 
@@ -349,7 +337,7 @@ def solve_disc(driver: SubmodelDriver, pm: Any, disc: Disc, fillet_mesh_size: fl
     import skfem
 
     t0 = time.perf_counter()
-    design = driver.pivot
+    design = driver.design
     c, radius, loc, cut_vertices = disc.centre, disc.radius, disc.mesh, disc.cut_vertices
     tet = geometry.extrude_mesh(loc, design.thickness, layers=layers, grading=layer_grading)
     mesh = skfem.MeshTet(tet.points.T.copy(), tet.tets.T.copy())
@@ -370,13 +358,10 @@ def solve_disc(driver: SubmodelDriver, pm: Any, disc: Disc, fillet_mesh_size: fl
     interp = _probes(driver.model.basis, np.ascontiguousarray(probe.points[cut_nodes].T))
     u_cut = np.column_stack([interp @ driver.displacement[:, i] for i in range(3)])
     nodes, values = [cut_nodes], [u_cut]
-    if pm.driven_tag in present:  # the output pad's linearised rotation about x
+    if pm.driven_tag in present:  # the output pad's (linearised) rigid motion
         dn = np.unique(probe.edofs[:, tags == pm.driven_tag])
         nodes.append(dn)
-        if driver.pad_motion is None:
-            values.append(driver.theta * np.cross([1.0, 0.0, 0.0], probe.points[dn]))
-        else:
-            values.append(driver.pad_motion.values(probe.points[dn]))
+        values.append(driver.pad_motion.values(probe.points[dn]))
     clamped = tuple(t for t in pads if t != pm.driven_tag)
     pn = np.concatenate(nodes)
     pv = np.vstack(values)
@@ -399,7 +384,7 @@ def solve_disc(driver: SubmodelDriver, pm: Any, disc: Disc, fillet_mesh_size: fl
         centre=c, radius=radius, fillet_mesh_size=fillet_mesh_size, layers=layers,
         layer_grading=layer_grading, dof=int(sol.ndof), peak_von_mises=float(vm[i]),
         peak_location=np.array(sol.points[i]),
-        global_peak_von_mises=driver.peak,
+        global_peak_von_mises=driver.global_peak_von_mises,
         details={"cut_nodes": len(cut_nodes), "triangles": len(loc.triangles),
                  "wall_time_s": time.perf_counter() - t0})
 

@@ -776,7 +776,7 @@ def test_an_outline_sent_back_by_a_worker_is_used_not_built_again(
     monkeypatch.setattr(_summary, "_build_outline", built_again)
     assert _summary.outline(d) is sent
     assert flexure.summarize(d).outline_area == sent.area
-    for k in range(_summary._REMEMBER_MAX):
+    for k in range(_summary._OUTLINES_MAX):
         _summary.remember_outline(dataclasses.replace(d, beam_width=(99 + k) * 1e-6), sent)
     with pytest.raises(AssertionError, match="built again"):
         _summary.outline(d)

@@ -108,8 +108,7 @@ def _clear_caches() -> None:
     from flexure.geometry import _estimate
     from flexure.models import _resources
 
-    _summary._cached_outline.cache_clear()
-    _summary._REMEMBERED.clear()
+    _summary._OUTLINES.clear()
     _resources._cached_estimate.cache_clear()
     _estimate._estimate_mesh.cache_clear()
 
