@@ -63,7 +63,8 @@ def _report_arguments(p: argparse.ArgumentParser) -> None:
                    help="model of the fillet stress the verdicts use: plate (fast estimate, "
                         "its bias against 3D not measured) or solid (also 3D submodels of "
                         "the hot fillets, refined in-plane and through the thickness on "
-                        "three levels; minutes; states the plate's bias)")
+                        "three levels, under the pure torque and at the operating loads' "
+                        "worst phase; minutes; states the plate's bias)")
     p.add_argument("--no-fillet-check", action="store_true",
                    help="beam model: skip the plate model's check of the fillet stress (~2 s)")
     p.add_argument("--jobs", type=int, default=None, metavar="N",
@@ -191,7 +192,9 @@ def _report(args: argparse.Namespace) -> int:
         from flexure.models._stress import judge_below, safety_factor
 
         words = {"below": "OK", "above": "NOT OK", "cannot tell": "cannot tell"}
-        case = (f", x {st.load_scale:.4g} (upper x {st.upper_load_scale:.4g}) under "
+        case = (f", solved under the {st.load_case} at the worst phase"
+                if st.load_solved else
+                f", x {st.load_scale:.4g} (upper x {st.upper_load_scale:.4g}) under "
                 f"the {st.load_case}" if st.load_case else
                 ", pure torque; operating loads not checked" if rep.transmission is None
                 else ", pure torque")
@@ -234,8 +237,10 @@ def _report(args: argparse.Namespace) -> int:
             stress = (f"peak {m.response.peak_stress / 1e9:.3g} GPa (beam centre lines)"
                       if e is None else
                       f"fillet stress {e.value / 1e9:.3g} GPa (band {e.lower / 1e9:.3g}-"
-                      f"{e.upper / 1e9:.3g}; the study x {e.load_scale:.4g}, upper x "
-                      f"{e.upper_load_scale:.4g})")
+                      f"{e.upper / 1e9:.3g}; "
+                      + ("3D submodels at the worst phase)" if e.load_solved else
+                         f"the study x {e.load_scale:.4g}, upper x "
+                         f"{e.upper_load_scale:.4g})"))
             print(f"  {m.mounting + ':':20s}axis wander {m.response.peak_wander * 1e6:.3g} um, "
                   f"{stress}, buckling factor " + ("none found" if b is None else f"{b:.3g}"))
         print(f"  {rep.transmission.recommendation()}")

@@ -132,7 +132,8 @@ def _synthesize_arguments(p: argparse.ArgumentParser) -> None:
                    help="fillet radii to try in the plate calibration, e.g. 20um,35um")
     p.add_argument("--fillet-model", choices=("plate", "solid"), default="plate",
                    help="fillet stress the acceptance judges by: plate (fast estimate) or "
-                        "solid (also the 3D submodel study of the hot fillets, as "
+                        "solid (also the 3D submodel study of the hot fillets under the "
+                        "pure torque and at the operating loads' worst phase, as "
                         "`report --fillet-model solid`; minutes per candidate)")
     add_transmission_arguments(p)
     p.add_argument("--calibrate", type=int, default=2, metavar="N",

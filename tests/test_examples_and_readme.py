@@ -145,6 +145,17 @@ def test_readme_synthesized_design_meets_its_targets(
     assert rep["yield_verdict"] == "below" and rep["fatigue_verdict"] == "below"
     assert rep["stress_operating"], "the operating loads were checked"
     assert rep["axis_drift_m"] is not None and rep["axis_drift_m"] <= 50e-6
+    #   and of the paper's claims, each agrees or is not applicable to a +-40 deg design
+    #   in its own transmission (the torque at 60 deg, the paper's +-60 deg stroke);
+    verdicts = {r["claim"]: r["verdict"] for r in rep["paper_comparison"]}
+    assert all(v.startswith(("agrees", "not applicable")) for v in verdicts.values()), verdicts
+    assert verdicts["stresses below 0.8 GPa"].startswith("agrees")
+    #   its k_t claim judged by the plate's k_t (the beam network reads this design more
+    #   than 2 % stiff), which sides with the solid above within their 0.5 % on the
+    #   presets plus the plate's r/4 mesh against the solid's uniform 50 um (1 % in all);
+    (k_row,) = [r for r in rep["paper_comparison"] if r["claim"].startswith("k_t")]
+    assert "the plate's k_t" in k_row["verdict"]
+    assert k_row["computed"] == pytest.approx(secant * 1e6, rel=0.01)
     # - the reason for the plate: the beam network, blind to the fillets, reads the peak
     #   stress far lower than the fillet study (0.45 vs 0.80 GPa on the paper's pivot).
     assert beam.peak_von_mises < rep["peak_von_mises_Pa"] / 1.2

@@ -160,6 +160,13 @@ class StressEstimate:
     load_scale_upper: float | None = None
 
     @property
+    def load_solved(self) -> bool:
+        """Whether the load case was solved by the study itself (``load["method"] ==
+        "solved"``: the 3D submodels under the operating loads' pad motion), not scaled
+        from the pure torque's."""
+        return self.load.get("method") == "solved"
+
+    @property
     def upper_load_scale(self) -> float:
         """The load scale of the band's upper end: :attr:`load_scale_upper`, else
         :attr:`load_scale`."""

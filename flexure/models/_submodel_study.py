@@ -338,8 +338,9 @@ def motion_global_solid(design: PivotDesign, motion: PadMotion, gopt: SolidModel
                         ) -> tuple[SubmodelDriver, NDArray[np.float64], NDArray[np.float64],
                                    dict[str, Any]]:
     """The global solid of :func:`submodel_motion_study` (``gopt``: its mesh size,
-    layers and grading; uniform mesh), one of two mirror branches where ``symmetry`` and
-    the motion is its own mirror image, else the whole pivot.
+    layers and grading, and its fillet refinement if any: the study's global solid is
+    uniform), one of two mirror branches where ``symmetry`` and the motion is its own
+    mirror image, else the whole pivot.
 
     Returns
     -------
@@ -352,16 +353,20 @@ def motion_global_solid(design: PivotDesign, motion: PadMotion, gopt: SolidModel
         JSON-ready: mesh, DOF, ``symmetry_copies``, peak, the motion.
     """
     from flexure import fem, geometry
+    from flexure.io._export import default_fillet_mesh_size
     from flexure.models._continuum import fem_material, free_cell_average, prepare_mesh
     from flexure.models._solid import _tet_volumes
 
     # (each checked to fit before it is meshed)
-    pm = prepare_mesh(design, gopt.mesh_size, symmetry=True, refine_fillets=False,
-                      resources=gopt)
+    refine = gopt.refine_fillets
+    fillet = ((gopt.fillet_mesh_size or default_fillet_mesh_size(design)
+               or design.fillet_radius) if refine else design.fillet_radius)
+    pm = prepare_mesh(design, gopt.mesh_size, symmetry=True, refine_fillets=refine,
+                      fillet_mesh_size=fillet, resources=gopt)
     if pm.copies == 2 and not (symmetry and _mirror_invariant(motion, pm.mirror)):
         whole = replace(gopt, symmetry=False)
-        pm = prepare_mesh(design, gopt.mesh_size, symmetry=False, refine_fillets=False,
-                          resources=whole)
+        pm = prepare_mesh(design, gopt.mesh_size, symmetry=False, refine_fillets=refine,
+                          fillet_mesh_size=fillet, resources=whole)
     tet = geometry.extrude_mesh(pm.tri, design.thickness, layers=gopt.layers,
                                 grading=gopt.layer_grading)
     material = fem_material(design)
@@ -382,10 +387,12 @@ def motion_global_solid(design: PivotDesign, motion: PadMotion, gopt: SolidModel
     driver = SubmodelDriver(
         analysis=None, model=model, displacement=np.asarray(res.displacement, dtype=float),
         theta=float(motion.rotation[0]), mesh_size=float(pm.mesh_size),
-        symmetry=pm.copies == 2, fillet_mesh_size=float(design.fillet_radius),
+        symmetry=pm.copies == 2,
+        fillet_mesh_size=float(fillet),
         design=design, global_peak_von_mises=peak, pad_motion=motion)
-    global_solid = {"model": "solid (linear, quadratic tetrahedra, uniform mesh), output "
-                             "pad moved rigidly",
+    mesh = ("fillets refined" if gopt.refine_fillets else "uniform mesh")
+    global_solid = {"model": f"solid (linear, quadratic tetrahedra, {mesh}), output pad "
+                             "moved rigidly",
                     "mesh_size_m": pm.mesh_size, "layers": gopt.layers,
                     "dof": int(res.ndof), "symmetry_copies": pm.copies,
                     "peak_von_mises_Pa": peak,

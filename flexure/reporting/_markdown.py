@@ -137,7 +137,10 @@ def _operating_text(rep: DesignReport, pictures: Sequence[str] = ()) -> list[str
              "Quasi-static and one-way: the wander's feedback on the stroke is not in it. "
              "The fillet stress is the pure-torque study's, scaled by the beam network's "
              "peak (the larger of these quasi-static loads and the reduced dynamics' below) "
-             "over its peak under the pure torque (see the Verdict).", "",
+             "over its peak under the pure torque (see the Verdict)"
+             + ("; in the recommended mounting it is solved by the 3D submodels at the "
+                "worst phase instead." if any(e.load_solved for e in rep.operating_stresses)
+                else "."), "",
              "| mounting | peak pad force (y, z) | peak axis wander | peak von Mises, beam "
              "centre lines "
              + ("(unloaded) " if m0.response.unloaded_peak_von_mises is not None else "")
@@ -207,7 +210,8 @@ def _plate_stiffness(rep: DesignReport) -> list[str]:
             "the beam network's")
     if abs(gap) > STIFFNESS_MODEL_GAP:
         line += (": **the beam network's k_t, torque and stroke (which use it) are off by "
-                 "about that much for this design**")
+                 "about that much for this design**; the paper's k_t claim is judged by the "
+                 "plate's k_t times the network's nonlinear ratio")
     return [line + "."]
 
 
@@ -296,6 +300,35 @@ def _load_case_lines(rep: DesignReport) -> list[str]:
     ld = op.load
     governs = ("the operating loads govern" if rep.stress is op
                else "the pure torque governs")
+    if op.load_solved:
+        d, w = _clean(ld["pad_displacement_m"]), _clean(ld["pad_rotation_rad"])
+        sc = ld.get("scaled_estimate")
+        g = op.details.get("global_solid", {})
+        copies = g.get("symmetry_copies")
+        return [f"- Load cases ({governs}): under the pure torque at {deg:.4g} deg the study "
+                f"gives {_band(pure)}. Under the operating loads in the recommended mounting "
+                f"({ld['mounting']}) the 3D submodel study was solved again at the worst "
+                f"phase of the beam network ({ld['history']} pad loads, stroke "
+                f"{_f(ld['operating_peak_angle_deg'], digits=4)} deg): the output pad moved "
+                f"rigidly by ({', '.join(_f(v, 1e6, 4) for v in d)}) um and rotated by "
+                f"({', '.join(_f(math.degrees(v), digits=4) for v in w)}) deg, the global "
+                f"solid "
+                + ("one of its two mirror branches (the motion is its own mirror image)"
+                   if copies == 2 else "the whole pivot")
+                + f", {g.get('dof')} DOF. Its levels are linear; the geometric "
+                f"nonlinearity is the beam network's at that phase, "
+                f"{_f(ld['beam_operating_peak_Pa'], 1e-6, 4)} MPa nonlinear over "
+                f"{_f(ld['beam_linear_operating_peak_Pa'], 1e-6, 4)} MPa linear under the "
+                f"same motion ({ld['beam_model']}), "
+                + (f"applied as x {op.nonlinear_scale:.4g}" if op.nonlinear_scale != 1.0
+                   else "within 1 %, not applied")
+                + f": {_band(op)}."
+                + ("" if sc is None else
+                   f" The scaled estimate it replaces (the pure-torque study times the beam "
+                   f"peaks' ratio, the pad loads' share taken more concentrated at its upper "
+                   f"end) read {_f(sc['value_Pa'], 1e-9, 3)} GPa (band "
+                   f"{_f(sc['lower_Pa'], 1e-9, 3)}-{_f(sc['upper_Pa'], 1e-9, 3)}).")
+                + f" Assumed: {ld['assumption']}."]
     return [f"- Load cases ({governs}): under the pure torque at {deg:.4g} deg the study "
             f"gives {_band(pure)}; under the operating loads in the recommended mounting "
             f"({ld['mounting']}) the beam network's peak is "
@@ -307,6 +340,13 @@ def _load_case_lines(rep: DesignReport) -> list[str]:
             f"{_f(ld['beam_pad_load_share_Pa'], 1e-6, 4)} MPa (its peak less the pure "
             f"torque's at {_f(abs(ld['operating_peak_angle_deg']), digits=3)} deg). "
             f"Assumed: {ld['assumption']}."]
+
+
+def _clean(v: list[float]) -> list[float]:
+    """``v`` with the components below 1e-9 of its largest set to 0 (round-off of a
+    symmetric motion, not worth printing as 1e-19 m)."""
+    top = max((abs(x) for x in v), default=0.0)
+    return [0.0 if abs(x) <= 1e-9 * top else x for x in v]
 
 
 def _submodel_lines(rep: DesignReport) -> list[str]:

@@ -242,7 +242,10 @@ class DesignReport:
         :attr:`pure_torque_stress` under the operating loads of each mounting of
         :attr:`transmission` (:func:`flexure.studies.operating_stresses`: scaled by the
         beam network's peak with the pad loads over its peak under the pure torque);
-        empty without the transmission check.
+        with the 3D submodels (``fillet_model="solid"``) the recommended mounting's is
+        solved at its worst phase instead
+        (:func:`flexure.studies._operating_solved.solved_operating_stress`;
+        ``load["method"]`` says which); empty without the transmission check.
     stress_studies : tuple of StressEstimate
         The studies considered: the plate's fillet study (beside the beam model or of a
         plate analysis) and, with ``models``, the solid's uniform-mesh study.
@@ -466,7 +469,9 @@ PLATE_ESTIMATE = "plate estimate, not checked in 3D: --fillet-model solid"
 def stress_source(st: StressEstimate) -> str:
     """``"plate refinement study (3 levels)"``, with the operating loads' scale if any."""
     text = f"{st.model} refinement study ({len(st.levels)} levels)"
-    if st.load_scale != 1.0:
+    if st.load_solved:
+        text += f" under the {st.load_case}, solved at the worst phase's pad motion"
+    elif st.load_scale != 1.0:
         text += (f" x {st.load_scale:.4g}, the beam network's peak under the {st.load_case} "
                  "over its peak under the pure torque")
     return text
@@ -533,16 +538,58 @@ def _nonlinearity(analysis: PivotAnalysis, stress: StressEstimate | None) -> dic
     }
 
 
+def _paper_transmission(options: ResonanceOptions) -> bool:
+    """Whether ``options`` set up the paper's transmission (its actuator amplitude,
+    resonant mass, arms and drive; the numerical settings aside)."""
+    paper = ResonanceOptions()
+    return all(getattr(options, name) == getattr(paper, name)
+               for name in ("z_max", "resonant_mass", "arm", "wing_arm", "drive_frequency"))
+
+
 def _compare(analysis: PivotAnalysis, res: ResonanceSummary | None,
-             stress: StressEstimate | None = None, operating_checked: bool = True
+             stress: StressEstimate | None = None, operating_checked: bool = True,
+             paper_set_up: bool = True, plate_stiffness: float | None = None
              ) -> tuple[dict[str, Any], ...]:
+    """The rows of the paper's claims beside the computed values.
+
+    A claim made at the paper's operating point is not compared with a design analysed
+    elsewhere: the torque at 60 deg needs the analysis to 60 deg, and the +-60 deg stroke
+    the paper's transmission (``paper_set_up``).  The stress claim, for the stresses in
+    operation, is judged by the governing figure at the design's own angle and
+    operation, and says so when that angle is not 60 deg.  Where the fillet check's
+    plate k_t (``plate_stiffness``, linear) differs from the beam network's by more than
+    :data:`STIFFNESS_MODEL_GAP`, the k_t claim is judged by the plate's k_t times the
+    network's nonlinear ratio (as the synthesis's acceptance), not the network's."""
     at_60 = math.isclose(analysis.max_rotation, math.radians(60.0), rel_tol=1e-9)
+    deg = math.degrees(analysis.max_rotation)
     peak = analysis.peak_von_mises if stress is None else stress.value
+    k_claim, k_which = claimed_stiffness(analysis)
+    k_note = ""
+    if plate_stiffness is not None:
+        gap = plate_stiffness / analysis.stiffness_linear - 1
+        if abs(gap) > STIFFNESS_MODEL_GAP:
+            k_claim *= plate_stiffness / analysis.stiffness_linear
+            off = -gap / (1 + gap)  # the network against the plate
+            k_note = (" (the plate's k_t"
+                      + (" x the beam network's secant/linear ratio" if k_which == "secant"
+                         else "")
+                      + f": the beam network, blind to the junctions' compliance, reads "
+                      f"{off:+.1%})")
     computed = {
-        "stiffness": claimed_stiffness(analysis)[0],
+        "stiffness": k_claim,
         "torque_at_60deg": analysis.torque_at_max if at_60 else None,
-        "peak_stress": peak if at_60 else None,
+        "peak_stress": peak,
         "stroke": None if res is None else res.stroke_amplitude,
+    }
+    not_applicable = {
+        "torque_at_60deg": None if at_60 else (
+            f"not applicable: this design is analysed to {deg:.4g} deg, the claim is at "
+            "60 deg (`--angle 60deg` checks it)"),
+        "stroke": None if paper_set_up or res is None else (
+            f"not applicable: not the paper's transmission; this one gives "
+            f"+-{math.degrees(res.stroke_amplitude):.4g} deg, "
+            f"{res.stroke_amplitude / analysis.max_rotation - 1:+.1%} of the design angle "
+            f"{deg:.4g} deg"),
     }
     scale = {"uN*m/rad": 1e6, "uN*m": 1e6, "GPa": 1e-9, "deg": 180 / math.pi}
     rows = []
@@ -550,8 +597,11 @@ def _compare(analysis: PivotAnalysis, res: ResonanceSummary | None,
         value = computed[claim.key]
         s = scale[claim.unit]
         band: tuple[float | None, float | None] = (None, None)
-        if value is None:
-            verdict, diff = "not computed (needs the 60 deg analysis / resonance)", None
+        other = not_applicable.get(claim.key)
+        if other is not None:
+            verdict, diff = other, None
+        elif value is None:
+            verdict, diff = "not computed (needs the resonance)", None
         elif claim.key == "peak_stress" and sharp_corners(analysis.design):
             verdict, diff = ("not verified: sharp corners (fillet_radius = 0), the peak "
                              "stress is mesh-dependent and has no converged value"), None
@@ -561,13 +611,18 @@ def _compare(analysis: PivotAnalysis, res: ResonanceSummary | None,
                 verdict = _stress_verdict(stress, claim.value, operating_checked)
                 if stress is not None:
                     band = (stress.lower * s, stress.upper * s)
+                if not at_60:
+                    verdict += (f" (this design at {deg:.4g} deg and in its own operation, "
+                                "not the paper's 60 deg)")
             else:
                 verdict = ("agrees" if abs(diff) <= claim.tolerance
                            else f"differs by {diff:+.1%}")
                 if abs(diff) <= claim.tolerance:
                     verdict += f" ({diff:+.1%})"
-                if claim.key == "stiffness" and claimed_stiffness(analysis)[1] == "secant":
+                if claim.key == "stiffness" and k_which == "secant":
                     verdict += " (secant k_t at the design angle: nonlinear by > 1 %)"
+                if claim.key == "stiffness":
+                    verdict += k_note
         rows.append({"claim": claim.text, "paper": claim.value * s,
                      "computed": None if value is None else value * s,
                      "computed_lower": band[0], "computed_upper": band[1],
@@ -762,12 +817,28 @@ def report(design: PivotDesign, model: ModelOptions | None = None,
         notify(progress, "stress under the operating loads", 0, None)
         operating = operating_stresses(pure, design, analysis.max_rotation, transmission,
                                        torque_curve=torque_curve)
+        if sub_opt is not None and pure.model == SUBMODEL_MODEL:
+            # With the 3D submodels, the recommended mounting's worst phase is solved in
+            # 3D (its pad motion), not scaled by a calibrated concentration.
+            from flexure.studies._operating_solved import solved_operating_stress
+
+            rec = transmission.recommended.mounting
+            notify(progress, f"stress under the operating loads: 3D submodels ({rec})",
+                   0, None)
+            operating = tuple(
+                solved_operating_stress(design, m, study=sub_opt, max_dof=max_dof,
+                                        scaled=e, progress=within(progress,
+                                                                  "operating loads"))
+                if m.mounting == rec else e
+                for m, e in zip(transmission.mountings, operating, strict=True))
         best = recommended(operating, transmission)
         if best.upper > pure.upper:
             stress = best
     return DesignReport(design=design, summary=summarize(design), analysis=analysis,
                         resonance=res,
-                        comparisons=_compare(analysis, res, stress, transmission is not None),
+                        comparisons=_compare(analysis, res, stress, transmission is not None,
+                                             _paper_transmission(ropt),
+                                             None if check is None else check.stiffness_linear),
                         tolerance=tol, models=models, fillet_check=check, stress=stress,
                         stress_studies=tuple(studies), transmission=transmission,
                         pure_torque_stress=pure, operating_stresses=operating,

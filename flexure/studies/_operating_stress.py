@@ -30,7 +30,7 @@ times as concentrated; the lower end and the value do not.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, replace
+from dataclasses import dataclass, field, replace
 from typing import TYPE_CHECKING
 
 import numpy as np
@@ -172,7 +172,7 @@ def operating_stresses(study: StressEstimate, design: PivotDesign, angle: float,
         out.append(replace(
             study, load_scale=sc.scale, load_scale_upper=sc.scale_upper,
             load_case=f"operating loads, {m.mounting}",
-            load={"mounting": m.mounting, "history": which,
+            load={"mounting": m.mounting, "method": "scaled", "history": which,
                   "beam_operating_peak_Pa": peak, "beam_pure_torque_peak_Pa": sc.ref,
                   "pure_torque_angle_deg": math.degrees(angle),
                   "operating_peak_angle_deg": math.degrees(theta),
@@ -219,12 +219,16 @@ class OperatingScale:
         The recommended mounting.
     stroke_amplitude : float, rad
         The steady-state stroke of eq. 1 the loads come from.
+    transmission : TransmissionCheck or None
+        The operating-load check it came from (its mountings' load histories, for a
+        3D study of the worst phase, :mod:`flexure.studies._operating_solved`).
     """
 
     scale: float
     scale_upper: float
     mounting: str
     stroke_amplitude: float
+    transmission: TransmissionCheck | None = field(default=None, repr=False, compare=False)
 
 
 def _check_in_operation(design: PivotDesign, angle: float,
@@ -261,7 +265,7 @@ def operating_load_scale(design: PivotDesign, angle: float,
     t, stroke = _check_in_operation(design, angle, resonance_options, dynamics=True)
     peak, theta, _ = _mounting_peak(t.recommended)
     sc = _scales(beam_torque_curve(design, angle), peak, theta)
-    return OperatingScale(sc.scale, sc.scale_upper, t.recommended.mounting, stroke)
+    return OperatingScale(sc.scale, sc.scale_upper, t.recommended.mounting, stroke, t)
 
 
 @dataclass(frozen=True, eq=False)

@@ -68,8 +68,10 @@ def stress_plot(rep: DesignReport, path: Path) -> Path:
         x = math.degrees(rep.resonance.stroke_amplitude)
         ax.errorbar([x], [op.value / 1e9], yerr=[[(op.value - op.lower) / 1e9],
                     [(op.upper - op.value) / 1e9]], fmt="D", color="C3", capsize=4,
-                    label=f"{tag}{op.load_case} (study x {op.load_scale:.3g}), "
-                          f"{op.value / 1e9:.3g} GPa")
+                    label=f"{tag}{op.load_case} "
+                          + ("(3D at the worst phase)" if op.load_solved else
+                             f"(study x {op.load_scale:.3g})")
+                          + f", {op.value / 1e9:.3g} GPa")
     for value, label, style in ((m.design_yield_strength, "yield", "r--"),
                                 (m.fatigue_strength, "fatigue", "m:"),
                                 (0.8e9, "paper: 0.8 GPa", "k-.")):

@@ -916,3 +916,37 @@ def test_nonlinear_figures_where_the_difference_exceeds_one_percent(
     assert paper_report.stress is not None and paper_report.stress.nonlinear_scale == 1.0
     paper_row = next(c for c in paper_report.comparisons if c["claim"].startswith("k_t"))
     assert paper_row["computed"] == pytest.approx(p.stiffness_linear * 1e6)
+
+
+def test_claims_made_at_the_papers_operating_point_are_not_compared_elsewhere() -> None:
+    # The paper's torque claim is at 60 deg and its +-60 deg stroke is of its
+    # transmission (0.8 mm actuator amplitude).  A design analysed to 40 deg in another
+    # transmission is not "differs by -31 %" from them: those rows say not applicable and
+    # why, with no relative difference; the stress claim, for the stresses in operation,
+    # is still judged by the governing figure and says at which angle.  Reference: the
+    # paper's set-up at 60 deg compares every row (the claims' own definition).
+    from flexure.dynamics._resonance import ResonanceOptions
+
+    opt = flexure.AnalysisOptions(max_rotation=math.radians(40), drift=False, n_modes=0)
+    rep = flexure.report(flexure.bhushan_tomlin(), options=opt,
+                         resonance_options=ResonanceOptions(z_max=0.55e-3),
+                         operating_loads=False)
+    rows = {r["claim"]: r for r in rep.comparisons}
+    torque, stroke = rows["60 deg at 20 uN*m"], rows["+-60 deg stroke"]
+    assert torque["verdict"].startswith("not applicable: this design is analysed to 40 deg")
+    assert torque["computed"] is None and torque["relative_difference"] is None
+    assert rep.resonance is not None
+    amp = math.degrees(rep.resonance.stroke_amplitude)
+    assert stroke["verdict"].startswith("not applicable: not the paper's transmission")
+    assert f"+-{amp:.4g} deg" in stroke["verdict"]
+    assert stroke["relative_difference"] is None and stroke["computed"] == pytest.approx(amp)
+    st = rep.stress
+    assert st is not None
+    stress = rows["stresses below 0.8 GPa"]
+    assert stress["verdict"].startswith(
+        {"below": "agrees", "above": "differs", "cannot tell": "cannot tell"}[
+            _rule(st.lower, st.upper, 0.8e9)])
+    assert "this design at 40 deg" in stress["verdict"]
+    assert stress["computed_upper"] == pytest.approx(st.upper / 1e9)
+    # the stiffness claim does not depend on the operating point: compared
+    assert rows["k_t = 20 uN*m/rad"]["relative_difference"] is not None

@@ -229,14 +229,17 @@ def test_synthesis_acceptance_with_the_3d_fillet_check(study) -> None:
     # a target the design meets (its own k_t at 60 deg), so that the 3D check runs
     target = dataclasses.replace(target, stiffness=plate.stiffness)
     acc = accept_design(d, target, max_drift=1.0, fillet_model="solid", submodel=sub)
-    three_d, *strengths = acc.checks[-3:]
+    three_d, operating, *strengths = acc.checks[-4:]
     assert three_d.name == "fillet stress (3D)" and three_d.passed and acc.passed
-    # the report's yield and fatigue verdicts then on the 3D figure, which governs
+    # the operating loads solved in 3D at their worst phase, as the report solves them
+    assert operating.name == "stress under the operating loads (3D)" and operating.passed
+    assert "worst phase" in operating.source
+    # the report's yield and fatigue verdicts then on the larger 3D figure, which governs
     assert [c.name for c in strengths] == ["yield safety (3D)", "fatigue safety (3D)"]
-    assert three_d.value is not None
-    assert strengths[0].value == pytest.approx(1e11 / three_d.value)
+    assert three_d.value is not None and operating.value is not None
+    assert strengths[0].value == pytest.approx(1e11 / max(three_d.value, operating.value))
     assert acc.operating_scale >= 1
-    linear_upper = three_d.value / (acc.stress_ratio * acc.operating_scale)
+    linear_upper = three_d.value / acc.stress_ratio
     assert linear_upper > whole.levels[-1].peak_von_mises
     assert "3D solid submodels" in three_d.source
     # Below the 3D figure the design is refused (here the plate check already refuses:

@@ -81,3 +81,60 @@ def test_a_pad_motion_is_validated() -> None:
         PadMotion(np.zeros(3), np.array([np.nan, 0, 0]), np.zeros(3))
     with pytest.raises(flexure.DesignError, match="motion"):
         submodel_motion_study(bending_leaf(), "turn 1 rad")  # type: ignore[arg-type]
+
+
+def test_the_report_solves_the_operating_loads_in_3d_at_the_worst_phase() -> None:
+    # report(fillet_model="solid") on the paper's pivot: the recommended mounting's
+    # stress under the operating loads is the 3D submodel study solved at its worst
+    # phase, not the pure-torque study scaled (issue 11, item 3).  Reference for each
+    # level: the whole branch's solid with its fillets meshed as that level's discs
+    # (50 um far field) under the same rigid pad motion, a model that took no part.  The
+    # submodel cuts its discs from the same 2D meshes, driven by the default global solid
+    # (25 um, 2 layers), so the two agree up to the driver's error on the cut: within the
+    # study's 1 % driver allowance (measured +0.54 % and -0.24 % at the two coarser
+    # levels; the finest, 2.2 M DOF whole, does not fit on this machine).
+    from flexure.models._stress import SUBMODEL_MODEL
+    from flexure.reporting._markdown import markdown
+
+    d = flexure.bhushan_tomlin()
+    sub = SubmodelStudyOptions(fillet_mesh_size=10e-6, layers=2, mesh_size=50e-6)
+    rep = flexure.report(d, fillet_model="solid", submodel=sub)
+    t = rep.transmission
+    op = rep.operating_stress
+    assert t is not None and op is not None
+    assert op.model == SUBMODEL_MODEL and op.load_solved
+    assert op.load_case == f"operating loads, {t.recommended.mounting}"
+    # the other mounting keeps the scaled figure, and says so
+    others = [e for e in rep.operating_stresses if e is not op]
+    assert others and all(e.load["method"] == "scaled" for e in others)
+    # the motion solved is the worst phase of the history with the larger beam peak
+    m = t.recommended
+    r = m.response
+    if m.dynamic_response is not None and m.dynamic_response.peak_stress > r.peak_stress:
+        r = m.dynamic_response
+    i = r.worst_phase
+    ld = op.load
+    assert ld["pad_displacement_m"] == pytest.approx(r.pad_displacement[i], abs=1e-12)
+    assert ld["beam_operating_peak_Pa"] == pytest.approx(r.peak_stress, rel=1e-12)
+    motion = PadMotion(np.array(ld["pad_displacement_m"]), np.array(ld["pad_rotation_rad"]),
+                       np.array(ld["pad_centre_m"]))
+    assert op.details["global_solid"]["symmetry_copies"] == 2  # its own mirror image
+    fillets = op.details["fillets"]
+    for k, lv in enumerate(op.levels[:2]):
+        g = flexure.SolidModelOptions(mesh_size=50e-6, refine_fillets=True,
+                                      fillet_mesh_size=lv.mesh_size, layers=lv.layers,
+                                      nonlinear=False)
+        _, _, _, whole = motion_global_solid(d, motion, g)
+        hottest = max(f["levels"][k]["peak_von_mises_Pa"] for f in fillets)
+        print(f"level {k}: whole {whole['peak_von_mises_Pa'] / 1e6:.2f} MPa "
+              f"({whole['dof']} DOF), submodel {hottest / 1e6:.2f} MPa")
+        assert hottest == pytest.approx(whole["peak_von_mises_Pa"], rel=0.01)
+    # the pad loads add to the torque's stress, and the verdicts follow the larger bound
+    pure = rep.pure_torque_stress
+    assert pure is not None and op.upper > pure.upper and rep.stress is op
+    js = rep.as_dict()
+    assert js["stress"]["load"]["method"] == "solved"
+    assert js["peak_von_mises_upper_Pa"] == op.upper
+    text = markdown(rep)
+    assert "solved again at the worst phase" in text
+    assert "solved by the 3D submodels at the worst phase" in text

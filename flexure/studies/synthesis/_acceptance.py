@@ -32,8 +32,13 @@ candidate is *accepted* only when the checks of :func:`accept_design` pass
   by), once every check above passed: **fillet stress (3D)** -- the upper bound of the
   3D submodel study of the hot fillets
   (:func:`flexure.models._submodel_study.submodel_stress_study`), scaled like the
-  plate's, at or below the allowable stress; and the yield and fatigue verdicts on it
-  (**yield safety (3D)**, **fatigue safety (3D)**), the figure the report then governs by.
+  plate's, at or below the allowable stress; **stress under the operating loads (3D)**
+  -- the same study solved at the recommended mounting's worst phase under the operating
+  loads (:func:`flexure.studies._operating_solved.solved_operating_stress`, as the report
+  then solves it), its upper bound times the beam network's nonlinear / linear ratio
+  there (at least 1), at or below the allowable stress; and the yield and fatigue
+  verdicts on the larger of the two (**yield safety (3D)**, **fatigue safety (3D)**), the
+  figure the report then governs by.
 """
 
 from __future__ import annotations
@@ -56,6 +61,7 @@ from flexure.studies.synthesis._results import SynthesisTarget
 
 if TYPE_CHECKING:
     from flexure.models._submodel_study import SubmodelStudyOptions
+    from flexure.studies._operating_stress import OperatingScale
 
 __all__ = ["DEFAULT_MAX_DRIFT", "accept_design", "strength_checks"]
 
@@ -146,7 +152,8 @@ def accept_design(design: PivotDesign, target: SynthesisTarget, *,
         f" MPa", f"plate fillet study ({len(st.levels)} levels, band "
         f"{st.lower / 1e6:.4g}-{st.upper / 1e6:.4g} MPa) x beam-network nonlinear/linear "
         f"stress ratio {scale:.4g} (at least 1)"))
-    op_check, op_scale = _operating_check(design, target, upper)
+    op_check, op = _operating_check(design, target, upper)
+    op_scale = math.nan if op is None else max(1.0, op.scale_upper)
     checks.append(op_check)
     # the governing upper bound: the operating loads' (scaled by at least 1), if computed
     checks.extend(strength_checks(target.material, upper if op_check.value is None
@@ -163,12 +170,14 @@ def accept_design(design: PivotDesign, target: SynthesisTarget, *,
             f"{drift * 1e6:.4g} um vs at most {max_drift * 1e6:.4g} um", beam_label))
     torque = plate.stiffness_linear * beam.stiffness_secant / beam.stiffness_linear * angle
     if fillet_model == "solid" and all(c.passed for c in checks):
-        # The 3D study under the governing load case, as the report judges it.
-        solid = _solid_check(design, target, scale * op_scale, submodel)
-        checks.append(solid)
-        if solid.value is not None:  # the 3D figure governs, as in the report
+        # The 3D studies under both load cases, as the report judges them.
+        solid = _solid_checks(design, target, scale, op, submodel)
+        checks.extend(solid)
+        if all(c.value is not None for c in solid) and len(solid) == 2:
+            # the larger 3D figure governs, as in the report
+            governing = max(float(c.value) for c in solid if c.value is not None)
             checks.extend(replace(c, name=f"{c.name} (3D)", source=f"3D: {c.source}")
-                          for c in strength_checks(target.material, solid.value))
+                          for c in strength_checks(target.material, governing))
     return Acceptance(tuple(checks), stiffness=k, torque=torque, stress_upper=upper,
                       stress_ratio=scale, stress=st, axis_drift=drift,
                       operating_scale=op_scale)
@@ -200,10 +209,10 @@ def strength_checks(material: Material, governing: float) -> list[AcceptanceChec
 
 
 def _operating_check(design: PivotDesign, target: SynthesisTarget, upper: float
-                     ) -> tuple[AcceptanceCheck, float]:
+                     ) -> tuple[AcceptanceCheck, OperatingScale | None]:
     """The pure-torque upper bound ``upper`` under the operating loads of
-    ``target.transmission``, against the allowable stress; and the load scale applied
-    (at least 1; nan if not computed)."""
+    ``target.transmission``, against the allowable stress; and the load scale found
+    (None if not computed)."""
     from flexure.studies._operating_stress import (
         PAD_LOAD_CONCENTRATION,
         operating_load_scale,
@@ -214,7 +223,7 @@ def _operating_check(design: PivotDesign, target: SynthesisTarget, upper: float
         op = operating_load_scale(design, target.angle, target.transmission)
     except _ERRORS as exc:
         return AcceptanceCheck(name, False, None, f"not computed: {exc}",
-                               "beam network under the operating loads"), math.nan
+                               "beam network under the operating loads"), None
     scale = max(1.0, op.scale_upper)
     value = upper * scale
     return AcceptanceCheck(
@@ -225,26 +234,51 @@ def _operating_check(design: PivotDesign, target: SynthesisTarget, upper: float
         f"under the operating loads ({op.mounting}, stroke "
         f"+-{math.degrees(op.stroke_amplitude):.4g} deg), its pad loads' share "
         f"{PAD_LOAD_CONCENTRATION:g} x as concentrated, over its peak under the pure torque "
-        "(at least 1: the pure torque is a load case too)"), scale
+        "(at least 1: the pure torque is a load case too)"), op
 
 
-def _solid_check(design: PivotDesign, target: SynthesisTarget, scale: float,
-                 submodel: SubmodelStudyOptions | None) -> AcceptanceCheck:
-    """The 3D submodel study's upper bound x ``scale`` against the allowable stress."""
+def _solid_checks(design: PivotDesign, target: SynthesisTarget, scale: float,
+                  op: OperatingScale | None, submodel: SubmodelStudyOptions | None
+                  ) -> list[AcceptanceCheck]:
+    """The 3D submodel study's upper bound x ``scale`` under the pure torque, and the
+    same study solved at the worst phase of the operating loads ``op`` (its nonlinear
+    ratio at least 1), against the allowable stress."""
     from flexure.models._submodel_study import submodel_stress_study
+    from flexure.studies._operating_solved import solved_operating_stress
 
     try:
         st3 = submodel_stress_study(design, AnalysisOptions(
             max_rotation=target.angle, drift=False, n_modes=0), submodel)
     except _ERRORS as exc:
-        return AcceptanceCheck("fillet stress (3D)", False, None,
-                               f"3D submodel study failed: {exc}", "solid submodel")
+        return [AcceptanceCheck("fillet stress (3D)", False, None,
+                                f"3D submodel study failed: {exc}", "solid submodel")]
+    allowable = target.allowable_stress
     upper = st3.upper * scale
-    return AcceptanceCheck(
-        "fillet stress (3D)", bool(upper <= target.allowable_stress), upper,
-        f"upper bound {upper / 1e6:.4g} MPa vs allowable "
-        f"{target.allowable_stress / 1e6:.4g} MPa",
+    out = [AcceptanceCheck(
+        "fillet stress (3D)", bool(upper <= allowable), upper,
+        f"upper bound {upper / 1e6:.4g} MPa vs allowable {allowable / 1e6:.4g} MPa",
         f"3D solid submodels of {len(st3.details.get('fillets', []))} hot fillets "
         f"({len(st3.levels)} levels, band {st3.lower / 1e6:.4g}-{st3.upper / 1e6:.4g} MPa) "
-        f"x {scale:.4g}: the beam network's nonlinear/linear stress ratio and the operating "
-        "loads' scale (each at least 1)")
+        f"x {scale:.4g}: the beam network's nonlinear/linear stress ratio (at least 1)")]
+    name = "stress under the operating loads (3D)"
+    if op is None or op.transmission is None:
+        return [*out, AcceptanceCheck(name, False, None, "not computed: no operating-load "
+                                      "check to take the worst phase from", "solid submodel")]
+    try:
+        so = solved_operating_stress(design, op.transmission.recommended, study=submodel)
+    except _ERRORS as exc:
+        return [*out, AcceptanceCheck(name, False, None,
+                                      f"3D submodel study failed: {exc}", "solid submodel")]
+    ratio = max(1.0, float(so.load["nonlinear_ratio"]))
+    linear_upper = so.upper / so.nonlinear_scale
+    value = linear_upper * ratio
+    ld = so.load
+    out.append(AcceptanceCheck(
+        name, bool(value <= allowable), value,
+        f"upper bound {value / 1e6:.4g} MPa vs allowable {allowable / 1e6:.4g} MPa",
+        f"3D solid submodels at the worst phase of {ld['mounting']} ({ld['history']} pad "
+        f"loads, {ld['operating_peak_angle_deg']:.4g} deg; linear band "
+        f"{so.lower / so.nonlinear_scale / 1e6:.4g}-{linear_upper / 1e6:.4g} MPa) x "
+        f"{ratio:.4g}: the beam network's nonlinear/linear ratio under that motion "
+        "(at least 1)"))
+    return out

@@ -19,8 +19,9 @@ class AcceptanceCheck:
     ----------
     name : str
         ``"stiffness"``, ``"fillet stress"``, ``"stress under the operating loads"``,
-        ``"fillet stress (3D)"``, ``"yield safety"``, ``"fatigue safety"`` (and
-        their ``" (3D)"`` twins), ``"axis drift"`` or ``"manufacturable"``.
+        ``"fillet stress (3D)"``, ``"stress under the operating loads (3D)"``,
+        ``"yield safety"``, ``"fatigue safety"`` (and their ``" (3D)"`` twins),
+        ``"axis drift"`` or ``"manufacturable"``.
     passed : bool
     value : float or None
         The checked figure in SI (N*m/rad, Pa, m; a safety factor for the strengths),
@@ -40,7 +41,8 @@ class AcceptanceCheck:
     def as_dict(self) -> dict[str, Any]:
         unit = {"stiffness": "_Nm_per_rad", "fillet stress": "_Pa",
                 "stress under the operating loads": "_Pa",
-                "fillet stress (3D)": "_Pa", "axis drift": "_m"}
+                "fillet stress (3D)": "_Pa", "stress under the operating loads (3D)": "_Pa",
+                "axis drift": "_m"}
         return {"name": self.name, "passed": self.passed,
                 f"value{unit.get(self.name, '')}": self.value, "limit": self.limit,
                 "source": self.source}
