@@ -559,16 +559,18 @@ def _compare(analysis: PivotAnalysis, res: ResonanceSummary | None,
     operation, and says so when that angle is not 60 deg.  Where the fillet check's
     plate k_t (``plate_stiffness``, linear) differs from the beam network's by more than
     :data:`STIFFNESS_MODEL_GAP`, the k_t claim is judged by the plate's k_t times the
-    network's nonlinear ratio (as the synthesis's acceptance), not the network's."""
+    network's nonlinear ratio (as the synthesis's acceptance), not the network's, and
+    the torque alike; the stroke, from the network's torque curve, is "cannot tell"
+    where that gap could carry it across the claim's tolerance."""
     at_60 = math.isclose(analysis.max_rotation, math.radians(60.0), rel_tol=1e-9)
     deg = math.degrees(analysis.max_rotation)
     peak = analysis.peak_von_mises if stress is None else stress.value
     k_claim, k_which = claimed_stiffness(analysis)
-    k_note = ""
+    k_note, off, factor = "", 0.0, 1.0
     if plate_stiffness is not None:
         gap = plate_stiffness / analysis.stiffness_linear - 1
         if abs(gap) > STIFFNESS_MODEL_GAP:
-            k_claim *= plate_stiffness / analysis.stiffness_linear
+            factor = plate_stiffness / analysis.stiffness_linear
             off = -gap / (1 + gap)  # the network against the plate
             k_note = (" (the plate's k_t"
                       + (" x the beam network's secant/linear ratio" if k_which == "secant"
@@ -576,8 +578,8 @@ def _compare(analysis: PivotAnalysis, res: ResonanceSummary | None,
                       + f": the beam network, blind to the junctions' compliance, reads "
                       f"{off:+.1%})")
     computed = {
-        "stiffness": k_claim,
-        "torque_at_60deg": analysis.torque_at_max if at_60 else None,
+        "stiffness": k_claim * factor,
+        "torque_at_60deg": analysis.torque_at_max * factor if at_60 else None,
         "peak_stress": peak,
         "stroke": None if res is None else res.stroke_amplitude,
     }
@@ -621,8 +623,15 @@ def _compare(analysis: PivotAnalysis, res: ResonanceSummary | None,
                     verdict += f" ({diff:+.1%})"
                 if claim.key == "stiffness" and k_which == "secant":
                     verdict += " (secant k_t at the design angle: nonlinear by > 1 %)"
-                if claim.key == "stiffness":
+                if claim.key in ("stiffness", "torque_at_60deg"):
                     verdict += k_note
+                if claim.key == "stroke" and off:
+                    edges = (abs(diff) - abs(off), abs(diff) + abs(off))
+                    if edges[0] <= claim.tolerance < edges[1]:
+                        verdict = f"cannot tell ({diff:+.1%})"
+                    verdict += (f" (from the beam network's torque curve, whose k_t reads "
+                                f"{off:+.1%} against the plate's: the stroke is off by "
+                                "about that much)")
         rows.append({"claim": claim.text, "paper": claim.value * s,
                      "computed": None if value is None else value * s,
                      "computed_lower": band[0], "computed_upper": band[1],

@@ -950,3 +950,36 @@ def test_claims_made_at_the_papers_operating_point_are_not_compared_elsewhere() 
     assert stress["computed_upper"] == pytest.approx(st.upper / 1e9)
     # the stiffness claim does not depend on the operating point: compared
     assert rows["k_t = 20 uN*m/rad"]["relative_difference"] is not None
+
+
+def test_claims_use_the_plates_stiffness_where_the_beam_network_is_off() -> None:
+    # Wide, short beams (200 um x 1.6 mm): the beam network's rigid joints miss the
+    # junctions' compliance and the fillet check's plate reads k_t 7 % off (more than the
+    # report's 2 %).  The k_t and torque claims are then judged by the plate's k_t times
+    # the network's nonlinear ratio, as the synthesis's acceptance judges them; the stroke,
+    # from the network's torque curve, says it is off by about that much.  Reference: the
+    # linear quadratic-tet solid (50 um, 2 layers), a model that took no part, which
+    # agrees with the plate on k_t to 0.5 % on the presets (tests/flexure/
+    # test_cross_model.py); 1.5 % allowed for the plate's r/4 mesh against the solid's.
+    import dataclasses
+
+    d = dataclasses.replace(flexure.bhushan_tomlin(), beam_width=200e-6, beam_length=1.6e-3)
+    opt = flexure.AnalysisOptions(drift=False, n_modes=0)
+    rep = flexure.report(d, options=opt, operating_loads=False)
+    gap = rep.plate_stiffness_gap
+    assert gap is not None and abs(gap) > 0.02
+    a = rep.analysis
+    solid = flexure.analyze(d, flexure.SolidModelOptions(nonlinear=False, mesh_size=50e-6),
+                            flexure.AnalysisOptions(drift=False, n_modes=0, n_steps=2))
+    rows = {r["claim"]: r for r in rep.comparisons}
+    k_row, t_row = rows["k_t = 20 uN*m/rad"], rows["60 deg at 20 uN*m"]
+    nonlinear = (a.stiffness_secant if "secant" in k_row["verdict"] else a.stiffness_linear)
+    k_ref = solid.stiffness_linear * nonlinear / a.stiffness_linear
+    assert k_row["computed"] == pytest.approx(k_ref * 1e6, rel=0.015)
+    assert t_row["computed"] == pytest.approx(
+        solid.stiffness_linear * a.torque_at_max / a.stiffness_linear * 1e6, rel=0.015)
+    assert abs(k_row["computed"] / (a.stiffness_linear * 1e6) - 1) > 0.02  # not the network's
+    for row in (k_row, t_row):
+        assert "the plate's k_t" in row["verdict"]
+    stroke = rows["+-60 deg stroke"]["verdict"]
+    assert "from the beam network's torque curve" in stroke
