@@ -514,7 +514,8 @@ def reduced_stroke(design: PivotDesign | None, params: StrokeParameters,
 
 
 def reduced_pad_response(design: PivotDesign, stroke: ReducedStroke, phases: int = 32, *,
-                         model_options: BeamModelOptions | None = None) -> OperatingResponse:
+                         model_options: BeamModelOptions | None = None,
+                         max_step: float | None = None) -> OperatingResponse:
     """The pivot's beam network under the reduced model's dynamic pad loads (stresses).
 
     The pad is massless in the reduced model, so at each instant the pivot carries the
@@ -533,6 +534,10 @@ def reduced_pad_response(design: PivotDesign, stroke: ReducedStroke, phases: int
         Phases picked evenly from the result's samples.
     model_options : BeamModelOptions, optional
         Default 4 elements per beam (as :func:`~flexure.models.pad_spring`).
+    max_step : float, rad, optional
+        Largest rotation increment of each phase's path from the flat sheet (default
+        :class:`~flexure.models.OperatingCheckOptions`'); the equilibrium each phase
+        converges to does not depend on it.
 
     Raises
     ------
@@ -543,9 +548,12 @@ def reduced_pad_response(design: PivotDesign, stroke: ReducedStroke, phases: int
 
     if not isinstance(stroke, ReducedStroke):
         raise DesignError(f"stroke must be a ReducedStroke, got {stroke!r}", field="stroke")
+    opt = OperatingCheckOptions(phases=phases, unloaded=False)
+    if max_step is not None:
+        opt = OperatingCheckOptions(phases=phases, unloaded=False, max_step=max_step)
     return operating_response(
         design, stroke.angle, stroke.force, stroke.moment, time=stroke.time,
-        options=OperatingCheckOptions(phases=phases, unloaded=False),
+        options=opt,
         model_options=model_options or BeamModelOptions(elements_per_beam=4))
 
 

@@ -268,7 +268,8 @@ def transmission_check(design: PivotDesign, solution: PeriodicSolution, *,
             try:
                 dyn = reduced_stroke(design, params, mounting, spring=spring)
                 dyn_resp = reduced_pad_response(design, dyn, phases=options.phases or 16,
-                                                model_options=model_options)
+                                                model_options=model_options,
+                                                max_step=options.max_step)
             except (fem.ConvergenceError, DesignError) as exc:
                 dyn, dyn_resp = None, None
                 dyn_note = f"not computed: {exc}"
