@@ -740,11 +740,15 @@ def report(design: PivotDesign, model: ModelOptions | None = None,
             check_model_resources(design, level)
     if isinstance(jobs, bool) or not isinstance(jobs, int) or jobs < 1:
         raise DesignError(f"jobs = {jobs!r} must be an integer >= 1", field="jobs")
-    analysis = analyze(design, model or BeamModelOptions(), aopt, progress=progress)
     check_opt = replace(aopt, drift=False, n_modes=0)
-    plate_check = (fillet_check and analysis.model == "beam" and design.fillet_radius > 0)
+    # the beam model's plate fillet check (the analysis's model is the options' kind)
+    plate_check = (fillet_check and (model is None or isinstance(model, BeamModelOptions))
+                   and design.fillet_radius > 0)
     with _Background(jobs > 1 and plate_check and not compare) as background:
+        # the worker starts first: its fillet check is the longer half
         background.submit(_worker_fillet_check, design, check_opt)
+        analysis = analyze(design, model or BeamModelOptions(), aopt, progress=progress)
+        assert not plate_check or analysis.model == "beam"
         res = resonance(analysis, ropt, progress=progress) if with_resonance else None
         transmission = None
         if res is not None and operating_loads:
