@@ -704,8 +704,9 @@ def report(design: PivotDesign, model: ModelOptions | None = None,
         r/8, r/16 with 2, 4, 8 layers).
     jobs : int
         Processes (>= 1).  With 2 or more, the beam model's plate fillet check (its r/4
-        plate and the refinement study) runs in a worker process while this one runs
-        the resonance and the operating loads: the same computations, each process on
+        plate and the refinement study) runs in a worker process, started first, while
+        this one runs the beam analysis, the resonance and the operating loads: the
+        same computations, each process on
         one BLAS thread, so the numbers agree with ``jobs=1`` to rounding.
     progress : Progress, optional
         ``progress(stage, done, total)`` through every step: the analysis (stages of
