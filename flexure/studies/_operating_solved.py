@@ -36,6 +36,7 @@ from flexure._progress import Progress
 from flexure.design._pivots import PivotDesign
 from flexure.models._stress import StressEstimate, nonlinear_scale
 from flexure.models._submodel import PadMotion
+from flexure.studies._operating_stress import governing_history
 from flexure.studies._transmission import CHECK_MODEL, MountingCheck
 
 if TYPE_CHECKING:
@@ -82,10 +83,7 @@ def worst_phase(design: PivotDesign, mounting: MountingCheck) -> WorstPhase:
     larger beam peak, as the scaled operating stress takes it."""
     from flexure.models._beam_model import build_beam_model
 
-    r, history = mounting.response, "quasi-static"
-    dr = mounting.dynamic_response
-    if dr is not None and dr.peak_stress > r.peak_stress:
-        r, history = dr, "reduced dynamics"
+    r, history = governing_history(mounting)
     i = r.worst_phase
     theta = float(r.angle[i])
     bm = build_beam_model(design, CHECK_MODEL)

@@ -49,9 +49,10 @@ from flexure.studies._transmission import (
 
 if TYPE_CHECKING:
     from flexure.dynamics._resonance import ResonanceOptions
+    from flexure.models._operating import OperatingResponse
 
 __all__ = ["PAD_LOAD_CONCENTRATION", "OperatingScale", "PadLoadCase", "beam_torque_curve",
-           "operating_load_scale", "operating_stress", "operating_stresses",
+           "governing_history", "operating_load_scale", "operating_stress", "operating_stresses",
            "pad_load_case", "pad_load_factor", "recommended"]
 
 #: The pad loads' share of the peak, concentrated at the fillets this many times as much
@@ -123,16 +124,20 @@ def _scales(curve: tuple[NDArray[np.float64], NDArray[np.float64]], peak: float,
                    (peak + (PAD_LOAD_CONCENTRATION - 1) * share) / ref)
 
 
+def governing_history(m: MountingCheck) -> tuple[OperatingResponse, str]:
+    """Of a mounting's quasi-static and reduced-dynamics load histories, the one with
+    the larger beam peak, and its name (``"quasi-static"`` or ``"reduced dynamics"``)."""
+    dr = m.dynamic_response
+    if dr is not None and dr.peak_stress > m.response.peak_stress:
+        return dr, "reduced dynamics"
+    return m.response, "quasi-static"
+
+
 def _mounting_peak(m: MountingCheck) -> tuple[float, float, str]:
     """(peak von Mises, Pa, its phase's angle, rad, which history) of a mounting: the
     larger of the quasi-static and the reduced dynamics' pad loads."""
-    r = m.response
-    peak, theta, which = r.peak_stress, float(r.angle[r.worst_phase]), "quasi-static"
-    dr = m.dynamic_response
-    if dr is not None and dr.peak_stress > peak:
-        peak, theta, which = (dr.peak_stress, float(dr.angle[dr.worst_phase]),
-                              "reduced dynamics")
-    return peak, theta, which
+    r, which = governing_history(m)
+    return r.peak_stress, float(r.angle[r.worst_phase]), which
 
 
 def operating_stresses(study: StressEstimate, design: PivotDesign, angle: float,
@@ -308,9 +313,7 @@ def pad_load_case(design: PivotDesign, angle: float,
     """
     t, _ = _check_in_operation(design, angle, resonance_options, dynamics=True)
     m = t.recommended
-    r = m.response
-    if m.dynamic_response is not None and m.dynamic_response.peak_stress > r.peak_stress:
-        r = m.dynamic_response
+    r, _ = governing_history(m)
     i = r.worst_phase
     return PadLoadCase(angle, float(r.angle[i]), r.force[i].copy(), r.moment[i].copy(),
                        m.mounting)
