@@ -234,7 +234,11 @@ def _report(args: argparse.Namespace) -> int:
         for m in rep.transmission.mountings:
             b = m.buckling_load_factor
             e = fillet.get(m.mounting)
-            stress = (f"peak {m.response.peak_stress / 1e9:.3g} GPa (beam centre lines)"
+            dc = m.stress_change()
+            stress = (f"peak {m.response.peak_stress / 1e9:.3g} GPa (beam centre lines"
+                      + ("" if dc is None else
+                         f", {'< 0.01 %' if abs(dc) < 5e-5 else f'{dc:+.2%}'} with "
+                         f"{m.refined_elements_per_beam} elements per beam") + ")"
                       if e is None else
                       f"fillet stress {e.value / 1e9:.3g} GPa (band {e.lower / 1e9:.3g}-"
                       f"{e.upper / 1e9:.3g}; "
@@ -249,8 +253,12 @@ def _report(args: argparse.Namespace) -> int:
     if rep.models is not None:
         for row in rep.models.rows(a):
             k = row["stiffness_linear_Nm_per_rad"] * 1e6
+            conv, u = row.get("stress_converged_Pa"), row.get("stress_uncertainty_Pa")
             print(f"  {row['model']:6s} k_t {k:8.4g} uN*m/rad   "
-                  f"peak {row['peak_von_mises_Pa'] / 1e9:.3g} GPa")
+                  f"peak {row['peak_von_mises_Pa'] / 1e9:.3g} GPa "
+                  + ("(beam centre lines: no fillets)" if conv is None else
+                     f"(finest mesh; converged {conv / 1e9:.3g} +- "
+                     + ("n/a" if u is None else f"{u / 1e9:.2g}") + " GPa)"))
     t = rep.tolerance
     if t is not None:
         print(f"  tolerances: k_t +-{t.stiffness_std / t.stiffness:.1%}, frequency "

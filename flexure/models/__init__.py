@@ -23,7 +23,8 @@ _EXPORTS = {
     "flexure.models._dispatch": ("analyze",),
     "flexure.models._fields": ("write_pivot_fields",),
     "flexure.models._operating": (
-        "OperatingCheckOptions", "OperatingResponse", "operating_response"
+        "OperatingCheckOptions", "OperatingResponse", "operating_response",
+        "phase_peak_stress"
     ),
     "flexure.models._options": (
         "AnalysisOptions", "BeamModelOptions", "ContinuumModelOptions", "ModelOptions",
@@ -35,9 +36,9 @@ _EXPORTS = {
         "StressEstimate", "StressLevel", "fillet_stress_study", "judge_below",
         "solid_stress_study"
     ),
-    "flexure.models._submodel": ("SubmodelResult", "solid_submodel"),
+    "flexure.models._submodel": ("PadMotion", "SubmodelResult", "solid_submodel"),
     "flexure.models._submodel_study": (
-        "FilletSite", "SubmodelStudyOptions", "submodel_stress_study"
+        "FilletSite", "SubmodelStudyOptions", "submodel_motion_study", "submodel_stress_study"
     ),
 }
 
@@ -52,6 +53,7 @@ if TYPE_CHECKING:
         OperatingCheckOptions,
         OperatingResponse,
         operating_response,
+        phase_peak_stress,
     )
     from flexure.models._options import (
         AnalysisOptions,
@@ -70,10 +72,11 @@ if TYPE_CHECKING:
         judge_below,
         solid_stress_study,
     )
-    from flexure.models._submodel import SubmodelResult, solid_submodel
+    from flexure.models._submodel import PadMotion, SubmodelResult, solid_submodel
     from flexure.models._submodel_study import (
         FilletSite,
         SubmodelStudyOptions,
+        submodel_motion_study,
         submodel_stress_study,
     )
 else:

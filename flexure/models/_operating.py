@@ -41,7 +41,8 @@ from flexure.design._pivots import PivotDesign
 from flexure.models._beam_model import BeamModel, build_beam_model
 from flexure.models._options import BeamModelOptions
 
-__all__ = ["OperatingCheckOptions", "OperatingResponse", "operating_response"]
+__all__ = ["OperatingCheckOptions", "OperatingResponse", "operating_response",
+           "phase_peak_stress"]
 
 _F = NDArray[np.float64]
 
@@ -210,6 +211,14 @@ def _rx(theta: float) -> _F:
     return np.array([[1.0, 0.0, 0.0], [0.0, c, -s], [0.0, s, c]])
 
 
+def _model(design: PivotDesign, mopt: BeamModelOptions) -> BeamModel:
+    bm = build_beam_model(design, mopt)
+    if not np.allclose(bm.axis_direction, [1.0, 0.0, 0.0], atol=1e-12):
+        raise DesignError("the operating check needs the rotation axis along x",
+                          field="design")
+    return bm
+
+
 def _phase(bm: BeamModel, theta: float, force: _F, moment: _F,
            opt: OperatingCheckOptions) -> tuple[fem.FrameLoadCase, fem.FrameState]:
     out = bm.output_node
@@ -221,6 +230,35 @@ def _phase(bm: BeamModel, theta: float, force: _F, moment: _F,
     path = fem.solve_frame_nonlinear(bm.model, loads, np.linspace(0.0, 1.0, n + 1)[1:],
                                      options=opt.newton)
     return loads, path.final
+
+
+def phase_peak_stress(design: PivotDesign, theta: float, force: ArrayLike,
+                      moment: ArrayLike, *, options: OperatingCheckOptions | None = None,
+                      model_options: BeamModelOptions | None = None) -> float:
+    """Peak von Mises stress, Pa, of one phase of :func:`operating_response` alone (no
+    stiffness, no displacements): e.g. a phase solved again on a finer mesh.
+
+    Parameters
+    ----------
+    design : PivotDesign
+    theta : float, rad
+        Rotation of the output pad about the axis.
+    force, moment : (3,) float, N and N·m
+        Load on the pad, as one row of :func:`operating_response`'s.
+    options : OperatingCheckOptions, optional
+    model_options : BeamModelOptions, optional
+
+    Raises
+    ------
+    fem.ConvergenceError
+        The phase did not converge.
+    """
+    opt = options or OperatingCheckOptions()
+    th, f, mo, _ = _history([theta], np.reshape(force, (1, 3)), np.reshape(moment, (1, 3)),
+                            None)
+    bm = _model(design, model_options or BeamModelOptions())
+    _, state = _phase(bm, float(th[0]), f[0], mo[0], opt)
+    return float(fem.frame_stresses(bm.model, state, opt.stress_stations).peak_value)
 
 
 def operating_response(design: PivotDesign, angle: ArrayLike, force: ArrayLike,
@@ -263,10 +301,7 @@ def operating_response(design: PivotDesign, angle: ArrayLike, force: ArrayLike,
     n = th_all.size
     k = n if opt.phases is None else min(opt.phases, n)
     idx = np.unique(np.round(np.linspace(0, n, k, endpoint=False)).astype(np.int64))
-    bm = build_beam_model(design, mopt)
-    if not np.allclose(bm.axis_direction, [1.0, 0.0, 0.0], atol=1e-12):
-        raise DesignError("the operating check needs the rotation axis along x",
-                          field="design")
+    bm = _model(design, mopt)
     m, out = bm.model, bm.output_node
     x_ref = m.nodes[out]
     disp, free_disp, rotv, err, torque, peaks, free_peaks = [], [], [], [], [], [], []

@@ -22,6 +22,7 @@ from flexure.reporting._report import (
     field_analysis,
     sharp_corners,
 )
+from flexure.studies._transmission import MountingCheck
 
 __all__ = ["markdown"]
 
@@ -120,6 +121,15 @@ def _stress_cell(row: dict[str, object]) -> str:
     return f"{_f(value, 1e-9, 3)} +- {_f(u if isinstance(u, float) else None, 1e-9, 2)}"
 
 
+def _change(m: MountingCheck, dynamic: bool = False) -> str:
+    """A beam-network operating peak's change with twice the elements per beam, as
+    ``" (+x.xx %)"`` or ``" (< 0.01 %)"``; ``""`` where it was not computed."""
+    c = m.stress_change(dynamic)
+    if c is None:
+        return ""
+    return " (< 0.01 %)" if abs(c) < 5e-5 else f" ({c:+.2%})"
+
+
 def _operating_text(rep: DesignReport, pictures: Sequence[str] = ()) -> list[str]:
     """The section "Under the operating loads" (issue 12), or nothing without it."""
     t = rep.transmission
@@ -155,14 +165,17 @@ def _operating_text(rep: DesignReport, pictures: Sequence[str] = ()) -> list[str
                 else f"none found ({m.buckling_note})")
         lines.append(
             f"| {m.mounting} | {_f(f[1], 1e3, 3)}, {_f(f[2], 1e3, 3)} mN | "
-            f"{_f(r.peak_wander, 1e6, 3)} um | {_f(r.peak_stress, 1e-6, 4)} MPa "
+            f"{_f(r.peak_wander, 1e6, 3)} um | {_f(r.peak_stress, 1e-6, 4)} MPa"
+            f"{_change(m)} "
             + ("" if unloaded is None else f"({_f(float(unloaded), 1e-6, 4)}) ")
             + "| " + (_band(fillet[m.mounting]) if m.mounting in fillet else "n/a") + " | "
             f"{_f(float(np.min(r.torsional_stiffness)), 1e6)}-"
             f"{_f(float(np.max(r.torsional_stiffness)), 1e6)} uN*m/rad | {buck} |")
     orbit = (" The axis orbit is in `axis_orbit.png`." if "axis_orbit.png" in pictures
              else "")
-    lines += ["", t.recommendation() + orbit]
+    lines += ["", "The beam-centre-line peaks carry, in brackets, their discretisation "
+              f"change: the worst phase solved again with {m0.refined_elements_per_beam} "
+              "elements per beam. " + t.recommendation() + orbit]
     if any(m.dynamics is not None or m.dynamics_note for m in t.mountings):
         lines += ["", "The transmission as built, by the reduced-order model: the pivot as a "
                   "6-DOF nonlinear spring at the output pad (its condensed stiffness along "
@@ -184,7 +197,8 @@ def _operating_text(rep: DesignReport, pictures: Sequence[str] = ()) -> list[str
                 f"| {m.mounting} | +-{_f(d.stroke_amplitude, 180 / math.pi)} deg | "
                 f"+-{_f(d.ideal_pivot_amplitude, 180 / math.pi)} deg | "
                 f"{d.ideal_pivot_amplitude_error:+.1%} | {_f(d.peak_wander, 1e6, 3)} um | "
-                f"{_f(None if dr is None else dr.peak_stress, 1e-6, 4)} MPa | "
+                f"{_f(None if dr is None else dr.peak_stress, 1e-6, 4)} MPa"
+                f"{_change(m, dynamic=True)} | "
                 + (f"{_f(m.peak.peak_frequency)} Hz, +-"
                    f"{_f(m.peak.peak_amplitude, 180 / math.pi)} deg "
                    f"({_f(m.peak.ideal_peak_frequency)} Hz)" if m.peak is not None

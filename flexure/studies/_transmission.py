@@ -21,7 +21,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import Any
 
 import numpy as np
@@ -45,6 +45,7 @@ from flexure.models._operating import (
     OperatingCheckOptions,
     OperatingResponse,
     operating_response,
+    phase_peak_stress,
 )
 from flexure.models._options import BeamModelOptions
 from flexure.models._pad_spring import pad_spring
@@ -79,6 +80,19 @@ class MountingCheck:
     buckling_angle : float, rad
         Stroke angle of the phase with that factor (nan if None).
     buckling_note : str
+    dynamics : ReducedStroke or None
+        The reduced-order dynamics of the transmission as built.
+    dynamic_response : OperatingResponse or None
+        The beam network under the reduced dynamics' pad loads.
+    dynamics_note, peak_note : str
+        Why the dynamics or its resonance peak was not computed ("" when it was).
+    peak : ReducedFrequencyResponse or None
+        The reduced model's resonance peak.
+    refined_peak_stress, refined_dynamic_peak_stress : float or None, Pa
+        The worst phase of :attr:`response` (and of :attr:`dynamic_response`) solved
+        again with :attr:`refined_elements_per_beam` elements per beam: the
+        discretisation check of those beam-network peaks (:meth:`stress_change`).
+    refined_elements_per_beam : int
     """
 
     mounting: str
@@ -92,6 +106,19 @@ class MountingCheck:
     dynamics_note: str = ""
     peak: ReducedFrequencyResponse | None = None
     peak_note: str = ""
+    refined_peak_stress: float | None = None
+    refined_dynamic_peak_stress: float | None = None
+    refined_elements_per_beam: int = 0
+
+    def stress_change(self, dynamic: bool = False) -> float | None:
+        """Relative change of the worst phase's beam-network peak (of the quasi-static or
+        the dynamic pad loads) from the check's elements per beam to
+        :attr:`refined_elements_per_beam` (None where it was not computed)."""
+        r = self.dynamic_response if dynamic else self.response
+        ref = self.refined_dynamic_peak_stress if dynamic else self.refined_peak_stress
+        if r is None or ref is None:
+            return None
+        return ref / r.peak_stress - 1.0
 
     def dynamics_dict(self) -> dict[str, Any] | None:
         """The reduced dynamics' JSON block (None without it)."""
@@ -105,6 +132,8 @@ class MountingCheck:
                 "ideal_pivot_stroke_amplitude_deg": math.degrees(d.ideal_pivot_amplitude),
                 "frequency_Hz": d.frequency,
                 "peak_von_mises_Pa": None if dr is None else dr.peak_stress,
+                "peak_von_mises_refined_Pa": self.refined_dynamic_peak_stress,
+                "peak_von_mises_discretisation_change": self.stress_change(dynamic=True),
                 "peak_wander_m": d.peak_wander,
                 "ideal_pivot_amplitude_error_pct": 100.0 * d.ideal_pivot_amplitude_error,
                 "resonance_frequency_Hz": None if self.peak is None
@@ -130,6 +159,9 @@ class MountingCheck:
                 "orbit_angle_rad": r.angle.tolist(),
             },
             "peak_von_mises_Pa": r.peak_stress,
+            "peak_von_mises_refined_Pa": self.refined_peak_stress,
+            "peak_von_mises_discretisation_change": self.stress_change(),
+            "refined_elements_per_beam": self.refined_elements_per_beam or None,
             "unloaded_peak_von_mises_Pa": (None if r.unloaded_peak_von_mises is None
                                            else float(np.max(r.unloaded_peak_von_mises))),
             "torsional_stiffness_under_load_Nm_per_rad": [
@@ -198,6 +230,14 @@ def _buckling(design: PivotDesign, response: OperatingResponse, loads: Operating
     note = (f"linear eigenvalue estimate about the turned pivot, lowest of the phases of "
             f"peak stress and peak force ({len(phases)} checked)")
     return best[0], best[1], note
+
+
+def _worst_phase_peak(design: PivotDesign, r: OperatingResponse,
+                      options: OperatingCheckOptions, model: BeamModelOptions) -> float:
+    """Peak von Mises, Pa, of the worst phase of ``r`` solved again with ``model``."""
+    i = r.worst_phase
+    return phase_peak_stress(design, float(r.angle[i]), r.force[i], r.moment[i],
+                             options=options, model_options=model)
 
 
 def transmission_check(design: PivotDesign, solution: PeriodicSolution, *,
@@ -283,6 +323,11 @@ def transmission_check(design: PivotDesign, solution: PeriodicSolution, *,
                                                   [f0 * r for r in PEAK_SWEEP], mounting)
             except (fem.ConvergenceError, DesignError) as exc:
                 peak_note = f"not computed: {exc}"
-        out.append(MountingCheck(mounting, loads, resp, factor, angle, note, dyn, dyn_resp,
-                                 dyn_note, peak, peak_note))
+        fine = replace(model_options, elements_per_beam=2 * model_options.elements_per_beam)
+        out.append(MountingCheck(
+            mounting, loads, resp, factor, angle, note, dyn, dyn_resp, dyn_note, peak,
+            peak_note, refined_peak_stress=_worst_phase_peak(design, resp, options, fine),
+            refined_dynamic_peak_stress=(None if dyn_resp is None else
+                                         _worst_phase_peak(design, dyn_resp, options, fine)),
+            refined_elements_per_beam=fine.elements_per_beam))
     return TransmissionCheck(tuple(out))

@@ -655,6 +655,39 @@ def test_operating_loads_section(paper_report: flexure.DesignReport,
     assert (folder / "axis_orbit.png").stat().st_size > 0
 
 
+def test_operating_beam_peaks_carry_a_discretisation_change_that_covers_the_converged_one(
+        paper_report: flexure.DesignReport, written_report: tuple[Path, list[Path]]) -> None:
+    # Issue 11, "no stress without its uncertainty": the beam-centre-line peaks of the
+    # operating-loads tables carry the change of their worst phase from 4 to 8 elements
+    # per beam.  Against a reference independent of both, the same phase with 32
+    # elements per beam (cubic frame elements: the error falls at least as fast as the
+    # mesh, so twice the 4 -> 8 change bounds the 4-element error), plus a Newton
+    # round-off allowance of 1e-8.
+    from dataclasses import replace
+
+    from flexure.studies._transmission import CHECK_MODEL, CHECK_OPTIONS, _worst_phase_peak
+
+    t = paper_report.transmission
+    assert t is not None
+    fine = replace(CHECK_MODEL, elements_per_beam=32)
+    data = json.loads(report_json(paper_report))
+    by = {m["mounting"]: m for m in data["operating_loads"]["mountings"]}
+    for m in t.mountings:
+        for dynamic in (False, True):
+            r = m.dynamic_response if dynamic else m.response
+            c = m.stress_change(dynamic)
+            assert r is not None and c is not None
+            ref = _worst_phase_peak(paper_report.design, r, CHECK_OPTIONS, fine)
+            assert abs(r.peak_stress / ref - 1.0) <= 2.0 * abs(c) + 1e-8
+        j = by[m.mounting]
+        assert j["refined_elements_per_beam"] == 8
+        assert j["peak_von_mises_discretisation_change"] == pytest.approx(m.stress_change())
+        assert j["dynamics"]["peak_von_mises_discretisation_change"] == pytest.approx(
+            m.stress_change(dynamic=True))
+    md = (written_report[0] / "report.md").read_text()
+    assert "discretisation change: the worst phase solved again with 8 elements" in md
+
+
 def test_operating_loads_govern_the_paper_pivot_stress(
         paper_report: flexure.DesignReport, written_report: tuple[Path, list[Path]]) -> None:
     # The paper's claim is for "the stresses during operation" (Fig. 2 caption): the
