@@ -236,7 +236,8 @@ def _report(args: argparse.Namespace) -> int:
             e = fillet.get(m.mounting)
             dc = m.stress_change()
             stress = (f"peak {m.response.peak_stress / 1e9:.3g} GPa (beam centre lines"
-                      + ("" if dc is None else
+                      + ((", discretisation not computed" if m.refined_note else "")
+                         if dc is None else
                          f", {'< 0.01 %' if abs(dc) < 5e-5 else f'{dc:+.2%}'} with "
                          f"{m.refined_elements_per_beam} elements per beam") + ")"
                       if e is None else

@@ -123,10 +123,11 @@ def _stress_cell(row: dict[str, object]) -> str:
 
 def _change(m: MountingCheck, dynamic: bool = False) -> str:
     """A beam-network operating peak's change with twice the elements per beam, as
-    ``" (+x.xx %)"`` or ``" (< 0.01 %)"``; ``""`` where it was not computed."""
+    ``" (+x.xx %)"`` or ``" (< 0.01 %)"``; where it was not computed, says so (or ``""``
+    when no check was asked for)."""
     c = m.stress_change(dynamic)
     if c is None:
-        return ""
+        return " (discretisation not computed)" if m.refined_note else ""
     return " (< 0.01 %)" if abs(c) < 5e-5 else f" ({c:+.2%})"
 
 
@@ -175,7 +176,10 @@ def _operating_text(rep: DesignReport, pictures: Sequence[str] = ()) -> list[str
              else "")
     lines += ["", "The beam-centre-line peaks carry, in brackets, their discretisation "
               f"change: the worst phase solved again with {m0.refined_elements_per_beam} "
-              "elements per beam. " + t.recommendation() + orbit]
+              "elements per beam"
+              + "".join(f" ({m.mounting}: {m.refined_note})" for m in t.mountings
+                        if m.refined_note)
+              + ". " + t.recommendation() + orbit]
     if any(m.dynamics is not None or m.dynamics_note for m in t.mountings):
         lines += ["", "The transmission as built, by the reduced-order model: the pivot as a "
                   "6-DOF nonlinear spring at the output pad (its condensed stiffness along "

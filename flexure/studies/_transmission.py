@@ -93,6 +93,8 @@ class MountingCheck:
         again with :attr:`refined_elements_per_beam` elements per beam: the
         discretisation check of those beam-network peaks (:meth:`stress_change`).
     refined_elements_per_beam : int
+    refined_note : str
+        Why a refined peak was not computed ("" when both were).
     """
 
     mounting: str
@@ -109,6 +111,7 @@ class MountingCheck:
     refined_peak_stress: float | None = None
     refined_dynamic_peak_stress: float | None = None
     refined_elements_per_beam: int = 0
+    refined_note: str = ""
 
     def stress_change(self, dynamic: bool = False) -> float | None:
         """Relative change of the worst phase's beam-network peak (of the quasi-static or
@@ -162,6 +165,7 @@ class MountingCheck:
             "peak_von_mises_refined_Pa": self.refined_peak_stress,
             "peak_von_mises_discretisation_change": self.stress_change(),
             "refined_elements_per_beam": self.refined_elements_per_beam or None,
+            "discretisation_note": self.refined_note,
             "unloaded_peak_von_mises_Pa": (None if r.unloaded_peak_von_mises is None
                                            else float(np.max(r.unloaded_peak_von_mises))),
             "torsional_stiffness_under_load_Nm_per_rad": [
@@ -238,6 +242,19 @@ def _worst_phase_peak(design: PivotDesign, r: OperatingResponse,
     i = r.worst_phase
     return phase_peak_stress(design, float(r.angle[i]), r.force[i], r.moment[i],
                              options=options, model_options=model)
+
+
+def _refined_peak(design: PivotDesign, r: OperatingResponse, options: OperatingCheckOptions,
+                  model: BeamModelOptions, which: str, notes: list[str]) -> float | None:
+    """:func:`_worst_phase_peak`, or None with the reason appended to ``notes`` when the
+    finer network does not converge (the check's own figures stand; only their
+    discretisation check is missing, and says so)."""
+    try:
+        return _worst_phase_peak(design, r, options, model)
+    except fem.ConvergenceError as exc:
+        notes.append(f"not computed: the {which} worst phase with {model.elements_per_beam} "
+                     f"elements per beam did not converge ({exc})")
+        return None
 
 
 def transmission_check(design: PivotDesign, solution: PeriodicSolution, *,
@@ -324,10 +341,12 @@ def transmission_check(design: PivotDesign, solution: PeriodicSolution, *,
             except (fem.ConvergenceError, DesignError) as exc:
                 peak_note = f"not computed: {exc}"
         fine = replace(model_options, elements_per_beam=2 * model_options.elements_per_beam)
+        notes: list[str] = []
+        refined = _refined_peak(design, resp, options, fine, "quasi-static", notes)
+        refined_dyn = (None if dyn_resp is None else
+                       _refined_peak(design, dyn_resp, options, fine, "dynamic", notes))
         out.append(MountingCheck(
             mounting, loads, resp, factor, angle, note, dyn, dyn_resp, dyn_note, peak,
-            peak_note, refined_peak_stress=_worst_phase_peak(design, resp, options, fine),
-            refined_dynamic_peak_stress=(None if dyn_resp is None else
-                                         _worst_phase_peak(design, dyn_resp, options, fine)),
-            refined_elements_per_beam=fine.elements_per_beam))
+            peak_note, refined_peak_stress=refined, refined_dynamic_peak_stress=refined_dyn,
+            refined_elements_per_beam=fine.elements_per_beam, refined_note="; ".join(notes)))
     return TransmissionCheck(tuple(out))

@@ -688,6 +688,34 @@ def test_operating_beam_peaks_carry_a_discretisation_change_that_covers_the_conv
     assert "discretisation change: the worst phase solved again with 8 elements" in md
 
 
+def test_a_refined_operating_peak_that_does_not_converge_is_marked_not_computed(
+        monkeypatch: pytest.MonkeyPatch) -> None:
+    # Issue 11, item 6: a failure is never swallowed.  When the finer network of the
+    # discretisation check does not converge, the check's own figures stand and the
+    # missing check says "not computed" with the solver's reason, in the result, its JSON
+    # and the Markdown cell.
+    from flexure import fem
+    from flexure.reporting._markdown import _change
+    from flexure.studies import _transmission as tr
+
+    def fail(*args: object, **kwargs: object) -> float:
+        raise fem.ConvergenceError("no convergence (forced by the test)")
+
+    monkeypatch.setattr(tr, "_worst_phase_peak", fail)
+    d = flexure.bhushan_tomlin()
+    r = flexure.resonance(flexure.analyze(d))
+    t = tr.transmission_check(d, r.solution, mountings=("drive-normal",), dynamics=False)
+    m = t.mountings[0]
+    assert m.refined_peak_stress is None and m.stress_change() is None
+    assert m.refined_note.startswith("not computed: the quasi-static worst phase with 8 "
+                                     "elements per beam did not converge")
+    assert "forced by the test" in m.refined_note
+    assert m.as_dict()["discretisation_note"] == m.refined_note
+    assert m.as_dict()["peak_von_mises_discretisation_change"] is None
+    assert _change(m) == " (discretisation not computed)"
+    assert m.response.peak_stress > 0
+
+
 def test_operating_loads_govern_the_paper_pivot_stress(
         paper_report: flexure.DesignReport, written_report: tuple[Path, list[Path]]) -> None:
     # The paper's claim is for "the stresses during operation" (Fig. 2 caption): the
