@@ -234,12 +234,11 @@ def _report(args: argparse.Namespace) -> int:
         for m in rep.transmission.mountings:
             b = m.buckling_load_factor
             e = fillet.get(m.mounting)
-            dc = m.stress_change()
+            dc = m.stress_change_text()
             stress = (f"peak {m.response.peak_stress / 1e9:.3g} GPa (beam centre lines"
-                      + ((", discretisation not computed" if m.refined_note else "")
-                         if dc is None else
-                         f", {'< 0.01 %' if abs(dc) < 5e-5 else f'{dc:+.2%}'} with "
-                         f"{m.refined_elements_per_beam} elements per beam") + ")"
+                      + (", discretisation not computed" if dc == "not computed" else
+                         f", {dc} with {m.refined_elements_per_beam} elements per beam"
+                         if dc else "") + ")"
                       if e is None else
                       f"fillet stress {e.value / 1e9:.3g} GPa (band {e.lower / 1e9:.3g}-"
                       f"{e.upper / 1e9:.3g}; "

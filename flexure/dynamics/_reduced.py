@@ -61,7 +61,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 from numpy.typing import NDArray
@@ -550,7 +550,7 @@ def reduced_pad_response(design: PivotDesign, stroke: ReducedStroke, phases: int
         raise DesignError(f"stroke must be a ReducedStroke, got {stroke!r}", field="stroke")
     opt = OperatingCheckOptions(phases=phases, unloaded=False)
     if max_step is not None:
-        opt = OperatingCheckOptions(phases=phases, unloaded=False, max_step=max_step)
+        opt = replace(opt, max_step=max_step)
     return operating_response(
         design, stroke.angle, stroke.force, stroke.moment, time=stroke.time,
         options=opt,
@@ -564,8 +564,6 @@ CONTINUATION = (0.25, 0.5, 0.75)
 def _continued(params: StrokeParameters, spring: PadSpring, mounting: str, quasi_static: bool,
                options: IntegrationOptions, first: ConvergenceError) -> ReducedStroke:
     """Natural-parameter continuation in the drive amplitude z_max (b held), warm-started."""
-    from dataclasses import replace
-
     guess: ReducedStroke | None = None
     for frac in (*CONTINUATION, 1.0):
         try:

@@ -122,13 +122,12 @@ def _stress_cell(row: dict[str, object]) -> str:
 
 
 def _change(m: MountingCheck, dynamic: bool = False) -> str:
-    """A beam-network operating peak's change with twice the elements per beam, as
-    ``" (+x.xx %)"`` or ``" (< 0.01 %)"``; where it was not computed, says so (or ``""``
-    when no check was asked for)."""
-    c = m.stress_change(dynamic)
-    if c is None:
-        return " (discretisation not computed)" if m.refined_note else ""
-    return " (< 0.01 %)" if abs(c) < 5e-5 else f" ({c:+.2%})"
+    """A beam-network operating peak's discretisation change as a cell suffix
+    (``" (+x.xx %)"``, ``" (discretisation not computed)"``), or ``""``."""
+    text = m.stress_change_text(dynamic)
+    if text == "not computed":
+        return " (discretisation not computed)"
+    return f" ({text})" if text else ""
 
 
 def _operating_text(rep: DesignReport, pictures: Sequence[str] = ()) -> list[str]:

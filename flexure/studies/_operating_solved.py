@@ -37,7 +37,7 @@ from flexure.design._pivots import PivotDesign
 from flexure.models._stress import StressEstimate, nonlinear_scale
 from flexure.models._submodel import PadMotion
 from flexure.studies._operating_stress import governing_history
-from flexure.studies._transmission import CHECK_MODEL, MountingCheck
+from flexure.studies._transmission import CHECK_MODEL, CHECK_OPTIONS, MountingCheck
 
 if TYPE_CHECKING:
     from flexure.models._submodel_study import SubmodelStudyOptions
@@ -96,7 +96,8 @@ def worst_phase(design: PivotDesign, mounting: MountingCheck) -> WorstPhase:
 
 def _linear_beam_peak(design: PivotDesign, motion: PadMotion) -> float:
     """The linear beam network's (:data:`CHECK_MODEL`) peak von Mises, Pa, with the
-    output pad moved rigidly by ``motion`` (all six pad motions prescribed)."""
+    output pad moved rigidly by ``motion`` (all six pad motions prescribed), at the
+    stress stations of the nonlinear peak it is divided into."""
     from flexure import fem
     from flexure.models._beam_model import build_beam_model
 
@@ -106,7 +107,7 @@ def _linear_beam_peak(design: PivotDesign, motion: PadMotion) -> float:
     shift = motion.values(np.asarray(bm.model.nodes[out], dtype=float)[None, :])[0]
     loads = bm.clamped_loads(prescribed={out: np.concatenate([shift, motion.rotation])})
     sol = fem.solve_frame(bm.model, loads)
-    return float(fem.frame_stresses(bm.model, sol, 2).peak_value)
+    return float(fem.frame_stresses(bm.model, sol, CHECK_OPTIONS.stress_stations).peak_value)
 
 
 def solved_operating_stress(design: PivotDesign, mounting: MountingCheck, *,

@@ -123,6 +123,15 @@ class MountingCheck:
             return None
         return ref / r.peak_stress - 1.0
 
+    def stress_change_text(self, dynamic: bool = False) -> str:
+        """:meth:`stress_change` as printed: ``"+x.xx %"``, ``"< 0.01 %"``, ``"not
+        computed"`` (a refined solve failed: :attr:`refined_note`) or ``""`` (no check
+        was asked for)."""
+        c = self.stress_change(dynamic)
+        if c is None:
+            return "not computed" if self.refined_note else ""
+        return "< 0.01 %" if abs(c) < 5e-5 else f"{c:+.2%}"
+
     def dynamics_dict(self) -> dict[str, Any] | None:
         """The reduced dynamics' JSON block (None without it)."""
         d = self.dynamics
