@@ -34,6 +34,7 @@ __all__ = ["Residue", "analyse_residue", "closing", "opening"]
 
 _ON_TOL = 1e-4  # µm: a base vertex within this of a residue piece touches it
 _AREA_SLACK = 1.05  # allowance for the polygonal round joins
+_SLIVER = 1e-5  # pieces below this times radius² are round-join noise
 
 
 def closing(cs: m3d.CrossSection, radius: float, segments: int) -> m3d.CrossSection:
@@ -43,8 +44,44 @@ def closing(cs: m3d.CrossSection, radius: float, segments: int) -> m3d.CrossSect
     convex corners (inside the region, so harmless after a union with it).
     (Finer dilation joins would shrink them but make Clipper's erosion
     quadratic: 22 s at 16× for the serpentine.)
+
+    Eroding those arcs (thousands of vertices) is most of the cost, so the
+    closing is first taken of the *mitred* dilation ``D_m``, which has none.
+    ``D_m`` contains the round dilation ``D_r``, and their erosions by
+    ``radius`` differ only where a point's disc meets ``X = D_m - D_r``: within
+    ``radius`` of ``X``.  ``X`` lies at the convex corners, within ``2 radius``
+    (the miter limit) of their vertices.  Where no piece the fast closing adds
+    to ``cs`` reaches into that zone (beyond round-off slivers below
+    ``1e-5 radius²``, the threshold of :func:`analyse_residue`), both closings
+    add the same pieces and the fast one is returned; otherwise the round
+    closing is computed.
     """
+    fast = round_offset(cs.offset(radius, m3d.JoinType.Miter, 2.0), -radius, segments)
+    zone = _convex_corner_zone(cs, radius)
+    if zone.is_empty() or ((fast - cs) ^ zone).area() <= _SLIVER * radius * radius:
+        return fast
     return round_offset(round_offset(cs, radius, segments), -radius, segments)
+
+
+def _convex_corner_zone(cs: m3d.CrossSection, radius: float) -> m3d.CrossSection:
+    """Squares about the convex vertices of ``cs`` holding every point within
+    ``radius`` of the mitred dilation's excess over the round one (µm).
+
+    At a vertex turning by ``phi`` the miter reaches ``radius / cos(phi / 2)``
+    from it, at most ``2 radius`` (the miter limit; squared corners reach at most
+    ``sqrt(2) radius``).  The squares' half-side adds ``1.01 radius``.
+    """
+    boxes = []
+    for ring in rings(cs):
+        turn = turning_angles(ring)
+        sel = turn > 0.0
+        reach = np.minimum(radius / np.maximum(np.cos(0.5 * turn[sel]), 0.5), 2.0 * radius)
+        for (x, y), h in zip(ring[sel], reach + 1.01 * radius, strict=True):
+            boxes.append(m3d.CrossSection.square((2.0 * h, 2.0 * h))
+                         .translate((float(x - h), float(y - h))))
+    if not boxes:
+        return m3d.CrossSection()
+    return m3d.CrossSection.batch_boolean(boxes, m3d.OpType.Add)
 
 
 def opening(cs: m3d.CrossSection, radius: float, segments: int) -> m3d.CrossSection:
@@ -160,7 +197,7 @@ def analyse_residue(
         residue = base - changed.offset(eps, m3d.JoinType.Miter)
     if residue.is_empty():
         return []
-    sliver = 1e-5 * radius**2
+    sliver = _SLIVER * radius**2
     pieces = [p for p in residue.decompose() if p.area() > sliver]
     if not pieces:
         return []
