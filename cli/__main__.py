@@ -1,5 +1,3 @@
-import sys
+from flexure.cli._app import run
 
-from flexure.cli._app import main
-
-sys.exit(main())
+run()

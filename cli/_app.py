@@ -20,7 +20,7 @@ from typing import Any, NoReturn
 from flexure import ConvergenceError, FlexureError
 from flexure.geometry import GeometryError
 
-__all__ = ["COMMANDS", "UsageError", "build_parser", "main"]
+__all__ = ["COMMANDS", "UsageError", "build_parser", "main", "run"]
 
 #: Sub-command -> (its module in flexure.cli, its line in ``flexure --help``), in help order.
 COMMANDS: dict[str, tuple[str, str]] = {
@@ -121,6 +121,27 @@ def main(argv: Sequence[str] | None = None) -> int:
     except KeyboardInterrupt:  # Ctrl-C: files are written atomically, so none is half-written
         _fail("interrupted")
         return 130
+
+
+def run() -> NoReturn:
+    """The ``flexure`` executable: :func:`main`, then exit without the interpreter's
+    teardown.
+
+    Freeing every module and array of a finished report takes ~0.2 s (bench/RESULTS.md).
+    The exit handlers are run and the standard streams flushed first, and every file the
+    command writes is already closed (atomic writes), so only that teardown is skipped.
+    """
+    import atexit
+    import os
+
+    code = main()
+    atexit._run_exitfuncs()
+    for stream in (sys.stdout, sys.stderr):
+        try:
+            stream.flush()
+        except (OSError, ValueError):  # a closed pipe: nothing more to say on it
+            pass
+    os._exit(code)
 
 
 #: Library field names whose command-line option has another name: an error about

@@ -1,5 +1,5 @@
 """``python -m flexure``: the ``flexure`` command."""
 
-from flexure.cli import main
+from flexure.cli import run
 
-raise SystemExit(main())
+run()

@@ -169,4 +169,4 @@ def test_the_wheel_installs_one_top_level_name(tmp_path: Path) -> None:
                 "cli/_app.py", "models/_options.py", "py.typed"):
         assert f"flexure/{sub}" in names
     entry = next(n for n in names if n.endswith("entry_points.txt"))
-    assert "flexure = flexure.cli:main" in zipfile.ZipFile(wheel).read(entry).decode()
+    assert "flexure = flexure.cli:run" in zipfile.ZipFile(wheel).read(entry).decode()

@@ -141,8 +141,11 @@ def test_report_json_and_files(tmp_path: Path, capsys: pytest.CaptureFixture[str
 
 
 def test_subprocess_entry_points(tmp_path: Path) -> None:
-    # The installed console script and `python -m flexure` behave alike.
-    for cmd in (["flexure"], [sys.executable, "-m", "flexure"]):
+    # The installed console script, `python -m flexure` and `python -m flexure.cli` behave
+    # alike: each ends through cli.run (exit status kept, the streams flushed before the
+    # interpreter's teardown is skipped: the JSON arrives whole).
+    for cmd in (["flexure"], [sys.executable, "-m", "flexure"],
+                [sys.executable, "-m", "flexure.cli"]):
         ok = subprocess.run([*cmd, "show", "--preset", "bending-leaf", "--json"],
                             capture_output=True, text=True, timeout=120)
         assert ok.returncode == 0, ok.stderr
