@@ -4,8 +4,11 @@ from __future__ import annotations
 
 import json
 import os
+from collections.abc import Callable, Iterable
 from pathlib import Path
+from typing import Any
 
+from flexure._errors import FlexureError
 from flexure.io._export import export
 from flexure.io._files import atomic_write_text, json_ready
 from flexure.reporting._markdown import markdown
@@ -29,6 +32,114 @@ REPORT_FILES = ("report.json", "report.md", "torque_angle.png", "stress_angle.pn
                 "pivot.dxf", "pivot.svg", "pivot.png")
 
 
+def _plate_field_plot(rep: DesignReport, path: Path) -> Path | None:
+    from flexure.visuals._report import field_plot
+
+    return None if rep.models is None else field_plot(rep, path, rep.models.plate)
+
+
+def _stroke_plot(rep: DesignReport, path: Path) -> Path | None:
+    from flexure.visuals._dynamics import plot_time_history
+
+    return None if rep.resonance is None else plot_time_history(rep.resonance.solution, path)
+
+
+def _picture(module: str, name: str) -> Callable[[DesignReport, Path], Path | None]:
+    def draw(rep: DesignReport, path: Path) -> Path | None:
+        import importlib
+
+        return getattr(importlib.import_module(module), name)(rep, path)
+
+    return draw
+
+
+#: The report's pictures other than the drawing ``pivot.png`` (:func:`export`), in the
+#: order report.md lists them: file name -> function(report, path) -> path or None.
+_PICTURES: dict[str, Callable[[DesignReport, Path], Path | None]] = {
+    "torque_angle.png": _picture("flexure.visuals._report", "torque_plot"),
+    "stress_angle.png": _picture("flexure.visuals._report", "stress_plot"),
+    "von_mises.png": _picture("flexure.visuals._report", "field_plot"),
+    "von_mises_plate.png": _plate_field_plot,
+    "stroke.png": _stroke_plot,
+    "axis_orbit.png": _picture("flexure.visuals._report", "orbit_plot"),
+}
+#: Drawn by the second process: about half of the drawing time, with the drawing
+#: ``pivot.png``, the stress and the orbit pictures left to this one.
+_CHILD_PICTURES = ("torque_angle.png", "von_mises.png", "von_mises_plate.png", "stroke.png")
+
+
+def _draw(rep: DesignReport, folder: Path, names: Iterable[str]
+          ) -> list[tuple[str, Path | None]]:
+    return [(name, _PICTURES[name](rep, folder / name)) for name in names]
+
+
+def _child_draws(rep: DesignReport, folder: Path, names: tuple[str, ...], conn: Any) -> None:
+    """The forked process: draw ``names`` and send back ``("ok", [(name, path)])`` or
+    ``("error", exception)``; Ctrl-C is left to the parent (which stops this process)."""
+    import signal
+
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+    try:
+        conn.send(("ok", _draw(rep, folder, names)))
+    except BaseException as exc:  # sent to the parent, which raises it
+        try:
+            conn.send(("error", exc))
+        except Exception:  # an exception that does not pickle: its text
+            conn.send(("error", RuntimeError(f"{type(exc).__name__}: {exc}")))
+    finally:
+        conn.close()
+
+
+class _PictureProcess:
+    """Some pictures drawn in a forked process, where there are two cores and fork (else
+    :attr:`names` is empty and this process draws them all)."""
+
+    def __init__(self, rep: DesignReport, folder: Path, names: tuple[str, ...]) -> None:
+        import multiprocessing as mp
+
+        self.names: tuple[str, ...] = ()
+        self._proc: Any = None
+        if (len(os.sched_getaffinity(0)) < 2 if hasattr(os, "sched_getaffinity")
+                else (os.cpu_count() or 1) < 2):
+            return
+        if "fork" not in mp.get_all_start_methods() or mp.current_process().daemon:
+            return  # no fork, or in a pool worker (daemons have no children)
+        ctx = mp.get_context("fork")
+        self._recv, send = ctx.Pipe(duplex=False)
+        self._proc = ctx.Process(target=_child_draws, args=(rep, folder, names, send),
+                                 daemon=True)
+        self._proc.start()
+        send.close()
+        self.names = names
+
+    def result(self) -> dict[str, Path | None]:
+        """The pictures the process drew, by name; raises what it raised."""
+        if self._proc is None:
+            return {}
+        try:
+            status, payload = self._recv.recv()
+        except EOFError:
+            status, payload = "error", None
+        finally:
+            self._recv.close()
+            self._proc.join()
+        if status != "ok":
+            if isinstance(payload, BaseException):
+                raise payload
+            raise FlexureError("the process drawing the report's pictures ended abruptly "
+                               f"(exit code {self._proc.exitcode}); run with --no-plots "
+                               "to write the report without them")
+        return dict(payload)
+
+    def stop(self) -> None:
+        """End the process if it still runs (an error or Ctrl-C here: not worth waiting
+        for); nothing after :meth:`result`."""
+        if self._proc is not None and self._proc.is_alive():
+            self._proc.terminate()
+        if self._proc is not None:
+            self._proc.join()
+
+
 def write_report(rep: DesignReport, out_dir: str | os.PathLike[str], *,
                  plots: bool = True) -> list[Path]:
     """Write the report files into ``out_dir`` (created); return their paths.
@@ -41,32 +152,30 @@ def write_report(rep: DesignReport, out_dir: str | os.PathLike[str], *,
     whose peak the report states (:func:`flexure.reporting._report.field_analysis`);
     not written when the report has no plate or solid field (report.md says so).
     Files of :data:`REPORT_FILES` left by an earlier report and not written by this
-    one are removed; report.json is written last.  ``plots=False`` writes no PNG
-    (the pictures take about a third of a default report's time).
+    one are removed; report.json is written last.  ``plots=False`` writes no PNG.
+    Where there are fork and two cores, a forked process draws half of the pictures
+    (:data:`_CHILD_PICTURES`) while this one writes the rest; an error there is raised
+    here, before report.md and report.json are written.
     """
     from flexure.models._fields import has_pivot_fields, write_pivot_fields
-    from flexure.visuals._dynamics import plot_time_history
-    from flexure.visuals._report import field_plot, orbit_plot, stress_plot, torque_plot
 
     folder = Path(out_dir)
     folder.mkdir(parents=True, exist_ok=True)
-    written = export(rep.design, folder, formats=("dxf", "svg", "png") if plots
-                     else ("dxf", "svg"))
-    if plots:
-        written.append(torque_plot(rep, folder / "torque_angle.png"))
-        written.append(stress_plot(rep, folder / "stress_angle.png"))
-        field_png = field_plot(rep, folder / "von_mises.png")
-        if field_png is not None:
-            written.append(field_png)
-        if rep.models is not None:
-            plate_png = field_plot(rep, folder / "von_mises_plate.png", rep.models.plate)
-            if plate_png is not None:
-                written.append(plate_png)
-        if rep.resonance is not None:
-            written.append(plot_time_history(rep.resonance.solution, folder / "stroke.png"))
-        orbit_png = orbit_plot(rep, folder / "axis_orbit.png")
-        if orbit_png is not None:
-            written.append(orbit_png)
+    child = _PictureProcess(rep, folder, _CHILD_PICTURES) if plots else None
+    try:
+        written = export(rep.design, folder, formats=("dxf", "svg", "png") if plots
+                         else ("dxf", "svg"))
+    except BaseException:
+        if child is not None:
+            child.stop()
+        raise
+    if child is not None:
+        try:
+            drawn = dict(_draw(rep, folder, [n for n in _PICTURES if n not in child.names]))
+            drawn.update(child.result())
+        finally:
+            child.stop()
+        written.extend(path for name in _PICTURES if (path := drawn.get(name)) is not None)
     pictures = [p.name for p in written if p.suffix == ".png"]
     source = field_analysis(rep)
     fields = None

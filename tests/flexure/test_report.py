@@ -1044,3 +1044,71 @@ def test_claims_use_the_plates_stiffness_where_the_beam_network_is_off() -> None
         assert "the plate's k_t" in row["verdict"]
     stroke = rows["+-60 deg stroke"]["verdict"]
     assert "from the beam network's torque curve" in stroke
+
+
+def _serial_pictures(monkeypatch: pytest.MonkeyPatch) -> None:
+    import flexure.reporting._files as files
+
+    monkeypatch.setattr(files, "_CHILD_PICTURES", ())  # this process draws them all
+
+    class _NoChild(files._PictureProcess):
+        def __init__(self, *_args: object) -> None:
+            self.names, self._proc = (), None
+
+    monkeypatch.setattr(files, "_PictureProcess", _NoChild)
+
+
+_TWO_CORES = pytest.mark.skipif(
+    not hasattr(__import__("os"), "fork") or len(__import__("os").sched_getaffinity(0)) < 2,
+    reason="the second process needs fork and two cores")
+
+
+@_TWO_CORES
+def test_pictures_drawn_in_a_second_process_are_those_drawn_in_this_one(
+        paper_report: flexure.DesignReport, written_report: tuple[Path, list[Path]],
+        tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    # Reference: the same report's files written by this process alone. The forked
+    # process's PNGs are byte for byte those (matplotlib's Agg is deterministic), listed
+    # in the same order, and report.md links the same pictures.
+    import flexure.reporting._files as files
+
+    folder, written = written_report
+    assert files._CHILD_PICTURES and all(n in files._PICTURES for n in files._CHILD_PICTURES)
+    (tmp_path / "child").mkdir()
+    child = files._PictureProcess(paper_report, tmp_path / "child", ("stroke.png",))
+    assert child.names == ("stroke.png",)  # the second process is used here
+    assert child.result() == {"stroke.png": tmp_path / "child" / "stroke.png"}
+    _serial_pictures(monkeypatch)
+    serial = flexure.write_report(paper_report, tmp_path)
+    assert [p.name for p in written] == [p.name for p in serial]
+    for p in serial:
+        if p.suffix == ".png":
+            assert (folder / p.name).read_bytes() == p.read_bytes(), p.name
+    assert (folder / "report.md").read_text() == (tmp_path / "report.md").read_text()
+
+
+def _fails(*_args: object) -> None:
+    raise OSError(28, "No space left on device")
+
+
+def _dies(*_args: object) -> None:
+    import os
+
+    os._exit(5)
+
+
+@_TWO_CORES
+@pytest.mark.parametrize(("draw", "error", "match"), [
+    (_fails, OSError, "No space left"), (_dies, flexure.FlexureError, "ended abruptly")])
+def test_a_picture_that_fails_in_the_second_process_fails_the_report(  # type: ignore[no-untyped-def]
+        paper_report: flexure.DesignReport, tmp_path: Path, monkeypatch: pytest.MonkeyPatch,
+        draw, error, match) -> None:
+    # The forked process's error is the report's error (never a report.md without a
+    # picture it would link), and report.json, written last, is not written.
+    import flexure.reporting._files as files
+
+    monkeypatch.setitem(files._PICTURES, files._CHILD_PICTURES[0], draw)
+    with pytest.raises(error, match=match):
+        flexure.write_report(paper_report, tmp_path)
+    assert not (tmp_path / "report.json").exists()
+    assert not (tmp_path / "report.md").exists()
