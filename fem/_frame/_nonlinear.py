@@ -278,7 +278,13 @@ class Evaluator:
         if not np.all(np.einsum("ki,ki->k", dn[:, 3:], dn[:, 3:]) <= np.pi**2):
             return False
         if self._chords is None:
-            self._chords = _ChordSolver(m, s, self.ea, self.fix_t)
+            # the same model and supports (the phases of an operating check): the same
+            # Laplacian factors, kept with the model's other derived arrays
+            key = ("chords", self.fix_t.shape, self.fix_t.tobytes())
+            cached = m._cache.get(key)
+            if cached is None or cached[0] is not self.ea:
+                cached = m._cache[key] = (self.ea, _ChordSolver(m, s, self.ea, self.fix_t))
+            self._chords = cached[1]
         cs = self._chords
         if cs.i.size == 0:
             return False
