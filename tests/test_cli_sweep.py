@@ -231,8 +231,11 @@ def test_ctrl_c_exits_130_with_one_line_and_resumes(tmp_path: Path) -> None:
            str(out)]
     proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
                             start_new_session=True, env={**os.environ, "MPLBACKEND": "Agg"})
+    def finished() -> list[Path]:  # cache entries, not the dot-named temporary files
+        return [p for p in cache.glob("*.json") if not p.name.startswith(".")]
+
     deadline = time.monotonic() + 120
-    while not (cache.is_dir() and any(cache.glob("*.json"))):  # points are finishing
+    while not (cache.is_dir() and finished()):  # points are finishing
         assert proc.poll() is None and time.monotonic() < deadline, proc.communicate()
         time.sleep(0.2)
     os.killpg(proc.pid, signal.SIGINT)
@@ -241,7 +244,7 @@ def test_ctrl_c_exits_130_with_one_line_and_resumes(tmp_path: Path) -> None:
     lines = [line for line in err.strip().splitlines() if not PROGRESS_LINE.match(line)]
     assert lines == ["flexure: error: interrupted"], err
     assert not list(tmp_path.rglob("*.tmp*"))  # nothing half-written
-    n_done = len(list(cache.glob("*.json")))
+    n_done = len(finished())
     assert 0 < n_done < 12
     again = subprocess.run(cmd, capture_output=True, text=True, timeout=600,
                            env={**os.environ, "MPLBACKEND": "Agg"})
