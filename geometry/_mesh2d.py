@@ -186,18 +186,8 @@ def _pslg(
     of a micrometre apart, and Triangle's quality refinement runs out of memory
     between them.
     """
-    index: dict[tuple[int, int], int] = {}
-    verts: list[NDArray[np.float64]] = []
-    segs: set[tuple[int, int]] = set()
     grid = 1e-6  # µm: points closer than this are one vertex
     on_tol = 1e-4  # µm: a vertex this close to an edge lies on it
-
-    def vid(p: NDArray[np.float64]) -> int:
-        key = (round(float(p[0]) / grid), round(float(p[1]) / grid))
-        if key not in index:
-            index[key] = len(verts)
-            verts.append(p)
-        return index[key]
 
     corners = np.vstack(rings_um)
     tree = cKDTree(corners)
@@ -211,7 +201,8 @@ def _pslg(
             ab = b - a
             ln2 = float(ab @ ab)
             chain = [a]
-            if near[i] and ln2 > 0:
+            # near[i] always holds a and b themselves: only more can lie inside the edge
+            if len(near[i]) > 2 and ln2 > 0:
                 c = corners[near[i]]
                 t = (c - a) @ ab / ln2
                 off = np.abs((c[:, 0] - a[0]) * ab[1] - (c[:, 1] - a[1]) * ab[0]) / math.sqrt(ln2)
@@ -224,18 +215,36 @@ def _pslg(
                 if (u[0], u[1]) > (w[0], w[1]):  # canonical direction: shared edges split alike
                     u, w = w, u
                 pieces.append((u, w))
+    if not pieces:
+        return np.zeros((0, 2)), np.zeros((0, 2), dtype=np.int64)
+    ends = np.array(pieces, dtype=np.float64)  # (k, 2 ends, 2)
     if size is None:
         edge = np.full(len(pieces), h)
     else:  # the size field at both ends of every piece, in one query
-        ends = np.array(pieces, dtype=np.float64).reshape(-1, 2)
-        edge = size(ends).reshape(-1, 2).min(axis=1)
-    for (u, w), hh in zip(pieces, edge.tolist(), strict=True):
-        pts = np.vstack([_split(u, w, hh), w[None]])
-        ids = [vid(p) for p in pts]
-        for x, y in itertools.pairwise(ids):
-            if x != y:
-                segs.add((min(x, y), max(x, y)))
-    return np.array(verts, dtype=np.float64), np.array(sorted(segs), dtype=np.int64)
+        edge = size(ends.reshape(-1, 2)).reshape(-1, 2).min(axis=1)
+    # Every piece split as _split does, then its end point: the same arithmetic, at once.
+    u, w = ends[:, 0], ends[:, 1]
+    n = np.maximum(1, np.ceil(np.hypot(*(w - u).T) / edge - 1e-9)).astype(np.int64)
+    first = np.concatenate([[0], np.cumsum(n + 1)[:-1]])  # each piece's first point
+    k = np.arange(int(np.sum(n + 1))) - np.repeat(first, n + 1)
+    nk = np.repeat(n, n + 1)
+    t = (k / nk)[:, None]
+    pts = np.where((k == nk)[:, None], np.repeat(w, n + 1, axis=0),
+                   np.repeat(u, n + 1, axis=0) + t * np.repeat(w - u, n + 1, axis=0))
+    # One vertex per grid cell (points closer than ``grid`` merge), numbered in the order
+    # of first appearance, as the points are met piece by piece.
+    keys = np.round(pts / grid).astype(np.int64)
+    _, first_at, inverse = np.unique(keys, axis=0, return_index=True, return_inverse=True)
+    order = np.argsort(first_at, kind="stable")
+    rank = np.empty_like(order)
+    rank[order] = np.arange(order.size)
+    ids = rank[inverse.ravel()]
+    verts = pts[first_at[order]]
+    same_piece = np.repeat(np.arange(len(pieces)), n + 1)
+    a, b = ids[:-1], ids[1:]
+    keep = (same_piece[:-1] == same_piece[1:]) & (a != b)
+    segs = np.unique(np.sort(np.stack([a[keep], b[keep]], axis=1), axis=1), axis=0)
+    return verts, segs.astype(np.int64)
 
 
 def _refine(mesh: dict[str, Any], sizing: ArcSizing, switches: str,

@@ -125,3 +125,23 @@ def test_size_field_is_the_nearest_arc_distance_everywhere(serpentine: g.Outline
     expected = np.minimum(H, ARC + 0.25 * d)
     assert np.array_equal(size(x), expected)
     assert np.allclose(size(x), np.minimum(H, ARC + 0.25 * d0), rtol=1e-12, atol=0)
+
+
+@pytest.mark.parametrize("h", [0.7, 2.0, 30.0])
+def test_pslg_covers_every_edge_once_with_pieces_no_longer_than_h(h: float) -> None:
+    # A square, a rectangle whose left edge is half the square's right edge (a T-junction
+    # at (10, 5)) and one on the square's whole top edge: the segments cover the union of
+    # the ring edges once (total length by hand: 40 + 30 - 5 + 24 - 10 = 79), none is
+    # longer than h, and no two vertices or segments coincide.
+    from flexure.geometry._mesh2d import _pslg
+
+    sq = np.array([[0.0, 0.0], [10.0, 0.0], [10.0, 10.0], [0.0, 10.0]])
+    small = np.array([[10.0, 0.0], [20.0, 0.0], [20.0, 5.0], [10.0, 5.0]])
+    top = np.array([[0.0, 10.0], [10.0, 10.0], [10.0, 12.0], [0.0, 12.0]])
+    verts, segs = _pslg([sq, small, top], h)
+    length = np.hypot(*(verts[segs[:, 1]] - verts[segs[:, 0]]).T)
+    assert length.sum() == pytest.approx(79.0, rel=1e-12)
+    assert length.max() <= h * (1 + 1e-9)
+    assert len({tuple(np.round(v, 9)) for v in verts}) == len(verts)
+    assert np.any(np.all(np.isclose(verts, [10.0, 5.0]), axis=1))  # the T-junction
+    assert len({tuple(s) for s in segs}) == len(segs) and np.all(segs[:, 0] < segs[:, 1])
