@@ -45,6 +45,9 @@ def _stroke_plot(rep: DesignReport, path: Path) -> Path | None:
 
 
 def _picture(module: str, name: str) -> Callable[[DesignReport, Path], Path | None]:
+    """``module.name(rep, path)``, the module imported when drawn (matplotlib is loaded by
+    the process that draws, and only for the pictures)."""
+
     def draw(rep: DesignReport, path: Path) -> Path | None:
         import importlib
 
@@ -106,11 +109,15 @@ class _PictureProcess:
             return  # no fork, or in a pool worker (daemons have no children)
         ctx = mp.get_context("fork")
         self._recv, send = ctx.Pipe(duplex=False)
-        self._proc = ctx.Process(target=_child_draws, args=(rep, folder, names, send),
-                                 daemon=True)
-        self._proc.start()
-        send.close()
-        self.names = names
+        proc = ctx.Process(target=_child_draws, args=(rep, folder, names, send), daemon=True)
+        try:
+            proc.start()
+        except OSError:  # no memory or process slot for a fork: this process draws them all
+            self._recv.close()
+            return
+        finally:
+            send.close()
+        self._proc, self.names = proc, names
 
     def result(self) -> dict[str, Path | None]:
         """The pictures the process drew, by name; raises what it raised."""

@@ -1112,3 +1112,20 @@ def test_a_picture_that_fails_in_the_second_process_fails_the_report(  # type: i
         flexure.write_report(paper_report, tmp_path)
     assert not (tmp_path / "report.json").exists()
     assert not (tmp_path / "report.md").exists()
+
+
+def test_pictures_are_drawn_here_when_no_second_process_can_start(
+        paper_report: flexure.DesignReport, written_report: tuple[Path, list[Path]],
+        tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    # A fork that fails (no memory or process slot) is no reason to fail the report: this
+    # process draws every picture, the same files as the report written with two.
+    import multiprocessing.context as mpc
+
+    def no_fork(self: object) -> None:
+        raise OSError(12, "Cannot allocate memory")
+
+    monkeypatch.setattr(mpc.ForkProcess, "start", no_fork)
+    written = flexure.write_report(paper_report, tmp_path)
+    folder, reference = written_report
+    assert [p.name for p in written] == [p.name for p in reference]
+    assert (tmp_path / "stroke.png").read_bytes() == (folder / "stroke.png").read_bytes()
