@@ -22,6 +22,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from functools import cached_property
 from typing import Literal
 
 import manifold3d as m3d
@@ -99,7 +100,7 @@ class Residue:
         The piece (µm).
     area : float, µm²
     centre : ndarray, shape (2,), float64, µm
-        Area-weighted centroid.
+        Area-weighted centroid (computed when first read: only error messages need it).
     extent : ndarray, shape (2,), float64, µm
         Width and height of its bounding box.
     turning : float, rad
@@ -110,10 +111,13 @@ class Residue:
 
     piece: m3d.CrossSection
     area: float
-    centre: NDArray[np.float64]
     extent: NDArray[np.float64]
     turning: float
     allowed: bool
+
+    @cached_property
+    def centre(self) -> NDArray[np.float64]:
+        return _centroid(rings(self.piece))
 
 
 def _centroid(rs: list[NDArray[np.float64]]) -> NDArray[np.float64]:
@@ -227,7 +231,6 @@ def analyse_residue(
             Residue(
                 piece=p,
                 area=area,
-                centre=_centroid(rs),
                 extent=np.array([x1 - x0, y1 - y0]),
                 turning=phi,
                 allowed=allowed,
