@@ -14,7 +14,6 @@ from dataclasses import dataclass, field, replace
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
-from numpy.typing import NDArray
 
 from flexure._errors import DesignError, FlexureError
 from flexure._progress import Progress, notify, within
@@ -748,12 +747,7 @@ def report(design: PivotDesign, model: ModelOptions | None = None,
                    and design.fillet_radius > 0)
     with _Background(jobs > 1 and plate_check and not compare) as background:
         # the worker starts first: its fillet check is the longer half
-        # the beam network's other levels and the pure torque's curve (below) go with it
-        beam = (model if isinstance(model, BeamModelOptions) else BeamModelOptions()
-                if model is None else None)
-        curve_angle = (aopt.max_rotation if with_resonance and operating_loads and plate_check
-                       else None)
-        background.submit(_worker_fillet_check, design, check_opt, beam, curve_angle)
+        background.submit(_worker_fillet_check, design, check_opt)
         analysis = analyze(design, model or BeamModelOptions(), aopt, progress=progress)
         assert not plate_check or analysis.model == "beam"
         res = resonance(analysis, ropt, progress=progress) if with_resonance else None
@@ -769,30 +763,35 @@ def report(design: PivotDesign, model: ModelOptions | None = None,
 
         # The beam network's own peak, with its discretisation (half and twice the
         # elements per beam along the same path), and the pure torque's beam curve the
-        # operating stress scales by: by the worker, if any, after its fillet check.
+        # operating stress scales by: while the worker, if any, runs the fillet check.
+        beam_levels: tuple[tuple[int, float], ...] = ()
+        if analysis.model == "beam":
+            bm = model if isinstance(model, BeamModelOptions) else BeamModelOptions()
+            e0 = bm.elements_per_beam
+            beam_levels = tuple(
+                (e, analysis.peak_von_mises if e == e0 else
+                 analyze(design, replace(bm, elements_per_beam=e), check_opt).peak_von_mises)
+                for e in sorted({max(1, e0 // 2), e0, 2 * e0}))
+        torque_curve = None
+        if transmission is not None and plate_check:
+            from flexure.studies._operating_stress import beam_torque_curve
+
+            torque_curve = beam_torque_curve(design, analysis.max_rotation)
         check = None
         studies: list[StressEstimate] = []
-        others: dict[int, float] | None = None
-        torque_curve = None
         if plate_check and background.running:
             notify(progress, "fillet check: plate study (in a worker process)", 0, None)
-            check, study, built, (others, torque_curve) = background.result()
+            check, study, built = background.result()
             remember_outline(design, built)  # the worker built it: not again here
             studies.append(study)
-        else:
-            if beam is not None:
-                others = _other_beam_levels(design, beam, check_opt)
-            if transmission is not None and plate_check:
-                torque_curve = _pure_torque_curve(design, analysis.max_rotation)
-            if plate_check and models is None:
-                check, study = _plate_fillet_check(design, check_opt, progress)
-                studies.append(study)
-            elif plate_check:
-                assert models is not None
-                notify(progress, "fillet check: stress refinement study", 0, None)
-                # The comparison's plate model is the same r / 4 plate analysis: reused.
-                studies.append(fillet_stress_study(design, check_opt, analysis=models.plate))
-        beam_levels = () if beam is None else _beam_levels(analysis, beam, others)
+        elif plate_check and models is None:
+            check, study = _plate_fillet_check(design, check_opt, progress)
+            studies.append(study)
+        elif plate_check:
+            assert models is not None
+            notify(progress, "fillet check: stress refinement study", 0, None)
+            # The comparison's plate model is the same r / 4 plate analysis: reused.
+            studies.append(fillet_stress_study(design, check_opt, analysis=models.plate))
     if analysis.model == "plate" and design.fillet_radius > 0:
         popt = model if isinstance(model, PlateModelOptions) else PlateModelOptions()
         if popt.refine_fillets:
@@ -873,44 +872,12 @@ def _plate_fillet_check(design: PivotDesign, options: AnalysisOptions,
     return check, fillet_stress_study(design, options, analysis=check)
 
 
-def _other_beam_levels(design: PivotDesign, beam: BeamModelOptions,
-                       options: AnalysisOptions) -> dict[int, float]:
-    """The beam network's peak von Mises (Pa) at half and twice ``beam``'s elements per
-    beam, along the same path: its discretisation."""
-    e0 = beam.elements_per_beam
-    return {e: analyze(design, replace(beam, elements_per_beam=e), options).peak_von_mises
-            for e in sorted({max(1, e0 // 2), 2 * e0} - {e0})}
-
-
-def _beam_levels(analysis: PivotAnalysis, beam: BeamModelOptions,
-                 others: dict[int, float] | None) -> tuple[tuple[int, float], ...]:
-    """(elements per beam, peak von Mises Pa) of the analysis and its other levels."""
-    assert others is not None and analysis.model == "beam"
-    e0 = beam.elements_per_beam
-    return tuple(sorted({e0: analysis.peak_von_mises, **others}.items()))
-
-
-def _pure_torque_curve(design: PivotDesign, angle: float
-                       ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
-    from flexure.studies._operating_stress import beam_torque_curve
-
-    return beam_torque_curve(design, angle)
-
-
-def _worker_fillet_check(design: PivotDesign, options: AnalysisOptions,
-                         beam: BeamModelOptions | None, curve_angle: float | None
-                         ) -> tuple[PivotAnalysis, StressEstimate, geometry.Outline,
-                                    tuple[dict[int, float] | None,
-                                          tuple[NDArray[np.float64], NDArray[np.float64]]
-                                          | None]]:
-    """:func:`_plate_fillet_check` in the worker process, the outline it built for the mesh
-    (which the report's summary and files need too), then, to even out the two processes,
-    the beam network's other levels (``beam``: the report's beam model, None for another
-    model) and the pure torque's curve to ``curve_angle`` (None: none wanted)."""
+def _worker_fillet_check(design: PivotDesign, options: AnalysisOptions
+                         ) -> tuple[PivotAnalysis, StressEstimate, geometry.Outline]:
+    """:func:`_plate_fillet_check` in the worker process, and the outline it built for
+    the mesh (which the report's summary and files need too)."""
     check, study = _plate_fillet_check(design, options)
-    others = None if beam is None else _other_beam_levels(design, beam, options)
-    curve = None if curve_angle is None else _pure_torque_curve(design, curve_angle)
-    return check, study, outline(design), (others, curve)
+    return check, study, outline(design)
 
 
 def _one_blas_thread(function: Any, *args: Any) -> Any:
