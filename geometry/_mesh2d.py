@@ -166,13 +166,6 @@ def tag_cells(
     return tags, names
 
 
-def _split(a: NDArray[np.float64], b: NDArray[np.float64], h: float) -> NDArray[np.float64]:
-    """Points a, ..., (not b) dividing segment ab into equal pieces <= h."""
-    n = max(1, math.ceil(float(np.hypot(*(b - a))) / h - 1e-9))
-    t = np.arange(n)[:, None] / n
-    return np.asarray(a + t * (b - a), dtype=np.float64)
-
-
 def _pslg(
     rings_um: list[NDArray[np.float64]], h: float, size: ArcSizing | None = None
 ) -> tuple[NDArray[np.float64], NDArray[np.int64]]:
@@ -222,7 +215,7 @@ def _pslg(
         edge = np.full(len(pieces), h)
     else:  # the size field at both ends of every piece, in one query
         edge = size(ends.reshape(-1, 2)).reshape(-1, 2).min(axis=1)
-    # Every piece split as _split does, then its end point: the same arithmetic, at once.
+    # Every piece split into n equal parts <= its edge length (n >= 1), then its end point.
     u, w = ends[:, 0], ends[:, 1]
     n = np.maximum(1, np.ceil(np.hypot(*(w - u).T) / edge - 1e-9)).astype(np.int64)
     first = np.concatenate([[0], np.cumsum(n + 1)[:-1]])  # each piece's first point
