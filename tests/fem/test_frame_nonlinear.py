@@ -304,3 +304,27 @@ def test_only_a_singular_tangent_is_a_step_cut(monkeypatch: pytest.MonkeyPatch) 
                         lambda self, data: failing(self, data, SingularMatrixError))
     res = solve_frame_nonlinear(model, lc, [0.0, 0.25])  # cut, then converged
     assert res.steps[1].substeps > 1 and calls["n"] > 3
+
+
+def test_a_model_reused_with_other_supports_keeps_each_patterns_chord_factors() -> None:
+    # The chord placement's Laplacian factors are kept with the model per support pattern.
+    # The same model solved under an end moment, then with the tip also held in z (another
+    # pattern), then under the end moment again gives each time the path of a fresh model,
+    # bitwise (a cache keyed wrongly would hand the held case the free tip's factors and
+    # change its iterates), and the end-moment path is the exact circle (verification.md).
+    n = 16
+    m = np.pi * E * SEC.Iy / L
+    moment = FrameLoadCase.create(n + 1, clamped=[0], forces={n: [0, 0, 0, 0, -m, 0]})
+    held = FrameLoadCase.create(n + 1, clamped=[0], fixed={n: [2]},
+                                forces={n: [0, 0, 0, 0, -m, 0]})
+    model = cantilever(n)
+    paths = [(solve_frame_nonlinear(model, lc, n_steps=4),
+              solve_frame_nonlinear(cantilever(n), lc, n_steps=4))
+             for lc in (moment, held, moment)]
+    assert sum(1 for k in model._cache if k[0] == "chords") == 2
+    for path, fresh in paths:
+        for s, f in zip(path.steps, fresh.steps, strict=True):
+            assert np.array_equal(s.positions, f.positions)
+            assert np.array_equal(s.rotations, f.rotations)
+    tip = paths[2][0].final.positions[n]
+    assert np.max(np.abs(tip - _circle_tip(np.pi))) < 1e-4 * L
