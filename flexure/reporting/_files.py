@@ -172,17 +172,13 @@ def write_report(rep: DesignReport, out_dir: str | os.PathLike[str], *,
     try:
         written = export(rep.design, folder, formats=("dxf", "svg", "png") if plots
                          else ("dxf", "svg"))
-    except BaseException:
         if child is not None:
-            child.stop()
-        raise
-    if child is not None:
-        try:
             drawn = dict(_draw(rep, folder, [n for n in _PICTURES if n not in child.names]))
             drawn.update(child.result())
-        finally:
+            written.extend(path for name in _PICTURES if (path := drawn.get(name)) is not None)
+    finally:
+        if child is not None:
             child.stop()
-        written.extend(path for name in _PICTURES if (path := drawn.get(name)) is not None)
     pictures = [p.name for p in written if p.suffix == ".png"]
     source = field_analysis(rep)
     fields = None

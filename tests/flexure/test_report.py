@@ -1049,9 +1049,7 @@ def test_claims_use_the_plates_stiffness_where_the_beam_network_is_off() -> None
 def _serial_pictures(monkeypatch: pytest.MonkeyPatch) -> None:
     import flexure.reporting._files as files
 
-    monkeypatch.setattr(files, "_CHILD_PICTURES", ())  # this process draws them all
-
-    class _NoChild(files._PictureProcess):
+    class _NoChild(files._PictureProcess):  # no second process: this one draws them all
         def __init__(self, *_args: object) -> None:
             self.names, self._proc = (), None
 
