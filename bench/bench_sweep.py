@@ -1,7 +1,7 @@
 """Time a 1,000-design sweep of the paper's pivot with the beam model.
 
 Run: ``python bench/bench_sweep.py [--jobs 2] [--n 1000] [--geometry layout|outline]
-[--scheduler tcp://127.0.0.1:8786]``.
+[--scheduler tcp://127.0.0.1:8786] [--kernel compiled|numpy]``.
 
 A Latin hypercube over beam_length 0.6-1.4 mm, beam_width 60-140 um and
 n_beams 4-12 around the ``bhushan-tomlin`` preset; each point is the sweep's
@@ -36,7 +36,14 @@ def main() -> None:
     ap.add_argument("--geometry", default="layout", choices=("layout", "outline"))
     ap.add_argument("--elements", type=int, default=4, help="elements per beam (4)")
     ap.add_argument("--scheduler", default=None, help="Dask scheduler address")
+    ap.add_argument("--kernel", default="compiled", choices=("compiled", "numpy"),
+                    help="co-rotational kernel: compiled (Numba, the default) or the "
+                         "NumPy reference (set before the workers fork; not on Dask)")
     args = ap.parse_args()
+    if args.kernel == "numpy":
+        from flexure.fem._frame import _corotational
+
+        _corotational._KERNEL[:] = [None]
     variations = {"beam_length": (0.6e-3, 1.4e-3), "beam_width": (60e-6, 140e-6),
                   "n_beams": (4, 12)}
     def cpu() -> float:
@@ -52,7 +59,8 @@ def main() -> None:
     ok = len(result.ok_rows)
     print(f"{args.n} designs ({ok} analysed, {args.n - ok} invalid or not converged) in "
           f"{dt:.1f} s wall with jobs={args.jobs}, geometry={args.geometry}, "
-          f"{args.elements} elements/beam, scheduler={args.scheduler}: "
+          f"{args.elements} elements/beam, scheduler={args.scheduler}, "
+          f"kernel={args.kernel}: "
           f"{args.n / dt:.2f} designs/s "
           + (f"(this process {dc:.1f} s CPU; the workers' is not counted)" if args.scheduler
              else f"({dc:.1f} s CPU, {dc / args.n * 1e3:.0f} ms CPU per design; "

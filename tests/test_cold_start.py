@@ -25,7 +25,7 @@ PACKAGES = ["flexure", "flexure.design", "flexure.models", "flexure.dynamics",
             "flexure.fem._frame", "flexure.fem._continuum", "flexure.geometry"]
 #: Imported by none of the cheap entry points below.
 HEAVY = ("matplotlib", "pint", "trimesh", "manifold3d", "skfem", "meshio", "ezdxf", "triangle",
-         "scipy")
+         "scipy", "numba", "llvmlite")
 
 
 @pytest.mark.parametrize("package", PACKAGES)

@@ -9,15 +9,19 @@ element is the linear Euler-Bernoulli/Timoshenko beam, optionally with the shall
 axial strain (Crisfield 1991, vol. 1, §7.3). Global DOFs per element: ``(u1, w1, u2, w2)``
 with ``w`` spatial spins; the tangent is the exact derivative of the internal force
 (non-symmetric away from equilibrium).
+
+:func:`corotational` runs the compiled kernel of :mod:`._corotational_jit` (Numba), the
+same arithmetic element by element; :func:`corotational_numpy` is the reference it is
+tested against, and runs where Numba does not import.
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import NamedTuple
+from typing import Any, NamedTuple
 
 import numpy as np
-from numpy.typing import NDArray
+from numpy.typing import ArrayLike, NDArray
 
 from flexure.fem._frame._rotations import rotation_vector, skew, ts_inv_kh
 
@@ -228,6 +232,36 @@ def local_rates(x1: _F, x2: _F, rot: _F, frames0: _F, l0: _F, du: _F) -> _F:
     return out
 
 
+_KERNEL: list[Any] = []  # [the compiled kernel, or None without Numba], on first use
+
+
+def load_kernel() -> None:
+    """Compile the kernel, or load it from Numba's cache, now rather than at first use
+    (processes forked afterwards inherit it).  Does nothing without Numba."""
+    if _compiled_kernel() is not None:
+        eye = np.eye(3)
+        corotational(np.zeros((1, 3)), eye[None, 0], np.broadcast_to(eye, (1, 2, 3, 3)),
+                     eye[None], np.ones(1), np.broadcast_to(np.eye(7), (1, 7, 7)), np.ones(1),
+                     False)
+
+
+def _plain(a: ArrayLike) -> _F:
+    """``a`` as a C-contiguous, writeable float64 array: the one type the kernel is compiled
+    for (Numba types read-only and strided arrays apart, and compiles each type again)."""
+    return np.require(a, dtype=np.float64, requirements=("C", "W"))
+
+
+def _compiled_kernel() -> Any:
+    if not _KERNEL:
+        kernel: Any = None  # without Numba: the NumPy kernel below
+        try:
+            from flexure.fem._frame._corotational_jit import corotational_kernel as kernel
+        except ImportError:
+            pass
+        _KERNEL.append(kernel)
+    return _KERNEL[0]
+
+
 def corotational(
     x1: _F,
     x2: _F,
@@ -241,6 +275,76 @@ def corotational(
     local_forces: _F | None = None,
 ) -> tuple[_F, _F | None, LocalState]:
     """Global internal forces and consistent tangent of co-rotational beam elements.
+
+    The compiled kernel (:mod:`._corotational_jit`) where Numba imports, else
+    :func:`corotational_numpy`, the reference: the same formulation, arguments and
+    results (to rounding).
+
+    Parameters
+    ----------
+    x1, x2 : (m, 3) float, m
+        Current end positions.
+    rot : (m, 2, 3, 3) float
+        Current nodal rotations (from the reference configuration) at both ends.
+    frames0 : (m, 3, 3) float
+        Initial element triads.
+    l0 : (m,) float, m
+    k7 : (m, 7, 7) float
+    ea : (m,) float, N
+    shallow : bool
+        Shallow-arch local axial strain.
+    tangent : bool
+        Compute the tangent as well.
+    local_forces : (m, 7) float, optional
+        Given local forces: the geometric part only (see :func:`corotational_numpy`).
+
+    Returns
+    -------
+    f : (m, 12) float
+        Internal forces/moments ``(f1, m1, f2, m2)`` in global axes, N and N m.
+    k : (m, 12, 12) float or None
+        ``d f / d (u1, w1, u2, w2)`` with spatial spins ``w``.
+    local : LocalState
+    """
+    kernel = _compiled_kernel()
+    if kernel is None:
+        return corotational_numpy(x1, x2, rot, frames0, l0, k7, ea, shallow, tangent,
+                                  local_forces)
+    m = x1.shape[0]
+    given = local_forces is not None
+    if given:
+        fl = np.array(local_forces, dtype=float, order="C")  # a copy, as the kernel reads it
+        if fl.shape != (m, 7):
+            raise ValueError(f"local_forces has shape {fl.shape}, expected ({m}, 7)")
+    else:
+        fl = np.empty((m, 7))
+    f = np.empty((m, 12))
+    k = np.empty((m if tangent else 0, 12, 12))
+    d = np.empty((m, 7))
+    rr = np.empty((m, 3, 3))
+    length = np.empty(m)
+    energy = np.empty(m)
+    c = _plain
+    kernel(c(x1), c(x2), c(rot), c(frames0), c(l0), c(k7), c(ea), bool(shallow),
+           bool(tangent), given, fl, f, k, d, rr, length, energy)
+    local = LocalState(d=d, f=fl, frame=rr, length=length, energy=energy)
+    return f, (k if tangent else None), local
+
+
+def corotational_numpy(
+    x1: _F,
+    x2: _F,
+    rot: _F,
+    frames0: _F,
+    l0: _F,
+    k7: _F,
+    ea: _F,
+    shallow: bool,
+    tangent: bool = True,
+    local_forces: _F | None = None,
+) -> tuple[_F, _F | None, LocalState]:
+    """Global internal forces and consistent tangent of co-rotational beam elements, in
+    NumPy (the reference for the compiled kernel, and its stand-in without Numba).
 
     Parameters
     ----------

@@ -41,9 +41,12 @@ def warm_up() -> None:
     """Import what a point imports on first use (worker initializer; idempotent)."""
     from flexure._units import _registry
 
+    from flexure.fem._frame._corotational import load_kernel
+
     for name in _LAZY_MODULES:
         importlib.import_module(name)
     _registry()  # pint's unit registry (plain quantities need none; anything else does)
+    load_kernel()  # the compiled beam kernel (compiled here once after an install)
 
 
 def _init_worker() -> None:
