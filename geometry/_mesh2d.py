@@ -10,7 +10,6 @@ from typing import Any
 
 import numpy as np
 import triangle as tr
-from matplotlib.path import Path as MplPath
 from numpy.typing import ArrayLike, NDArray
 from scipy.spatial import cKDTree
 
@@ -27,7 +26,7 @@ from flexure.geometry._polyops import (
 )
 from flexure.geometry._sizing import ArcSizing, arc_sizing
 
-__all__ = ["FREE_TAG", "TriMesh2D", "mesh_outline", "tag_cells"]
+__all__ = ["FREE_TAG", "TriMesh2D", "mesh_outline", "points_in_polygon", "tag_cells"]
 
 FREE_TAG = 0
 """Cell tag of elements outside every named region (name ``"free"``)."""
@@ -161,9 +160,41 @@ def tag_cells(
     names = {"free": FREE_TAG}
     for k, (name, poly) in enumerate(_regions(regions), start=1):
         names[name] = k
-        inside = MplPath(poly).contains_points(centroids)
+        inside = points_in_polygon(centroids, poly)
         tags[(tags == FREE_TAG) & inside] = k
     return tags, names
+
+
+def points_in_polygon(points: NDArray[np.float64], polygon: NDArray[np.float64]
+                      ) -> NDArray[np.bool_]:
+    """Whether each point is inside a closed polygon (even-odd rule).
+
+    The crossing-number test (M. Shimrat, "Algorithm 112: position of point relative to
+    polygon", CACM 5 (1962) 434; W. R. Franklin's PNPOLY form): a point is inside when
+    a ray from it towards +x crosses the polygon's edges an odd number of times.  Points
+    on an edge may go either way; the cells tagged here have their centroids off every
+    region outline (the outlines are mesh edges).
+
+    Parameters
+    ----------
+    points : ndarray, shape (e, 2), float64, m
+    polygon : ndarray, shape (k, 2), float64, m
+        Vertices in order, not repeated at the end.
+
+    Returns
+    -------
+    ndarray, shape (e,), bool
+    """
+    x, y = points[:, 0], points[:, 1]
+    inside = np.zeros(len(points), dtype=bool)
+    xj, yj = polygon[-1]
+    for xi, yi in polygon:
+        if yi != yj:  # a horizontal edge is never crossed
+            crosses = (yi > y) != (yj > y)
+            x_cross = (xj - xi) * (y - yi) / (yj - yi) + xi
+            inside ^= crosses & (x < x_cross)
+        xj, yj = xi, yi
+    return inside
 
 
 def _pslg(

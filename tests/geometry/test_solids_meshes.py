@@ -202,3 +202,33 @@ def test_mesh_argument_errors(serpentine: g.Outline, tmp_path: Path) -> None:
         g.extrude_mesh(m2, THICKNESS, layers=0)
     with pytest.raises(g.GeometryError, match="mesh format"):
         g.write_mesh(m2, tmp_path / "m.stl")
+
+
+def test_points_in_polygon_agrees_with_matplotlib() -> None:
+    # The even-odd rule against matplotlib's Path.contains_points (an independent
+    # implementation) on a convex rectangle, a non-convex comb with horizontal edges and
+    # a star, at random points away from the edges.
+    from matplotlib.path import Path as MplPath
+
+    from geometry._mesh2d import points_in_polygon
+
+    rng = np.random.default_rng(12)
+    comb = np.array([[0, 0], [5, 0], [5, 3], [4, 3], [4, 1], [3, 1], [3, 3], [2, 3], [2, 1],
+                     [1, 1], [1, 3], [0, 3]], dtype=float) * 1e-4
+    k = np.arange(10)
+    r = np.where(k % 2 == 0, 1.0, 0.4) * 1e-4
+    star = np.c_[r * np.cos(k * np.pi / 5), r * np.sin(k * np.pi / 5)]
+    for poly in (rect(0, 0, 0.3, 0.1), comb, star):
+        lo, hi = poly.min(axis=0), poly.max(axis=0)
+        pts = lo - 0.2 * (hi - lo) + rng.random((20_000, 2)) * 1.4 * (hi - lo)
+        want = MplPath(poly).contains_points(pts)
+        got = points_in_polygon(pts, poly)
+        assert 0.1 < want.mean() < 0.9  # both sides sampled
+        # points within 1e-12 m of an edge may go either way in either implementation
+        edges = np.stack([poly, np.roll(poly, -1, axis=0)], axis=1)
+        a, b = edges[:, 0], edges[:, 1]
+        t = np.clip(np.einsum("pkj,kj->pk", pts[:, None] - a, b - a)
+                    / np.einsum("kj,kj->k", b - a, b - a), 0, 1)
+        dist = np.linalg.norm(pts[:, None] - (a + t[..., None] * (b - a)), axis=2).min(axis=1)
+        far = dist > 1e-12
+        np.testing.assert_array_equal(got[far], want[far])
