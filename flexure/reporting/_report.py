@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import math
 import platform
+from collections.abc import Callable
 from dataclasses import dataclass, field, replace
 from typing import TYPE_CHECKING, Any
 
@@ -781,7 +782,10 @@ def report(design: PivotDesign, model: ModelOptions | None = None,
         studies: list[StressEstimate] = []
         if plate_check and background.running:
             notify(progress, "fillet check: plate study (in a worker process)", 0, None)
-            check, study, built = background.result()
+            # this process is idle until the worker ends: the writers' imports meanwhile
+            from flexure.reporting._preload import preload_writers
+
+            check, study, built = background.result(idle=preload_writers)
             remember_outline(design, built)  # the worker built it: not again here
             studies.append(study)
         elif plate_check and models is None:
@@ -923,9 +927,12 @@ class _Background:
     def running(self) -> bool:
         return self._future is not None
 
-    def result(self) -> Any:
+    def result(self, idle: Callable[[], object] | None = None) -> Any:
+        """The worker's result; ``idle()`` is called first if the worker is still busy."""
         from concurrent.futures.process import BrokenProcessPool
 
+        if idle is not None and not self._future.done():
+            idle()
         try:
             out = self._future.result()
         except BrokenProcessPool as exc:

@@ -1127,3 +1127,50 @@ def test_pictures_are_drawn_here_when_no_second_process_can_start(
     folder, reference = written_report
     assert [p.name for p in written] == [p.name for p in reference]
     assert (tmp_path / "stroke.png").read_bytes() == (folder / "stroke.png").read_bytes()
+
+
+def test_writing_after_the_preload_imports_no_more_of_matplotlib_or_ezdxf(
+        tmp_path: Path) -> None:
+    # report() imports the writers' modules while it waits for its worker, so that
+    # write_report (here, and in the process it forks to draw) starts drawing at once.
+    # A fresh interpreter: preload_writers, then a whole report written in this process.
+    import subprocess
+    import sys
+
+    code = f"""
+import sys
+import flexure
+import flexure.reporting._files as files
+from flexure.reporting._preload import preload_writers
+rep = flexure.report(flexure.bhushan_tomlin(), fillet_check=False, jobs=1)
+preload_writers()
+before = set(sys.modules)
+files._CHILD_PICTURES = ()  # every picture drawn in this process
+written = flexure.write_report(rep, {str(tmp_path)!r})
+assert {{p.name for p in written}} >= {{"torque_angle.png", "stroke.png", "pivot.png",
+                                        "pivot.dxf"}}, written
+new = sorted(m for m in set(sys.modules) - before if m.split(".")[0] in
+             ("matplotlib", "ezdxf"))
+print(new)
+"""
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                         env={**__import__("os").environ, "MPLBACKEND": "Agg"}, check=False)
+    assert out.returncode == 0, out.stderr
+    assert out.stdout.strip() == "[]"
+
+
+def test_the_idle_task_runs_only_while_the_worker_is_busy() -> None:
+    import time
+
+    from flexure.reporting._report import _Background
+
+    calls: list[float] = []
+    with _Background(True) as bg:
+        bg.submit(time.sleep, 1.0)
+        assert bg.result(idle=lambda: calls.append(1.0)) is None
+    assert calls == [1.0]
+    with _Background(True) as bg:
+        bg.submit(abs, -2)
+        bg._future.result()  # done before it is asked for
+        assert bg.result(idle=lambda: calls.append(2.0)) == 2
+    assert calls == [1.0]
