@@ -131,18 +131,22 @@ class SubmodelResult:
 
 
 def _probes(basis: Any, x: NDArray[np.float64]) -> Any:
-    """``basis.probes(x)`` (the matrix evaluating a field of ``basis`` at the points
-    ``x``, (3, n) m), also for points just outside the mesh: a fine submodel's nodes on
-    a curved edge (a fillet, a hole) lie on the true arc, up to a chord's sagitta outside
-    the coarser global mesh.  Those are evaluated in the nearest element, the element's
-    polynomial extended the sagitta's distance (its barycentric coordinates may be down
-    to -0.25); farther points raise DesignError."""
+    """The matrix evaluating a field of ``basis`` at the points ``x`` ((3, n) m), as
+    ``basis.probes(x)``, also for points just outside the mesh: a fine submodel's nodes
+    on a curved edge (a fillet, a hole) lie on the true arc, up to a chord's sagitta
+    outside the coarser global mesh.  Those are evaluated in the nearest element, the
+    element's polynomial extended the sagitta's distance (its barycentric coordinates
+    may be down to -0.25); farther points raise DesignError.
+
+    Each point is looked for among the 12 elements of nearest centroid: memory linear
+    in the points.  (scikit-fem's own finder maps every point into every candidate
+    element at once, and into every element of the mesh when one point is outside it:
+    3 x elements x points floats, tens of GB for a submodel's cut on a global solid.)
+    The element taken is the one of those whose least barycentric coordinate is the
+    largest: one that holds the point where there is one among them, so that inside the
+    mesh the values are ``basis.probes``' (the field is continuous across faces)."""
     import scipy.sparse as sp
 
-    try:
-        return basis.probes(x)
-    except ValueError:
-        pass
     mesh, mapping = basis.mesh, basis.mapping
     centroids = mesh.p[:, mesh.t].mean(axis=1).T
     from scipy.spatial import cKDTree

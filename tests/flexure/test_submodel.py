@@ -79,3 +79,45 @@ def test_paper_pivot_submodel_matches_the_refined_solid() -> None:
               f"whole {ref / 1e6:.2f} MPa")
         assert sub.peak_von_mises == pytest.approx(ref, rel=5e-3)
         assert sub.dof < 0.05 * full.details["mesh"]["dof"]
+
+
+def test_cut_probes_are_scikit_fems_inside_the_mesh_with_memory_linear_in_the_points(
+        ) -> None:
+    # _probes against skfem's Basis.probes (the reference) on points inside a TetP2 mesh
+    # of a box: the same values of a quadratic field (the basis reproduces it exactly, so
+    # both equal the field itself, to round-off).  A point a sagitta outside is
+    # extrapolated from its nearest element; one farther out is refused.  skfem's finder
+    # is not used: it maps every point into every element once one point is outside
+    # (3 x elements x points floats: the OOM a README tour design's operating-load
+    # submodel hit on 24 GB).
+    import skfem
+
+    from flexure._errors import DesignError
+    from flexure.models._submodel import _probes
+
+    mesh = skfem.MeshTet.init_tensor(np.linspace(0, 1e-3, 7), np.linspace(0, 5e-4, 5),
+                                     np.linspace(0, 4e-5, 3))
+    basis = skfem.Basis(mesh, skfem.ElementVector(skfem.ElementTetP2()))
+    x = basis.doflocs  # (3, N): the field u_i = f_i(x), interpolated exactly (quadratic)
+    f = np.vstack([x[0] ** 2 + x[1] * x[2], x[1] - 3 * x[0] * x[1], x[2] ** 2])
+    comp = np.empty(basis.N, dtype=np.int64)  # the component of each DOF
+    for dofs in (basis.nodal_dofs, basis.edge_dofs):
+        for c in range(3):
+            comp[dofs[c]] = c
+    u = f[comp, np.arange(basis.N)]
+    rng = np.random.default_rng(2)
+    pts = rng.random((3, 400)) * np.array([[1e-3], [5e-4], [4e-5]])
+    want = basis.probes(pts) @ u
+    got = _probes(basis, pts) @ u
+    exact = np.concatenate([pts[0] ** 2 + pts[1] * pts[2], pts[1] - 3 * pts[0] * pts[1],
+                            pts[2] ** 2])  # (x components, y, z), as probes orders them
+    scale = np.max(np.abs(exact))
+    np.testing.assert_allclose(got, want, rtol=0, atol=1e-12 * scale)
+    np.testing.assert_allclose(got, exact, rtol=0, atol=1e-12 * scale)
+    just_out = np.array([[5e-4], [5e-4 + 1e-7], [2e-5]])  # 0.1 um past the face y = 0.5 mm
+    np.testing.assert_allclose(
+        _probes(basis, just_out) @ u,
+        np.array([5e-4**2 + (5e-4 + 1e-7) * 2e-5, (5e-4 + 1e-7) * (1 - 1.5e-3), 4e-10]),
+        rtol=1e-9)
+    with pytest.raises(DesignError, match="outside"):
+        _probes(basis, np.array([[5e-4], [7e-4], [2e-5]]))
