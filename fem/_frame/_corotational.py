@@ -296,7 +296,11 @@ def corotational(
     tangent : bool
         Compute the tangent as well.
     local_forces : (m, 7) float, optional
-        Given local forces: the geometric part only (see :func:`corotational_numpy`).
+        Use these local forces ``(N, m1, m2)`` (N, N m) instead of the constitutive ones and
+        no material stiffness: ``k`` is then the geometric (initial-stress) part of the
+        tangent at this configuration for those forces, linear in them (``K_l`` replaced
+        by the shallow-arch term ``N L0 H`` if ``shallow``), and ``f = B^T f_l``; the local
+        state's energy is zero.
 
     Returns
     -------
@@ -343,39 +347,8 @@ def corotational_numpy(
     tangent: bool = True,
     local_forces: _F | None = None,
 ) -> tuple[_F, _F | None, LocalState]:
-    """Global internal forces and consistent tangent of co-rotational beam elements, in
-    NumPy (the reference for the compiled kernel, and its stand-in without Numba).
-
-    Parameters
-    ----------
-    x1, x2 : (m, 3) float, m
-        Current end positions.
-    rot : (m, 2, 3, 3) float
-        Current nodal rotations (from the reference configuration) at both ends.
-    frames0 : (m, 3, 3) float
-        Initial element triads.
-    l0 : (m,) float, m
-    k7 : (m, 7, 7) float
-    ea : (m,) float, N
-    shallow : bool
-        Shallow-arch local axial strain.
-    tangent : bool
-        Compute the tangent as well.
-    local_forces : (m, 7) float, optional
-        Use these local forces ``(N, m1, m2)`` (N, N m) instead of the constitutive ones and
-        no material stiffness: ``k`` is then the geometric (initial-stress) part of the
-        tangent at this configuration for those forces, linear in them (``K_l`` replaced
-        by the shallow-arch term ``N L0 H`` if ``shallow``), and ``f = B^T f_l``; the local
-        state's energy is zero.
-
-    Returns
-    -------
-    f : (m, 12) float
-        Internal forces/moments ``(f1, m1, f2, m2)`` in global axes, N and N m.
-    k : (m, 12, 12) float or None
-        ``d f / d (u1, w1, u2, w2)`` with spatial spins ``w``.
-    local : LocalState
-    """
+    """:func:`corotational` in NumPy: the reference the compiled kernel is tested against,
+    and its stand-in without Numba (the same arguments and results)."""
     m = x1.shape[0]
     kin = _kinematics(x1, x2, rot, frames0, l0)
     d, rr, rrt, r1, length, th = kin.d, kin.rr, kin.rrt, kin.r1, kin.length, kin.th

@@ -40,7 +40,6 @@ _LAZY_MODULES = ("pint", "scipy.sparse.csgraph", "scipy.sparse.linalg", "scipy.l
 def warm_up() -> None:
     """Import what a point imports on first use (worker initializer; idempotent)."""
     from flexure._units import _registry
-
     from flexure.fem._frame._corotational import load_kernel
 
     for name in _LAZY_MODULES:
