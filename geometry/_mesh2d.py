@@ -172,8 +172,8 @@ def points_in_polygon(points: NDArray[np.float64], polygon: NDArray[np.float64]
     The crossing-number test (M. Shimrat, "Algorithm 112: position of point relative to
     polygon", CACM 5 (1962) 434; W. R. Franklin's PNPOLY form): a point is inside when
     a ray from it towards +x crosses the polygon's edges an odd number of times.  Points
-    on an edge may go either way; the cells tagged here have their centroids off every
-    region outline (the outlines are mesh edges).
+    on an edge may go either way; with region edges (the default) the outlines are mesh
+    edges, off which every cell's centroid lies.
 
     Parameters
     ----------

@@ -24,6 +24,11 @@ WRITER_MODULES = (
 
 
 def preload_writers() -> None:
-    """Import :data:`WRITER_MODULES`."""
+    """Import :data:`WRITER_MODULES`.  One that does not import is left to
+    :func:`flexure.write_report`, which then raises that error where it is needed: an
+    analysis is not stopped for the sake of its pictures."""
     for name in WRITER_MODULES:
-        importlib.import_module(name)
+        try:
+            importlib.import_module(name)
+        except ImportError:
+            pass

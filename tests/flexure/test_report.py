@@ -1174,3 +1174,16 @@ def test_the_idle_task_runs_only_while_the_worker_is_busy() -> None:
         bg._future.result()  # done before it is asked for
         assert bg.result(idle=lambda: calls.append(2.0)) == 2
     assert calls == [1.0]
+
+
+def test_a_writer_that_does_not_import_is_left_to_write_report(
+        monkeypatch: pytest.MonkeyPatch) -> None:
+    import sys
+
+    from flexure.reporting import _preload
+
+    monkeypatch.setattr(_preload, "WRITER_MODULES", ("flexure.no_such_module",
+                                                     "flexure.reporting._markdown"))
+    monkeypatch.delitem(sys.modules, "flexure.reporting._markdown", raising=False)
+    _preload.preload_writers()  # the missing one skipped, the next still imported
+    assert "flexure.reporting._markdown" in sys.modules
