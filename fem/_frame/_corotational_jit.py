@@ -2,7 +2,7 @@
 
 The same formulation and the same arithmetic, element by element (Battini & Pacoste,
 CMAME 191 (2002) 1755-1789, §3; the geometric part as derived in
-:func:`flexure.fem._frame._corotational.corotational`): one loop over the elements with
+:func:`flexure.fem._frame._corotational.corotational_numpy`): one loop over the elements with
 3x3 to 21x12 scratch arrays instead of some 150 array operations on stacks of them.
 :func:`flexure.fem._frame._corotational.corotational` calls it where Numba imports; the
 NumPy kernel stays the reference (``tests/fem/test_corotational_jit.py`` holds the two
@@ -18,7 +18,6 @@ import numpy as np
 from numba import njit
 
 __all__ = ["corotational_kernel"]
-
 
 
 @njit(cache=True, nogil=True, error_model="numpy", inline="always")
