@@ -246,9 +246,12 @@ def load_kernel() -> None:
 
 
 def _plain(a: ArrayLike) -> _F:
-    """``a`` as a C-contiguous, writeable float64 array: the one type the kernel is compiled
-    for (Numba types read-only and strided arrays apart, and compiles each type again)."""
-    return np.require(a, dtype=np.float64, requirements=("C", "W"))
+    """``a`` as a read-only view of a C-contiguous float64 array: the one type the kernel's
+    inputs are compiled for (Numba types read-only and strided arrays apart, and compiles
+    each type again).  A view, not a copy: the model's arrays are read-only already."""
+    view = np.ascontiguousarray(a, dtype=np.float64).view()
+    view.flags.writeable = False
+    return view
 
 
 def _compiled_kernel() -> Any:
