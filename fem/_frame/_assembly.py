@@ -17,6 +17,7 @@ import scipy.sparse as sp
 from numpy.typing import NDArray
 
 from flexure.fem._errors import ModelError, SingularMatrixError
+from flexure.fem._frame._corotational import _compiled_kernel, _plain
 from flexure.fem._frame._model import FrameLoadCase, FrameModel
 from flexure.fem._frame._rotations import skew
 
@@ -127,6 +128,9 @@ class System:
         if skey not in model._cache:
             model._cache[skey] = FreeSolver(self._ff)
         self.solver: FreeSolver = model._cache[skey]
+        self._jit_index: tuple[_I, ...] | None = None  # the compiled assembly's index arrays
+        self._jit_index2: tuple[_I, ...] = ()
+        self._all_ro: tuple[_I, _I, _I] | None = None  # the whole pattern, for abs_product
 
     @property
     def ndof(self) -> int:
@@ -187,6 +191,63 @@ class System:
                                minlength=out.size).reshape(out.shape)
         return out.ravel()
 
+    def internal(self, f: _F, k: _F | None, offsets: _F, dead: _F) -> tuple[_F, _F | None]:
+        """Reduced internal forces and tangent from element end forces and tangents.
+
+        The compiled :func:`._assembly_jit.reduce_assemble` where Numba imports (with the
+        compiled element kernel), else the same in array operations.
+
+        Parameters
+        ----------
+        f : (m, 12) float, N and N m
+            Element end forces in global axes.
+        k : (m, 12, 12) float or None
+            Element tangents in global axes (transformed in place at slave ends), or
+            None for the forces alone.
+        offsets : (s, 3) float, m
+            Current master-to-slave offsets of all slaves.
+        dead : (s, 3) float, N
+            Dead loads on the slaves at the current load factor (for the offset terms
+            ``a f^T - (a . f) I`` of the tangent, ``f`` the slave's residual force).
+
+        Returns
+        -------
+        fi : (6 n_i,) float
+        data : (nnz,) float or None
+            CSC data of the reduced tangent, with the slaves' offset terms.
+        """
+        fast = _compiled_assembly()
+        if fast is not None:
+            if self._jit_index is None:
+                p = self.pattern
+                self._jit_index = tuple(_read_only_int(a) for a in (
+                    self.model.elements, self.indep, self.slaves, self._slave_dofs))
+                self._jit_index2 = tuple(_read_only_int(a) for a in (
+                    self.slave_elems, self.slave_pos, self.node_ind[self.slave_master],
+                    p.elem_pos, p.diag_pos))
+            kk = np.zeros((0, 12, 12)) if k is None else k  # written in place
+            if not (kk.flags.c_contiguous and kk.flags.writeable and kk.dtype == np.float64):
+                raise ValueError("k must be a writeable C-contiguous float64 array")
+            fi, data = fast(
+                _plain(f), kk, *self._jit_index, _plain(offsets), _plain(dead),
+                *self._jit_index2, self.pattern.nnz, self.model.n_nodes, k is not None,
+            )  # fmt: skip
+            return fi, (data if k is not None else None)
+        fn = self.nodal_element_sum(f)
+        fi = self.reduce_nodal(fn, offsets)
+        if k is None:
+            return fi, None
+        self.transform_elements(k, None, offsets)
+        if not self.slaves.size:
+            return fi, self.assemble_matrix(k)
+        fs = fn[self.slaves, :3] - dead
+        blk = offsets[:, :, None] * fs[:, None, :] - np.einsum("si,si->s", offsets, fs)[
+            :, None, None
+        ] * np.eye(3)
+        diag = np.zeros((self.indep.size, 6, 6))
+        np.add.at(diag[:, 3:6, 3:6], self.node_ind[self.slave_master], blk)
+        return fi, self.assemble_matrix(k, diag)
+
     def assemble_vector(self, fe: _F) -> _F:
         """Sum (m, 12) element vectors into the (6 n_i,) reduced vector."""
         out = np.bincount(self.elem_dofs.ravel(), weights=fe.ravel(), minlength=self.ndof)
@@ -217,6 +278,18 @@ class System:
         keep, indices, indptr, nr, nc = self._ff if part == "ff" else self._fp
         return sp.csc_matrix((data[keep], indices, indptr), shape=(nr, nc))
 
+    def abs_product(self, data: _F, x: _F) -> _F:
+        """``|K| x`` for the reduced matrix of CSC data ``data`` and ``x`` (6 n_i,)."""
+        p = self.pattern
+        fast = _compiled_matvec()
+        if fast is None:
+            return np.asarray(self.matrix(np.abs(data)) @ x, dtype=float)
+        if self._all_ro is None:
+            self._all_ro = (_read_only_int(np.arange(p.nnz)), _read_only_int(p.row),
+                            _read_only_int(p.indptr))
+        return np.asarray(fast(_plain(np.abs(data)), *self._all_ro,
+                               _plain(x.reshape(-1, 1))).ravel(), dtype=float)
+
     def expand_linear(self, u: _F) -> _F:
         """(6 n_i,) reduced vector to (n, 6) nodal array (slaves by linearised rigid motion)."""
         out = np.zeros((self.model.n_nodes, 6))
@@ -234,12 +307,51 @@ class System:
         return out
 
 
+def _read_only_int(a: NDArray[Any]) -> _I:
+    """``a`` as a read-only C-contiguous int64 array (the one type the compiled assembly
+    is compiled for, as :func:`._corotational._plain` for floats)."""
+    view = np.ascontiguousarray(a, dtype=np.int64).view()
+    view.flags.writeable = False
+    return view
+
+
+def _compiled_assembly() -> Any:
+    """:func:`._assembly_jit.reduce_assemble` when the compiled element kernel is in use
+    (one switch for both: :func:`._corotational._compiled_kernel`), else None."""
+    if _compiled_kernel() is None:
+        return None
+    from flexure.fem._frame._assembly_jit import reduce_assemble
+
+    return reduce_assemble
+
+
+def _compiled_matvec() -> Any:
+    """:func:`._assembly_jit.csc_matvec` when the compiled element kernel is in use (the
+    same switch), else None (SciPy's sparse product)."""
+    if _compiled_kernel() is None:
+        return None
+    from flexure.fem._frame._assembly_jit import csc_matvec
+
+    return csc_matvec
+
+
+def _compiled_banded() -> Any:
+    """``(band_factor, gbtrs)`` of :mod:`._banded_jit` when the compiled element kernel is in use
+    (the same switch), else None (SciPy's LAPACK)."""
+    if _compiled_kernel() is None:
+        return None
+    from flexure.fem._frame._banded_jit import band_factor, gbtrs
+
+    return band_factor, gbtrs
+
+
 class FreeSolver:
     """Solver for the free-free block of a fixed sparsity pattern.
 
     The pattern is reordered once by reverse Cuthill-McKee; if the resulting half
     bandwidth is small (beam networks are chain-like: typically 6-20) every solve is a
-    LAPACK banded LU with partial pivoting (``dgbtrf``), otherwise SuperLU.
+    banded LU with partial pivoting (LAPACK's ``dgbtf2``: compiled, :mod:`._banded_jit`,
+    where Numba imports, else SciPy's ``dgbtrf``), otherwise SuperLU.
     """
 
     def __init__(self, sub: tuple[_I, _I, _I, int, int], max_band: int = 80) -> None:
@@ -258,6 +370,9 @@ class FreeSolver:
         self.perm, self.bw = perm, bw
         # Flat positions in the Fortran-ordered (3 bw + 1, n) band storage of LAPACK.
         self.ab_flat = (2 * bw + pr - pc) + (3 * bw + 1) * pc
+        # read-only int64 copies: the one type the compiled factorisation is compiled for
+        self._keep_ro, self._ab_flat_ro = _read_only_int(keep), _read_only_int(self.ab_flat)
+        self._sub_ro: tuple[_I, _I] | None = None  # for the compiled matrix-vector product
 
     def factor(self, data: _F) -> Callable[[_F], _F]:
         """Factorise ``K_ff`` from the full CSC data; returns ``solve(rhs) -> x``.
@@ -266,36 +381,69 @@ class FreeSolver:
         """
         if self.n == 0:
             return lambda rhs: np.zeros(np.shape(rhs))
-        vals = data[self.keep]
         if not self.banded:
-            mat = sp.csc_matrix((vals, self.indices, self.indptr), shape=(self.n, self.n))
+            mat = sp.csc_matrix((data[self.keep], self.indices, self.indptr),
+                                shape=(self.n, self.n))
             lu = factorize(mat)
             return lambda rhs: np.asarray(lu.solve(rhs), dtype=float)
+        bw, perm, n = self.bw, self.perm, self.n
+        singular = "singular stiffness (insufficient supports or a mechanism?)"
+        fast = _compiled_banded()
+        if fast is not None:
+            band_factor, gbtrs = fast
+            piv = np.empty(n, dtype=np.int64)
+            abt, info, ratio = band_factor(_plain(data), self._keep_ro, self._ab_flat_ro, n,
+                                           bw, piv)
+            # Pivots relative to the original diagonal (unit-independent): ~eps for a
+            # singular matrix (mechanism, unsupported rigid-body motion), O(1) otherwise.
+            if info != 0 or not ratio >= 1e-12:
+                raise SingularMatrixError(singular)
+
+            def fast_solve(rhs: _F) -> _F:
+                xt = np.array(rhs[perm].T, dtype=np.float64, order="C")  # (k, n) or (n,)
+                gbtrs(abt, bw, bw, piv, xt.reshape(-1, n))
+                if not np.all(np.isfinite(xt)):
+                    raise SingularMatrixError(singular)
+                res = np.empty_like(xt.T)
+                res[perm] = xt.T
+                return res
+
+            return fast_solve
         from scipy.linalg.lapack import dgbtrf, dgbtrs
 
-        bw, perm = self.bw, self.perm
-        flat = np.zeros((3 * bw + 1) * self.n)
-        flat[self.ab_flat] = vals
-        ab = flat.reshape(self.n, 3 * bw + 1).T  # Fortran order, as LAPACK wants: no copy
+        flat = np.zeros((3 * bw + 1) * n)
+        flat[self.ab_flat] = data[self.keep]
+        ab = flat.reshape(n, 3 * bw + 1).T  # Fortran order, as LAPACK wants: no copy
         diag = np.abs(ab[2 * bw])
-        lub, piv, info = dgbtrf(ab, bw, bw, overwrite_ab=True)
-        # Pivots relative to the original diagonal (unit-independent): ~eps for a singular
-        # matrix (mechanism, unsupported rigid-body motion), O(1) otherwise.
-        ratio = np.abs(lub[2 * bw]) / np.maximum(diag, np.finfo(float).tiny)
-        if info != 0 or not np.all(np.isfinite(lub[2 * bw])) or np.min(ratio) < 1e-12:
-            raise SingularMatrixError(
-                "singular stiffness (insufficient supports or a mechanism?)")
+        lub, lpiv, linfo = dgbtrf(ab, bw, bw, overwrite_ab=True)
+        lratio = np.abs(lub[2 * bw]) / np.maximum(diag, np.finfo(float).tiny)
+        if linfo != 0 or not np.all(np.isfinite(lub[2 * bw])) or np.min(lratio) < 1e-12:
+            raise SingularMatrixError(singular)
 
         def solve(rhs: _F) -> _F:
-            x, inf = dgbtrs(lub, bw, bw, rhs[perm], piv)
+            x, inf = dgbtrs(lub, bw, bw, rhs[perm], lpiv)
             if inf != 0 or not np.all(np.isfinite(x)):
-                raise SingularMatrixError(
-                    "singular stiffness (insufficient supports or a mechanism?)")
+                raise SingularMatrixError(singular)
             res = np.empty_like(x)
             res[perm] = x
             return res
 
         return solve
+
+    def residual(self, data: _F, x: _F, b: _F) -> _F:
+        """``b - K_ff x`` given the full CSC data of the reduced matrix.
+
+        ``x`` and ``b`` are ``(n_free,)`` or ``(n_free, k)``; the result has their shape.
+        """
+        fast = _compiled_matvec()
+        if fast is None:
+            mat = sp.csc_matrix((data[self.keep], self.indices, self.indptr),
+                                shape=(self.n, self.n))
+            return np.asarray(b - mat @ x, dtype=float)
+        if self._sub_ro is None:
+            self._sub_ro = (_read_only_int(self.indices), _read_only_int(self.indptr))
+        y = fast(_plain(data), self._keep_ro, *self._sub_ro, _plain(np.reshape(x, (self.n, -1))))
+        return np.asarray(b - y.reshape(np.shape(x)), dtype=float)
 
     def solve(self, data: _F, rhs: _F, refine: int = 2) -> _F:
         """Solve ``K_ff x = rhs`` given the full CSC data of the reduced matrix.
@@ -307,11 +455,9 @@ class FreeSolver:
         """
         solve = self.factor(data)
         x = solve(rhs)
-        if refine and self.n:
-            mat = sp.csc_matrix((data[self.keep], self.indices, self.indptr),
-                                shape=(self.n, self.n))
+        if self.n:
             for _ in range(refine):
-                x = x + solve(rhs - mat @ x)
+                x = x + solve(self.residual(data, x, rhs))
         return x
 
 

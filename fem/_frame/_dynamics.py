@@ -114,11 +114,15 @@ def frame_condensed_stiffness(
     # raises ModelError when singular; two steps of iterative refinement, as the
     # network's axial-to-bending stiffness ratio (~1e4) costs the direct solve digits
     # that the small difference K_rr - K_rf K_ff^-1 K_fr needs (k_t to ~1e-12, not ~1e-8).
-    solve = sys.solver.factor(data)
-    kff = sys.matrix(data, "ff")
+    rec = state.tangent_factor if state is not None else None
+    own = state is not None and state.tangent is not None and data is state.tangent[1]
+    if rec is not None and own and np.array_equal(rec[0], fixed):
+        solve = rec[1]  # the solver's factorisation of this very K_ff
+    else:
+        solve = sys.solver.factor(data)
     x = solve(kfr)
     for _ in range(2):
-        x = x + solve(kfr - kff @ x)
+        x = x + solve(sys.solver.residual(data, x, kfr))
     return np.asarray(krr - krf @ x, dtype=float)
 
 

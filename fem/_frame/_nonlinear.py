@@ -33,12 +33,13 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from flexure.fem._errors import ConvergenceError, ModelError, SingularMatrixError
-from flexure.fem._frame._assembly import System, factorize
-from flexure.fem._frame._corotational import LocalState, corotational
+from flexure.fem._frame._assembly import FreeSolver, System
+from flexure.fem._frame._corotational import LocalState, _compiled_kernel, _plain, corotational
 from flexure.fem._frame._model import FrameLoadCase, FrameModel
 from flexure.fem._frame._rotations import rotation_matrix, rotation_vector
 
-__all__ = ["FrameNewtonOptions", "FramePath", "FrameState", "solve_frame_nonlinear"]
+__all__ = ["FrameNewtonOptions", "FramePath", "FrameState", "load_compiled",
+           "solve_frame_nonlinear"]
 
 _F = NDArray[np.float64]
 
@@ -107,6 +108,12 @@ class FrameState:
     local : LocalState or None
         The co-rotated frames, local deformations and forces of every element at this
         state, from the same evaluation (reused by :func:`frame_stresses`).
+    tangent_factor : tuple of ((n, 6) bool, callable) or None
+        The supports of the load case (``fixed``) and ``solve(rhs) -> x`` with the
+        factorisation of the free-free block of ``tangent`` on them, kept so that
+        :func:`frame_condensed_stiffness` on the same supports need not factorise it
+        again (the same order of memory as ``tangent``); None if not recorded. It is
+        not pickled.
     """
 
     load_factor: float
@@ -119,6 +126,13 @@ class FrameState:
     residual: float
     tangent: tuple[_F, _F] | None = field(default=None, repr=False)
     local: LocalState | None = field(default=None, repr=False)
+    tangent_factor: tuple[NDArray[np.bool_], Callable[[_F], _F]] | None = field(
+        default=None, repr=False)
+
+    def __getstate__(self) -> dict[str, Any]:
+        state = dict(self.__dict__)
+        state["tangent_factor"] = None  # a closure over LAPACK or SuperLU factors
+        return state
 
     @property
     def rotation_vectors(self) -> _F:
@@ -194,16 +208,33 @@ class _ChordSolver:
             shape=(k, n),
         )
         self.bt_w = (inc.T @ sp.diags((ea / model.lengths)[keep])).tocsr()
-        lap = (self.bt_w @ inc).tocsc()
+        lap = (self.bt_w @ inc).tocoo()
         self.mu = 1e-10 * float(np.max(lap.diagonal(), initial=0.0))
-        self.axes: list[tuple[NDArray[np.bool_], Callable[[_F], _F] | None, Any]] = []
+        # The Laplacian with every diagonal entry stored (a node whose chords all lie in
+        # one rigid body has none), in CSC order: rows, columns, values.
+        row = np.r_[lap.row, np.arange(n)].astype(np.int64)
+        col = np.r_[lap.col, np.arange(n)].astype(np.int64)
+        key, inv = np.unique(col * n + row, return_inverse=True)
+        val = np.bincount(inv, weights=np.r_[lap.data, np.zeros(n)], minlength=key.size)
+        row, col = key % n, key // n
+        self.lap = sp.csc_matrix((val, row, np.searchsorted(col, np.arange(n + 1))),
+                                 shape=(n, n))
+        diag = row == col
+        self.axes: list[tuple[NDArray[np.bool_], Callable[[_F], _F] | None]] = []
         for c in range(3):
             fr = ~fix_t[:, c]
             solve = None
-            if fr.any() and k:
-                sub = (lap[fr][:, fr] + self.mu * sp.identity(int(fr.sum()))).tocsc()
-                solve = factorize(sub).solve
-            self.axes.append((fr, solve, lap[fr][:, ~fr]))
+            if c and np.array_equal(fr, self.axes[-1][0]):
+                solve = self.axes[-1][1]  # the same supports: the same matrix
+            elif fr.any() and k:
+                # L_ff + mu I on the free nodes: FreeSolver's banded LU (SuperLU if wide)
+                keep_e = np.flatnonzero(fr[row] & fr[col])
+                pos = np.cumsum(fr) - 1
+                nf = int(fr.sum())
+                indptr = np.r_[0, np.cumsum(np.bincount(pos[col[keep_e]], minlength=nf))]
+                sub = (np.arange(keep_e.size), pos[row[keep_e]], indptr, nf, nf)
+                solve = FreeSolver(sub).factor(val[keep_e] + self.mu * diag[keep_e])
+            self.axes.append((fr, solve))
 
 
 class Evaluator:
@@ -226,6 +257,7 @@ class Evaluator:
         span = np.ptp(model.nodes, axis=0) if model.n_nodes else np.zeros(3)
         self.l_ref = float(np.linalg.norm(span)) or 1.0
         self._chords: _ChordSolver | None = None
+        self._update_args: tuple[NDArray[Any], ...] | None = None  # the compiled apply's
         # No dead load on a slave: the reduced load vector does not depend on the offsets.
         self._fe = None if np.any(loads.forces[s.slaves]) else s.reduce_nodal(
             loads.forces, np.zeros((s.slaves.size, 3)))
@@ -248,6 +280,21 @@ class Evaluator:
             rot[nd[self.full_rot]] = rotation_matrix(lam * self.vals[self.full_rot, 3:])
 
     def apply(self, x: _F, rot: _F, delta: _F, lam: float) -> None:
+        """Add the increment ``delta`` ((6 n_i,) reduced DOFs, spatial spins) to ``x, rot``
+        in place, then set the prescribed motions at ``lam`` and place the slaves."""
+        fast = _compiled_update()
+        if fast is not None and _writeable_c(x) and _writeable_c(rot):
+            if self._update_args is None:
+                s = self.sys
+                nd = s.indep
+                self._update_args = (
+                    _read_only(nd, np.int64), _read_only(self.fix_t, np.bool_),
+                    _plain(self.model.nodes[nd]), _plain(self.vals),
+                    _read_only(self.full_rot, np.bool_), _read_only(s.slaves, np.int64),
+                    _read_only(s.slave_master, np.int64), _plain(s.r0),
+                )
+            fast(x, rot, _plain(np.reshape(delta, (-1, 6))), float(lam), *self._update_args)
+            return
         nd = self.sys.indep
         dn = delta.reshape(-1, 6)
         x[nd] += dn[:, :3]
@@ -305,9 +352,10 @@ class Evaluator:
         chord -= off[j] - off[i]  # wanted difference of the (master) node positions
         xi = x[s.indep]
         rhs = cs.bt_w @ chord  # (n_i, 3)
-        for c, (fr, solve, lfp) in enumerate(cs.axes):
+        for c, (fr, solve) in enumerate(cs.axes):
             if solve is not None:
-                xi[fr, c] = solve(rhs[fr, c] - lfp @ xi[~fr, c] + cs.mu * xi[fr, c])
+                held = np.where(fr, 0.0, xi[:, c])  # L_fp x_p = (L x_held)_f
+                xi[fr, c] = solve(rhs[fr, c] - (cs.lap @ held)[fr] + cs.mu * xi[fr, c])
         x[s.indep] = xi
         self.update_slaves(x, rot)
         return True
@@ -327,24 +375,58 @@ class Evaluator:
             x[el[:, 0]], x[el[:, 1]], rot[el], m.frames, m.lengths,
             self.k7, self.ea, self.shallow, tangent,
         )  # fmt: skip
-        fn = s.nodal_element_sum(f)
         off = x[s.slaves] - x[s.slave_master]
-        fi = s.reduce_nodal(fn, off)
+        fi, data = s.internal(f, k, off, lam * self.loads.forces[s.slaves, :3])
         fe = s.reduce_nodal(self.loads.forces, off) if self._fe is None else self._fe.copy()
-        data = None
-        if k is not None:
-            s.transform_elements(k, None, off)
-            if s.slaves.size:
-                fs = fn[s.slaves, :3] - lam * self.loads.forces[s.slaves, :3]
-                blk = off[:, :, None] * fs[:, None, :] - np.einsum("si,si->s", off, fs)[
-                    :, None, None
-                ] * np.eye(3)
-                diag = np.zeros((s.indep.size, 6, 6))
-                np.add.at(diag[:, 3:6, 3:6], s.node_ind[s.slave_master], blk)
-                data = s.assemble_matrix(k, diag)
-            else:
-                data = s.assemble_matrix(k)
         return fi, fe, data, loc
+
+
+def load_compiled() -> None:
+    """Compile the Newton loop's compiled pieces, or load them from Numba's cache, now
+    rather than at first use (processes forked afterwards inherit them): the element
+    kernel, the reduction and assembly, the banded LU and solve, the update and the sparse
+    products, each with the one signature the solver calls it with, by a two-step path of
+    a three-element network with a rigid link.  Does nothing without Numba."""
+    from flexure.fem._frame._corotational import load_kernel
+    from flexure.fem._frame._sections import RectangularSection
+
+    load_kernel()
+    if _compiled_kernel() is None:
+        return
+    nodes = np.array([[0.0, 0.0, 0.0], [1e-3, 0.0, 0.0], [2e-3, 0.0, 0.0], [2e-3, 1e-4, 0.0]])
+    model = FrameModel(nodes, np.array([[0, 1], [1, 2], [1, 3]]),
+                       RectangularSection(1e-4, 38e-6), 193e9, 72e9,
+                       orientation=np.array([0.0, 0.0, 1.0]), rigid_bodies=[[2, 3]])
+    loads = FrameLoadCase.create(4, clamped=[0], prescribed={2: [0, 0, 0, 0, 0, 0.1]})
+    state = solve_frame_nonlinear(model, loads, n_steps=2).final
+    ev = Evaluator(model, loads)
+    _, _, data, _ = ev.evaluate(state.positions, state.rotations, 1.0)
+    assert data is not None
+    ev.sys.abs_product(data, np.ones(ev.sys.ndof))
+    n = ev.sys.free_idx.size
+    ev.sys.solver.residual(data, np.ones(n), np.ones(n))
+    ev.sys.solver.residual(data, np.ones((n, 2)), np.ones((n, 2)))
+
+
+def _compiled_update() -> Any:
+    """:func:`._update_jit.apply_increment` when the compiled element kernel is in use (the
+    same switch, :func:`._corotational._compiled_kernel`), else None."""
+    if _compiled_kernel() is None:
+        return None
+    from flexure.fem._frame._update_jit import apply_increment
+
+    return apply_increment
+
+
+def _writeable_c(a: _F) -> bool:
+    return bool(a.dtype == np.float64 and a.flags.c_contiguous and a.flags.writeable)
+
+
+def _read_only(a: NDArray[Any], dtype: type) -> NDArray[Any]:
+    """``a`` as a read-only C-contiguous array of ``dtype`` (one compiled signature)."""
+    view: NDArray[Any] = np.ascontiguousarray(a, dtype=dtype).view()
+    view.flags.writeable = False
+    return view
 
 
 def _factors(load_factors: ArrayLike | None, n_steps: int) -> list[float]:
@@ -448,6 +530,7 @@ def solve_frame_nonlinear(
                 residual=res_norm,
                 tangent=(loads.forces, cache["k"]),
                 local=cache["loc"],
+                tangent_factor=(loads.fixed, cache["lu"]) if "lu" in cache else None,
             )
         )
     return FramePath(tuple(steps))
@@ -544,5 +627,5 @@ def _roundoff_floor(ev: Evaluator, x: _F, data: _F, w: _F) -> float:
     s = ev.sys
     xa = np.ones((s.indep.size, 6))
     xa[:, :3] = np.abs(x[s.indep]) + ev.l_ref
-    mat = s.matrix(np.abs(data))
-    return float(64.0 * np.finfo(float).eps * np.linalg.norm((w * (mat @ xa.ravel()))[s.free]))
+    return float(64.0 * np.finfo(float).eps
+                 * np.linalg.norm((w * s.abs_product(data, xa.ravel()))[s.free]))

@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
+from functools import lru_cache
 
 import numpy as np
 from scipy.special import zeta
@@ -32,6 +33,7 @@ _CATALAN = 0.915965594177219015054603514932384110774
 _ODD_ZETA5 = (31.0 / 32.0) * float(zeta(5.0))
 
 
+@lru_cache(maxsize=4096)  # a network's beams share a few sections: each summed once
 def rectangular_torsion_coefficients(a: float, b: float) -> tuple[float, float, float]:
     """Saint-Venant torsion coefficients of a solid ``a x b`` rectangle (Timoshenko & Goodier §109).
 

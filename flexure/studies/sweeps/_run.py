@@ -40,12 +40,12 @@ _LAZY_MODULES = ("pint", "scipy.sparse.csgraph", "scipy.sparse.linalg", "scipy.l
 def warm_up() -> None:
     """Import what a point imports on first use (worker initializer; idempotent)."""
     from flexure._units import _registry
-    from flexure.fem._frame._corotational import load_kernel
+    from flexure.fem._frame._nonlinear import load_compiled
 
     for name in _LAZY_MODULES:
         importlib.import_module(name)
     _registry()  # pint's unit registry (plain quantities need none; anything else does)
-    load_kernel()  # the compiled beam kernel (compiled here once after an install)
+    load_compiled()  # the compiled Newton loop (compiled here once after an install)
 
 
 def _init_worker() -> None:
