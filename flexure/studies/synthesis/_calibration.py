@@ -57,7 +57,13 @@ class CalibrationOptions:
     stiffness_aim : float
         Fraction of the stiffness tolerance the plate search aims within.
     stress_aim : float
-        Relative stress kept inside the limit by the plate search.
+        Relative stress kept inside the limit by the plate search (0.15).  The
+        acceptance judges the fillet study's upper bound under the design's own
+        operating response (its stroke, every phase); the plate search sees the plate
+        under the worst phase held from its start, which reads 8-18 % lower on the
+        README tour's target (bench/RESULTS.md, session 14): aimed 1 % inside, as
+        before, its designs passed or failed the acceptance by the last bits of the
+        search's path.
     polish_iterations : int
         SLSQP iterations of the plate search at most.
     max_evaluations : int
@@ -66,7 +72,7 @@ class CalibrationOptions:
 
     combinations: int = 2
     stiffness_aim: float = 0.25
-    stress_aim: float = 1e-2
+    stress_aim: float = 0.15
     polish_iterations: int = 20
     max_evaluations: int = 40
 

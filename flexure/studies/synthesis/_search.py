@@ -180,6 +180,18 @@ def _key(x: NDArray[np.float64], digits: int = 12) -> tuple[float, ...]:
     return tuple(round(float(v), digits) for v in x)
 
 
+def _settle(value: float) -> float:
+    """An FE result as the search sees it: rounded to 8 significant digits.
+
+    The solvers converge to ~1e-9 relative, and the same analysis differs between builds
+    by ~1e-12-1e-10 (the compiled or the NumPy kernels, another BLAS): SLSQP's path, and
+    so the design a budgeted search returns, would follow those last bits.  Rounded, the
+    FE values are the same in every build but where one lies within that noise of a
+    rounding boundary; the forward differences (step ``fe_step``, 1e-3) keep ~1e-5 of
+    their precision."""
+    return float(f"{value:.8g}")
+
+
 class _Evaluator:
     def __init__(self, p: ComboProblem) -> None:
         self.p = p
@@ -222,10 +234,11 @@ class _Evaluator:
                 self.failure = f"{type(exc).__name__} at L, w = {self.dims(x)}: {exc}"
                 raise _Abort(self.failure) from None
             k = a.stiffness_secant if self.p.measure == "secant" else a.stiffness_linear
-            self.fe_memo[key] = (k, a.peak_von_mises * scale, a.stiffness_linear,
-                                 a.stiffness_secant)
+            self.fe_memo[key] = (_settle(k), _settle(a.peak_von_mises * scale),
+                                 _settle(a.stiffness_linear), _settle(a.stiffness_secant))
             if self.p.smooth_stress_power:
-                self.smooth_memo[key] = smooth_peak(a, self.p.smooth_stress_power) * scale
+                self.smooth_memo[key] = _settle(
+                    smooth_peak(a, self.p.smooth_stress_power) * scale)
         return self.fe_memo[key]
 
     def geometry(self, x: NDArray[np.float64]) -> tuple[float, float]:
