@@ -17,7 +17,7 @@ import scipy.sparse as sp
 from numpy.typing import NDArray
 
 from flexure.fem._errors import ModelError, SingularMatrixError
-from flexure.fem._frame._corotational import _compiled_kernel, _plain
+from flexure.fem._frame._corotational import _compiled_kernel, _plain, _read_only
 from flexure.fem._frame._model import FrameLoadCase, FrameModel
 from flexure.fem._frame._rotations import skew
 
@@ -220,9 +220,9 @@ class System:
         if fast is not None:
             if self._jit_index is None:
                 p = self.pattern
-                self._jit_index = tuple(_read_only_int(a) for a in (
+                self._jit_index = tuple(_read_only(a, np.int64) for a in (
                     self.model.elements, self.indep, self.slaves, self._slave_dofs))
-                self._jit_index2 = tuple(_read_only_int(a) for a in (
+                self._jit_index2 = tuple(_read_only(a, np.int64) for a in (
                     self.slave_elems, self.slave_pos, self.node_ind[self.slave_master],
                     p.elem_pos, p.diag_pos))
             kk = np.zeros((0, 12, 12)) if k is None else k  # written in place
@@ -285,8 +285,8 @@ class System:
         if fast is None:
             return np.asarray(self.matrix(np.abs(data)) @ x, dtype=float)
         if self._all_ro is None:
-            self._all_ro = (_read_only_int(np.arange(p.nnz)), _read_only_int(p.row),
-                            _read_only_int(p.indptr))
+            self._all_ro = (_read_only(np.arange(p.nnz), np.int64),
+                            _read_only(p.row, np.int64), _read_only(p.indptr, np.int64))
         return np.asarray(fast(_plain(np.abs(data)), *self._all_ro,
                                _plain(x.reshape(-1, 1))).ravel(), dtype=float)
 
@@ -305,14 +305,6 @@ class System:
         out = np.zeros((self.model.n_nodes, 6))
         out[self.indep] = v.reshape(-1, 6)
         return out
-
-
-def _read_only_int(a: NDArray[Any]) -> _I:
-    """``a`` as a read-only C-contiguous int64 array (the one type the compiled assembly
-    is compiled for, as :func:`._corotational._plain` for floats)."""
-    view = np.ascontiguousarray(a, dtype=np.int64).view()
-    view.flags.writeable = False
-    return view
 
 
 def _compiled_assembly() -> Any:
@@ -371,7 +363,8 @@ class FreeSolver:
         # Flat positions in the Fortran-ordered (3 bw + 1, n) band storage of LAPACK.
         self.ab_flat = (2 * bw + pr - pc) + (3 * bw + 1) * pc
         # read-only int64 copies: the one type the compiled factorisation is compiled for
-        self._keep_ro, self._ab_flat_ro = _read_only_int(keep), _read_only_int(self.ab_flat)
+        self._keep_ro = _read_only(keep, np.int64)
+        self._ab_flat_ro = _read_only(self.ab_flat, np.int64)
         self._sub_ro: tuple[_I, _I] | None = None  # for the compiled matrix-vector product
 
     def factor(self, data: _F) -> Callable[[_F], _F]:
@@ -441,7 +434,7 @@ class FreeSolver:
                                 shape=(self.n, self.n))
             return np.asarray(b - mat @ x, dtype=float)
         if self._sub_ro is None:
-            self._sub_ro = (_read_only_int(self.indices), _read_only_int(self.indptr))
+            self._sub_ro = (_read_only(self.indices, np.int64), _read_only(self.indptr, np.int64))
         y = fast(_plain(data), self._keep_ro, *self._sub_ro, _plain(np.reshape(x, (self.n, -1))))
         return np.asarray(b - y.reshape(np.shape(x)), dtype=float)
 

@@ -235,23 +235,19 @@ def local_rates(x1: _F, x2: _F, rot: _F, frames0: _F, l0: _F, du: _F) -> _F:
 _KERNEL: list[Any] = []  # [the compiled kernel, or None without Numba], on first use
 
 
-def load_kernel() -> None:
-    """Compile the kernel, or load it from Numba's cache, now rather than at first use
-    (processes forked afterwards inherit it).  Does nothing without Numba."""
-    if _compiled_kernel() is not None:
-        eye = np.eye(3)
-        corotational(np.zeros((1, 3)), eye[None, 0], np.broadcast_to(eye, (1, 2, 3, 3)),
-                     eye[None], np.ones(1), np.broadcast_to(np.eye(7), (1, 7, 7)), np.ones(1),
-                     False)
+def _read_only(a: ArrayLike, dtype: type = np.float64) -> NDArray[Any]:
+    """``a`` as a read-only view of a C-contiguous array of ``dtype``: the one type the
+    compiled functions' inputs are compiled for (Numba types read-only and strided arrays
+    apart, and compiles each type again).  A view, not a copy, where ``a`` is one already
+    (the model's arrays are read-only)."""
+    view: NDArray[Any] = np.ascontiguousarray(a, dtype=dtype).view()
+    view.flags.writeable = False
+    return view
 
 
 def _plain(a: ArrayLike) -> _F:
-    """``a`` as a read-only view of a C-contiguous float64 array: the one type the kernel's
-    inputs are compiled for (Numba types read-only and strided arrays apart, and compiles
-    each type again).  A view, not a copy: the model's arrays are read-only already."""
-    view = np.ascontiguousarray(a, dtype=np.float64).view()
-    view.flags.writeable = False
-    return view
+    """:func:`_read_only` of float64 (the kernel's inputs)."""
+    return _read_only(a, np.float64)
 
 
 def _compiled_kernel() -> Any:

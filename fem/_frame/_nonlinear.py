@@ -34,7 +34,13 @@ from numpy.typing import ArrayLike, NDArray
 
 from flexure.fem._errors import ConvergenceError, ModelError, SingularMatrixError
 from flexure.fem._frame._assembly import FreeSolver, System
-from flexure.fem._frame._corotational import LocalState, _compiled_kernel, _plain, corotational
+from flexure.fem._frame._corotational import (
+    LocalState,
+    _compiled_kernel,
+    _plain,
+    _read_only,
+    corotational,
+)
 from flexure.fem._frame._model import FrameLoadCase, FrameModel
 from flexure.fem._frame._rotations import rotation_matrix, rotation_vector
 
@@ -387,10 +393,8 @@ def load_compiled() -> None:
     kernel, the reduction and assembly, the banded LU and solve, the update and the sparse
     products, each with the one signature the solver calls it with, by a two-step path of
     a three-element network with a rigid link.  Does nothing without Numba."""
-    from flexure.fem._frame._corotational import load_kernel
     from flexure.fem._frame._sections import RectangularSection
 
-    load_kernel()
     if _compiled_kernel() is None:
         return
     nodes = np.array([[0.0, 0.0, 0.0], [1e-3, 0.0, 0.0], [2e-3, 0.0, 0.0], [2e-3, 1e-4, 0.0]])
@@ -420,13 +424,6 @@ def _compiled_update() -> Any:
 
 def _writeable_c(a: _F) -> bool:
     return bool(a.dtype == np.float64 and a.flags.c_contiguous and a.flags.writeable)
-
-
-def _read_only(a: NDArray[Any], dtype: type) -> NDArray[Any]:
-    """``a`` as a read-only C-contiguous array of ``dtype`` (one compiled signature)."""
-    view: NDArray[Any] = np.ascontiguousarray(a, dtype=dtype).view()
-    view.flags.writeable = False
-    return view
 
 
 def _factors(load_factors: ArrayLike | None, n_steps: int) -> list[float]:

@@ -85,7 +85,9 @@ def test_read_only_and_strided_inputs_use_the_one_compiled_signature() -> None:
     seconds); the wrapper hands the kernel one kind of array, the one the warm-up
     compiles."""
     pytest.importorskip("numba")
-    C.load_kernel()  # the sweep workers' warm-up: the signature every call then uses
+    from flexure.fem._frame._nonlinear import load_compiled
+
+    load_compiled()  # the sweep workers' warm-up: the signature every call then uses
     kernel = C._compiled_kernel()
     n_sig = len(kernel.signatures)
     args = list(_states(20, seed=7, spread=0.5))
