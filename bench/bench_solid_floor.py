@@ -14,7 +14,8 @@ DOF; TetP2, 2 layers, base pad clamped, output pad turned 1e-3 rad), per back-en
   model, handed straight to the back-end: CHOLMOD (cvxopt) ``symbolic`` + ``numeric`` +
   one ``solve`` on the lower triangle already in cvxopt's format, or SciPy's ``splu``
   (the options :class:`fem.SPDSolver` uses) + one solve; the conversion to cvxopt's
-  format is printed apart (``conv``).
+  format is printed apart (``conv``: the lower triangle's CCS arrays and
+  :func:`fem._continuum._cvxopt_ccs.ccs_matrix`, as the solver builds it).
 
 Prints ``whole / floor`` (issue 13's target: at most 1.5) with best-of-``repeat`` times
 and the 1-minute load average.
@@ -32,16 +33,15 @@ import scipy.sparse.linalg as spla
 from bench_solid import MAT, serpentine_case
 
 from flexure.fem import SolidModel, SolidOptions, SolverOptions, solve_solid
+from flexure.fem._continuum._cvxopt_ccs import ccs_matrix
 
 
 def _cvxopt_lower(kff: sp.csr_matrix) -> object:
-    import cvxopt
-
-    rows = np.repeat(np.arange(kff.shape[0]), np.diff(kff.indptr))
+    n = kff.shape[0]
+    rows = np.repeat(np.arange(n), np.diff(kff.indptr))
     up = kff.indices >= rows  # upper triangle of CSR = lower triangle of CSC
-    return cvxopt.spmatrix(cvxopt.matrix(kff.data[up]),
-                           cvxopt.matrix(kff.indices[up].astype(np.int64)),
-                           cvxopt.matrix(rows[up].astype(np.int64)), size=kff.shape)
+    colptr = np.concatenate([[0], np.cumsum(np.bincount(rows[up], minlength=n))])
+    return ccs_matrix(n, colptr, kff.indices[up], kff.data[up])
 
 
 def floor_time(method: str, kff: sp.csr_matrix, b: np.ndarray) -> tuple[float, float, np.ndarray]:

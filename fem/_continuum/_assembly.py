@@ -1,20 +1,27 @@
 r"""Vectorised assembly of vector-valued (3 DOF per node) element matrices.
 
 The global sparsity pattern is built once per mesh at the *node* level (one entry per
-coupled node pair, one ``argsort`` of the ``nelems * nloc**2`` pair keys) and expanded to
-3 x 3 blocks analytically, so the CSR arrays (sorted, no duplicates) and the CSR slot of
-every node-pair block are known in advance.  Every later assembly (linear stiffness, each
-Newton tangent) is ``np.add.at(data, perm, Ke)`` into the CSR ``data`` array, done in
-chunks of elements fused with the element kernel so that no global element-matrix array
-is ever formed (on this machine class fresh large arrays cost more than the arithmetic).
-Dirichlet condensation (all three DOFs of a node fixed or free together) is a
-precomputed gather of the free–free slots.
+coupled node pair) and expanded to 3 x 3 blocks analytically, so the CSR arrays (sorted,
+no duplicates) and the CSR slot of every node-pair block are known in advance.  The
+linear stiffness is summed element by element straight into the CSR ``data`` array; a
+Newton tangent is ``np.add.at(data, perm, Ke)``, done in chunks of elements fused with
+the element kernel so that no global element-matrix array is ever formed (on this
+machine class fresh large arrays cost more than the arithmetic).  Dirichlet condensation
+(all three DOFs of a node fixed or free together) is a precomputed gather of the
+free–free slots.
+
+The pattern and the linear stiffness run compiled (:mod:`._assembly_jit`, Numba); the
+array versions here (the pairs from one ``argsort`` of the ``nelems * nloc**2`` pair
+keys, the stiffness from :func:`svk_element_arrays`) give the same pattern and the same
+stiffness to round-off, and run where the switch ``_JIT[:] = [None]`` says so.
 
 Element matrices of elasticity (see :func:`svk_element_arrays`) are batched small matrix
 products with the quadrature points folded into the contraction.
 """
 
 from __future__ import annotations
+
+from typing import Any
 
 import numpy as np
 import scipy.sparse as sp
@@ -56,6 +63,22 @@ def _block_csr(nind: np.ndarray, m: np.ndarray, rows: np.ndarray, cols: np.ndarr
     return indptr, indices, slots
 
 
+_JIT: list[Any] = []  # [the compiled module, or None without Numba], on first use
+
+
+def _compiled() -> Any:
+    """:mod:`._assembly_jit` (the pattern and the linear stiffness compiled), or None
+    without Numba or with the switch set to the array versions (``_JIT[:] = [None]``)."""
+    if not _JIT:
+        mod: Any = None
+        try:
+            from flexure.fem._continuum import _assembly_jit as mod
+        except ImportError:
+            pass
+        _JIT.append(mod)
+    return _JIT[0]
+
+
 class BlockPattern:
     """CSR pattern of a matrix with 3 x 3 node blocks assembled from element blocks.
 
@@ -74,11 +97,18 @@ class BlockPattern:
     ff_indptr, ff_indices, ff_take : ndarray
         CSR arrays of the free–free block and the positions in the full ``data`` of its
         entries.
-
+    ed : ndarray, shape (ne, nloc), int64
+        ``edofs`` transposed.
+    nind : ndarray, shape (nnodes + 1,), int
+        Row pointer of the coupled node pairs (row ``r`` of the scalar matrix's node
+        blocks holds ``nind[r + 1] - nind[r]`` of them).
+    pair : ndarray, shape (ne, nloc, nloc), int
+        Node pair (position among all pairs, row by row) of element block ``(e, a, b)``.
     perm : ndarray, shape (ne, (3 nloc)^2), int
         CSR slot of element-matrix entry ``(e, a, i, b, j)``; assembly is
         ``np.add.at(data, perm, Ke)`` (chunks of elements: the slots of neighbouring
-        elements are close, which keeps the scatter in cache).
+        elements are close, which keeps the scatter in cache).  Built on first use (the
+        compiled linear stiffness does not need it).
     """
 
     def __init__(self, edofs: np.ndarray, nnodes: int, free_nodes: np.ndarray) -> None:
@@ -87,6 +117,36 @@ class BlockPattern:
         N = int(nnodes)
         self.n = 3 * N
         self.shape_e = (ne, nl)
+        self.ed = ed
+        self._perm: np.ndarray | None = None
+        free = np.zeros(N, dtype=bool)
+        free[np.asarray(free_nodes, dtype=np.int64)] = True
+        self.nf = 3 * int(free.sum())
+        jit = _compiled()
+        if jit is not None:
+            self._compiled_pattern(jit, ed, N, free)
+        else:
+            self._array_pattern(ed, N, free)
+
+    def _compiled_pattern(self, jit: Any, ed: np.ndarray, N: int, free: np.ndarray) -> None:
+        ne, nl = ed.shape
+        self.pair = np.empty((ne, nl, nl), dtype=np.int64)
+        self.nind, cols = jit.node_pairs(ed, N, self.pair)
+        npairs = cols.size
+        idx_t = np.int32 if 9 * npairs < 2**31 - 1 else np.int64
+        self.nnz = 9 * npairs
+        nff = int(jit.free_count(self.nind, cols, free))
+        newnode = np.cumsum(free) - 1
+        self.indptr = np.empty(self.n + 1, dtype=idx_t)
+        self.indices = np.empty(self.nnz, dtype=idx_t)
+        self.ff_indptr = np.empty(self.nf + 1, dtype=idx_t)
+        self.ff_indices = np.empty(nff, dtype=idx_t)
+        self.ff_take = np.empty(nff, dtype=idx_t)
+        jit.expand_pattern(self.nind, cols, free, newnode, self.indptr, self.indices,
+                           self.ff_indptr, self.ff_indices, self.ff_take)
+
+    def _array_pattern(self, ed: np.ndarray, N: int, free: np.ndarray) -> None:
+        ne, nl = ed.shape
         key = (ed[:, :, None] * N + ed[:, None, :]).ravel()
         order = np.argsort(key)
         ks = key[order]
@@ -99,35 +159,24 @@ class BlockPattern:
         idx_t = np.int32 if 9 * npairs < 2**31 - 1 else np.int64
         inv = np.empty(key.size, dtype=idx_t)  # node pair of element block (e, a, b)
         inv[order] = (np.cumsum(first) - 1).astype(idx_t)
+        self.pair = inv.reshape(ne, nl, nl)
         r = uk // N
         c = uk - r * N
         nind = np.searchsorted(r, np.arange(N + 1))
+        self.nind = nind
         m = np.diff(nind)
-        indptr, indices, slots = _block_csr(nind, m, r, c)
+        indptr, indices, _ = _block_csr(nind, m, r, c)
         self.nnz = int(indptr[-1])
         self.indptr = indptr.astype(idx_t, copy=False)
         self.indices = indices.astype(idx_t, copy=False)
-        # CSR slot of element-matrix entry (e, a, i, b, j): slots[p, i, j] of the pair p of
-        # (a, b) is base[p] + i stride[p] + j (see _block_csr), written in place instead of
-        # gathering and transposing the (ne, nloc, nloc, 3, 3) slot array
-        p = inv.reshape(ne, nl, nl)
-        base = slots[:, 0, 0].astype(idx_t)[p]  # (ne, nl, nl)
-        stride = (3 * m[r]).astype(idx_t)[p]
-        perm = np.empty((ne, nl, 3, nl, 3), dtype=idx_t)
-        for i in range(3):
-            for j in range(3):
-                np.add(base, i * stride + j, out=perm[:, :, i, :, j])
-        self.perm = perm.reshape(ne, -1)
         # ---- free-free sub-pattern (condensed Dirichlet DOFs) ---------------------------
         # deleting rows and columns keeps the CSR order: the free-free entries are the
         # slots whose row and column are both free, in increasing order
-        freed = np.zeros(self.n, dtype=bool)
-        freed[(3 * np.asarray(free_nodes, dtype=np.int64)[:, None] + np.arange(3)).ravel()] = True
+        freed = np.repeat(free, 3)
         newdof = (np.cumsum(freed) - 1).astype(idx_t)
         rowfree = np.repeat(freed, np.diff(indptr))
         keep = rowfree & freed[self.indices]
         self.ff_take = np.flatnonzero(keep).astype(idx_t)
-        self.nf = int(freed.sum())
         # kept entries per row (reduceat needs non-empty rows: a node in no element has none)
         starts = indptr[:-1].astype(np.int64)
         if self.nnz and np.all(np.diff(indptr) > 0):
@@ -137,6 +186,24 @@ class BlockPattern:
             per_row = cs[indptr[1:]] - cs[starts]
         self.ff_indptr = np.append(0, np.cumsum(per_row[freed])).astype(idx_t)
         self.ff_indices = newdof[self.indices[self.ff_take]]
+
+    @property
+    def perm(self) -> np.ndarray:
+        if self._perm is None:
+            # CSR slot of element-matrix entry (e, a, i, b, j): the pair p of (a, b) in row
+            # r = ed[e, a] starts its block at 9 nind[r] + 3 (p - nind[r]) (see _block_csr),
+            # and each of its rows i is 3 m[r] further
+            ed, ne, nl = self.ed, *self.shape_e
+            idx_t = self.indices.dtype
+            nr = self.nind[ed][:, :, None]
+            base = (3 * self.pair + 6 * nr).astype(idx_t)  # (ne, nl, nl)
+            stride = (3 * (self.nind[ed + 1][:, :, None] - nr)).astype(idx_t)
+            perm = np.empty((ne, nl, 3, nl, 3), dtype=idx_t)
+            for i in range(3):
+                for j in range(3):
+                    np.add(base, i * stride + j, out=perm[:, :, i, :, j])
+            self._perm = perm.reshape(ne, -1)
+        return self._perm
 
     def assemble(self, Ke: np.ndarray) -> sp.csr_matrix:
         """Global CSR matrix from element matrices ``Ke`` of shape (ne, nloc, 3, nloc, 3)."""
@@ -285,6 +352,13 @@ def assemble_svk(
         CSR data of the global tangent (``pattern.matrix(data)``).
     """
     nq, ne, nl, _ = G.shape
+    jit = _compiled()
+    if U is None and tangent and jit is not None:
+        lin = np.zeros(pattern.nnz)
+        jit.linear_elasticity(np.ascontiguousarray(G, dtype=float),
+                              np.ascontiguousarray(dx, dtype=float), float(lam), float(mu),
+                              pattern.ed, pattern.pair, pattern.nind, lin)
+        return None, lin
     chunk = chunk or default_chunk(nq, nl)
     f = None if U is None else np.zeros(pattern.n)
     data = np.zeros(pattern.nnz) if tangent else None

@@ -48,6 +48,7 @@ import numpy as np
 import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 
+from flexure.fem._continuum._cvxopt_ccs import ccs_matrix
 from flexure.fem._errors import ConvergenceError, ModelError
 
 __all__ = ["SPDSolver", "SolverOptions", "available_solvers", "rigid_body_modes", "solve_spd"]
@@ -213,6 +214,7 @@ class SPDSolver:
         self._A: object = None  # cvxopt lower-triangular matrix on the pattern
         self._urows: np.ndarray = np.zeros(0, dtype=np.int64)  # its (column, row) indices
         self._ucols: np.ndarray = np.zeros(0, dtype=np.int64)
+        self._ucolptr: np.ndarray = np.zeros(1, dtype=np.int64)  # its column pointer
         self._ml: object = None  # AMG hierarchy
         self._amg_iters = 0  # CG iterations with the fresh hierarchy
         self._last: Callable[[np.ndarray], np.ndarray] | None = None  # last direct factor
@@ -347,22 +349,22 @@ class SPDSolver:
         import cvxopt
         import cvxopt.cholmod as cc
 
+        n = K.shape[0]
         if self._upper is None:
             self._upper = np.flatnonzero(K.indices >= self._rows)
             self._urows = self._rows[self._upper]
             self._ucols = K.indices[self._upper]
-        vals = cvxopt.matrix(K.data[self._upper] * sc[self._urows] * sc[self._ucols])
+            self._ucolptr = np.concatenate([[0], np.cumsum(np.bincount(self._urows,
+                                                                       minlength=n))])
+        vals = K.data[self._upper] * sc[self._urows] * sc[self._ucols]
         if self._A is None:
-            n = K.shape[0]
-            # lower triangle in CSC = upper triangle of the symmetric CSR matrix; the
-            # triplets are already in CCS order, so later values are set in place
-            A0 = cvxopt.spmatrix(vals, cvxopt.matrix(self._ucols.astype(np.int64)),
-                                 cvxopt.matrix(self._urows.astype(np.int64)), size=(n, n))
-            if len(A0.V) == self._upper.size:  # no entry merged or dropped: reusable
-                self._A = A0
+            # lower triangle in CSC = upper triangle of the symmetric CSR matrix (column j
+            # of the one is row j of the other, in the same order); later values of the
+            # same pattern are set in place
+            self._A = ccs_matrix(n, self._ucolptr, self._ucols, vals)
         else:
-            self._A.V = vals  # type: ignore[attr-defined]
-        A = self._A if self._A is not None else A0
+            self._A.V = cvxopt.matrix(vals)  # type: ignore[attr-defined]
+        A = self._A
         if self._sym is None:
             self._sym = cc.symbolic(A, uplo="L")
         F = self._sym
