@@ -227,8 +227,16 @@ class _System:
                 "acc": acc, "v_rel": v_rel, "zd": zd, "zdd": zdd, "cos": cos,
                 "rdot_d": rdot_d}
 
-    def residual(self, tau: _F, y: _F, yd: _F, ydd: _F) -> _F:
-        """Generalised-force residual (…, 6) in the scaled coordinates, over I ω²."""
+    def theta_terms(self, th: _F) -> tuple[_F, _F, _F, _F, _F]:
+        """The terms of the residual that depend on θ alone, at angles ``th`` (…,): the
+        spring's w₀, dw₀/dθ, K, dK/dθ (:meth:`PadSpring.evaluate`) and the torque T(θ)."""
+        return (*self.spring.evaluate(th), self._torque(th))
+
+    def residual(self, tau: _F, y: _F, yd: _F, ydd: _F,
+                 at: tuple[_F, _F, _F, _F, _F] | None = None) -> _F:
+        """Generalised-force residual (…, 6) in the scaled coordinates, over I ω².
+
+        ``at``: :meth:`theta_terms` at these θ, when the caller has them."""
         p = self.parts(tau, y, yd, ydd)
         m, big_l = self.m, self.big_l
         a, e, t = p["a_abs"], p["e"], p["t"]
@@ -244,11 +252,11 @@ class _System:
         r[..., 0] += self.b * vn * self.lw
         r[..., 1:4] += (self.b * vn)[..., None] * t
         # spring
-        w0, dw0, k, dk = self.spring.evaluate(p["th"])
+        w0, dw0, k, dk, torque = self.theta_terms(p["th"]) if at is None else at
         delta = p["w"] - w0
         kd = np.einsum("...ab,...b->...a", k, delta)
         r[..., 1:] += kd
-        r[..., 0] += (self._torque(p["th"]) - np.sum(kd * dw0, axis=-1)
+        r[..., 0] += (torque - np.sum(kd * dw0, axis=-1)
                       + 0.5 * np.einsum("...a,...ab,...b->...", delta, dk, delta))
         return r * self.scale / self.ref
 
@@ -295,7 +303,14 @@ def _jacobian(sys: _System, tau: _F, y: _F, yd: _F, ydd: _F) -> _F:
                           yd - h_v * eye[:, None, :], np.broadcast_to(yd, (2 * nd, n, nd))])
     ydds = np.concatenate([np.broadcast_to(ydd, (4 * nd, n, nd)), ydd + eye[:, None, :],
                            ydd - eye[:, None, :]])
-    r = sys.residual(np.broadcast_to(tau, (6 * nd, n)), ys, yds, ydds)
+    # θ is perturbed in two of the 6 nd evaluations only (rows 0 and nd): the θ-only terms
+    # (spring tables, torque) at the three distinct angle sets, spread over the batch
+    th = y[:, 0] * sys.scale[0]
+    terms = sys.theta_terms(np.stack([th, th + h_y * sys.scale[0], th - h_y * sys.scale[0]]))
+    which = np.zeros(6 * nd, dtype=np.intp)
+    which[0], which[nd] = 1, 2
+    r = sys.residual(np.broadcast_to(tau, (6 * nd, n)), ys, yds, ydds,
+                     at=tuple(t[which] for t in terms))  # type: ignore[arg-type]
     a = (r[:nd] - r[nd:2 * nd]) / (2 * h_y)           # (b, n, a): ∂r_a/∂y_b
     b = (r[2 * nd:3 * nd] - r[3 * nd:4 * nd]) / (2 * h_v)
     c = (r[4 * nd:5 * nd] - r[5 * nd:]) / 2.0         # exact: r is linear in ÿ

@@ -97,31 +97,43 @@ class PadSpring:
         return np.asarray(self.stiffness[:, i[:, None], i[None, :]], dtype=float)
 
     @cached_property
-    def _coefficients(self) -> tuple[_F, _F]:
+    def _coefficients(self) -> _F:
+        """(N, 60) float: the Chebyshev coefficients of w₀, dw₀/dθ, K and dK/dθ, side by
+        side (the derivatives' last row zero)."""
         x = self.angles / self.max_angle
         deg = x.size - 1
         c_w = cheb.chebfit(x, self.drift, deg)                        # (N, 5)
         c_k = cheb.chebfit(x, self.parasitic_stiffness.reshape(x.size, 25), deg)  # (N, 25)
-        return np.asarray(c_w, dtype=np.float64), np.asarray(c_k, dtype=np.float64)
+        scale = 1.0 / self.max_angle
+        out = np.zeros((x.size, 60))
+        out[:, :5] = c_w
+        out[:-1, 5:10] = cheb.chebder(c_w) * scale
+        out[:, 10:35] = c_k
+        out[:-1, 35:] = cheb.chebder(c_k) * scale
+        return out
 
     def evaluate(self, theta: ArrayLike) -> tuple[_F, _F, _F, _F]:
         """w₀, dw₀/dθ, K, dK/dθ at angles ``theta`` (any shape s), by the Chebyshev interpolant.
 
         Returns arrays of shapes s+(5,) (m, rad), s+(5,) (m/rad, 1), s+(5, 5), s+(5, 5)
         (stiffness units, per rad).  Beyond ±max_angle the polynomial is extrapolated:
-        callers check that their angles stay in range.
+        callers check that their angles stay in range.  The series are summed as one
+        product of the Chebyshev polynomials T_j(θ / max_angle) (three-term recurrence)
+        with the coefficients, for the four quantities at once.
         """
         th = np.asarray(theta, dtype=float)
         x = th.ravel() / self.max_angle
-        c_w, c_k = self._coefficients
-        scale = 1.0 / self.max_angle
-        w0 = cheb.chebval(x, c_w).T
-        dw0 = cheb.chebval(x, cheb.chebder(c_w)).T * scale
-        k = cheb.chebval(x, c_k).T
-        dk = cheb.chebval(x, cheb.chebder(c_k)).T * scale
+        c = self._coefficients
+        basis = np.empty((x.size, c.shape[0]))
+        basis[:, 0] = 1.0
+        if c.shape[0] > 1:
+            basis[:, 1] = x
+        for j in range(2, c.shape[0]):
+            basis[:, j] = 2.0 * x * basis[:, j - 1] - basis[:, j - 2]
+        v = basis @ c
         s = th.shape
-        out = (w0.reshape(*s, 5), dw0.reshape(*s, 5), k.reshape(*s, 5, 5), dk.reshape(*s, 5, 5))
-        return tuple(np.asarray(a, dtype=np.float64) for a in out)  # type: ignore[return-value]
+        return (v[:, :5].reshape(*s, 5), v[:, 5:10].reshape(*s, 5),
+                v[:, 10:35].reshape(*s, 5, 5), v[:, 35:].reshape(*s, 5, 5))
 
     @classmethod
     def uniform(cls, stiffness: ArrayLike, max_angle: float = math.pi / 2,

@@ -1,0 +1,91 @@
+"""The pad spring's interpolant and the reduced model's collocation Jacobian.
+
+References: (1) the tables the interpolant is built on (a polynomial through the
+Chebyshev–Lobatto nodes reproduces its nodes) and NumPy's own Chebyshev series
+(``numpy.polynomial.chebyshev.chebval``/``chebder``, Clenshaw's recurrence, an
+independent summation of the same series); (2) central differences of the whole
+collocation residual, unknown by unknown, against the Jacobian that
+``flexure.dynamics._reduced._jacobian`` assembles from pointwise partials with the
+θ-only terms evaluated once per distinct angle.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import numpy.polynomial.chebyshev as cheb
+import pytest
+
+from flexure.dynamics import StrokeParameters
+from flexure.dynamics._reduced import _derivatives, _jacobian, _System
+from flexure.models import PadSpring
+
+MAX_ANGLE = math.radians(70.0)
+
+
+def _spring(n: int = 11) -> PadSpring:
+    """Smooth synthetic tables: drift and a symmetric positive stiffness varying with θ."""
+    angles = MAX_ANGLE * np.cos(np.pi * np.arange(n) / (n - 1))
+    x = angles / MAX_ANGLE
+    drift = np.stack([1e-6 * x**2, 2e-6 * np.sin(x), -3e-7 * x**3, 1e-3 * x, 5e-4 * x**2],
+                     axis=1)
+    base = np.diag([5e4, 8e4, 2e3, 1e-5, 3e-3, 2e-3])
+    k = np.repeat(base[None], n, axis=0)
+    k[:, 2, 2] *= 1.0 + 0.5 * x**2
+    k[:, 0, 4] = k[:, 4, 0] = 0.3 * np.sqrt(base[0, 0] * base[4, 4]) * x
+    torque = 2e-5 * angles
+    return PadSpring(angles=angles, torque=torque, drift=drift, stiffness=k,
+                     max_angle=MAX_ANGLE, source="synthetic")
+
+
+def test_spring_interpolant_reproduces_its_tables_and_numpy_series() -> None:
+    s = _spring()
+    w0, _, k, _ = s.evaluate(s.angles)
+    assert np.allclose(w0, s.drift, rtol=1e-12, atol=1e-12 * np.abs(s.drift).max())
+    kp = s.parasitic_stiffness
+    assert np.allclose(k, kp, rtol=1e-12, atol=1e-12 * np.abs(kp).max())
+    # NumPy's Clenshaw summation of the same series, at angles off the nodes (any shape)
+    th = np.linspace(-MAX_ANGLE, MAX_ANGLE, 24).reshape(4, 6)
+    x = th.ravel() / MAX_ANGLE
+    c_w = cheb.chebfit(s.angles / MAX_ANGLE, s.drift, s.angles.size - 1)
+    c_k = cheb.chebfit(s.angles / MAX_ANGLE, kp.reshape(-1, 25), s.angles.size - 1)
+    ref = (cheb.chebval(x, c_w).T, cheb.chebval(x, cheb.chebder(c_w)).T / MAX_ANGLE,
+           cheb.chebval(x, c_k).T, cheb.chebval(x, cheb.chebder(c_k)).T / MAX_ANGLE)
+    got = s.evaluate(th)
+    assert [g.shape for g in got] == [(4, 6, 5), (4, 6, 5), (4, 6, 5, 5), (4, 6, 5, 5)]
+    for g, r in zip(got, ref, strict=True):
+        g = g.reshape(r.shape)
+        assert np.abs(g - r).max() <= 1e-13 * np.abs(r).max()
+
+
+@pytest.mark.parametrize("mounting", ["drive-normal", "drive-in-plane"])
+def test_collocation_jacobian_matches_central_differences(mounting: str) -> None:
+    """At an arbitrary orbit (16 phases, 96 unknowns), each column of the assembled
+    Jacobian against the central difference of the whole residual (step 1e-6): 1e-6 of the
+    Jacobian's largest entry (central differences' truncation and round-off: ~1e-9)."""
+    params = StrokeParameters(stiffness=2e-5, extra_inertia=3e-13)
+    sys = _System(params, _spring(), mounting, quasi_static=False)
+    n = 16
+    tau = np.arange(n) * (2 * np.pi / n)
+    rng = np.random.default_rng(7)
+    y = np.zeros((n, 6))
+    y[:, 0] = 0.9 * np.sin(tau + 0.3)
+    y[:, 1:4] = 0.02 * np.sin(tau[:, None] * np.array([1, 2, 3]))
+    y[:, 4:] = 1e-3 * rng.standard_normal((n, 2))
+
+    def res(v: np.ndarray) -> np.ndarray:
+        yy = v.reshape(n, 6)
+        yd, ydd = _derivatives(yy, sys.omega)
+        return sys.residual(tau, yy, yd, ydd).ravel()
+
+    yd, ydd = _derivatives(y, sys.omega)
+    jac = _jacobian(sys, tau, y, yd, ydd)
+    h = 1e-6
+    fd = np.empty_like(jac)
+    flat = y.ravel()
+    for j in range(flat.size):
+        e = np.zeros_like(flat)
+        e[j] = h
+        fd[:, j] = (res(flat + e) - res(flat - e)) / (2 * h)
+    assert np.abs(jac - fd).max() <= 1e-6 * np.abs(fd).max()
