@@ -53,32 +53,24 @@ def node_pairs(ed: np.ndarray, nnodes: int, pair: np.ndarray
             r = ed[e, a]
             slot[fill[r]] = e * nl + a
             fill[r] += 1
+    # one pass: each row's neighbours, unique (a marker), sorted, appended to a buffer
+    # as long as every element-node pair (an upper bound of the pairs)
     mark = np.full(nnodes, -1, np.int64)
     nind = np.zeros(nnodes + 1, np.int64)
-    for r in range(nnodes):
-        c = 0
-        for t in range(eptr[r], eptr[r + 1]):
-            e = slot[t] // nl
-            for b in range(nl):
-                s = ed[e, b]
-                if mark[s] != r:
-                    mark[s] = r
-                    c += 1
-        nind[r + 1] = nind[r] + c
-    cols = np.empty(nind[nnodes], np.int64)
+    buf = np.empty(eptr[nnodes] * nl, np.int64)
     where = np.empty(nnodes, np.int64)  # position of a neighbour in the current row
-    mark[:] = -1
+    p = 0
     for r in range(nnodes):
-        p = nind[r]
         for t in range(eptr[r], eptr[r + 1]):
             e = slot[t] // nl
             for b in range(nl):
                 s = ed[e, b]
                 if mark[s] != r:
                     mark[s] = r
-                    cols[p] = s
+                    buf[p] = s
                     p += 1
-        row = cols[nind[r]:nind[r + 1]]
+        nind[r + 1] = p
+        row = buf[nind[r]:p]
         row.sort()
         for k in range(row.size):
             where[row[k]] = nind[r] + k
@@ -87,6 +79,7 @@ def node_pairs(ed: np.ndarray, nnodes: int, pair: np.ndarray
             a = slot[t] - e * nl
             for b in range(nl):
                 pair[e, a, b] = where[ed[e, b]]
+    cols = buf[:p].copy()
     return nind, cols
 
 
@@ -216,27 +209,27 @@ def linear_elasticity(
                 k12 = lam * c12 + mu * c21
                 k21 = lam * c21 + mu * c12
                 pab = pair[e, a, b]
-                s0 = 9 * nind[ra] + 3 * (pab - nind[ra])
-                data[s0] += k00
-                data[s0 + 1] += k01
-                data[s0 + 2] += k02
-                data[s0 + sta] += k10
-                data[s0 + sta + 1] += k11
-                data[s0 + sta + 2] += k12
-                data[s0 + 2 * sta] += k20
-                data[s0 + 2 * sta + 1] += k21
-                data[s0 + 2 * sta + 2] += k22
-                if b != a:  # block (b, a): K_bjai = K_aibj
+                _add_block(data, 9 * nind[ra] + 3 * (pab - nind[ra]), sta,
+                           k00, k01, k02, k10, k11, k12, k20, k21, k22)
+                if b != a:  # block (b, a): K_bjai = K_aibj, the transpose
                     rb = ed[e, b]
-                    stb = 3 * (nind[rb + 1] - nind[rb])
                     pba = pair[e, b, a]
-                    s1 = 9 * nind[rb] + 3 * (pba - nind[rb])
-                    data[s1] += k00
-                    data[s1 + 1] += k10
-                    data[s1 + 2] += k20
-                    data[s1 + stb] += k01
-                    data[s1 + stb + 1] += k11
-                    data[s1 + stb + 2] += k21
-                    data[s1 + 2 * stb] += k02
-                    data[s1 + 2 * stb + 1] += k12
-                    data[s1 + 2 * stb + 2] += k22
+                    _add_block(data, 9 * nind[rb] + 3 * (pba - nind[rb]),
+                               3 * (nind[rb + 1] - nind[rb]),
+                               k00, k10, k20, k01, k11, k21, k02, k12, k22)
+
+
+@njit(cache=True, nogil=True, inline="always")
+def _add_block(data: np.ndarray, s0: int, stride: int, k00: float, k01: float, k02: float,
+               k10: float, k11: float, k12: float, k20: float, k21: float, k22: float
+               ) -> None:  # pragma: no cover - compiled
+    """Add a 3 x 3 block whose row ``i`` starts at ``s0 + i stride`` in the CSR data."""
+    data[s0] += k00
+    data[s0 + 1] += k01
+    data[s0 + 2] += k02
+    data[s0 + stride] += k10
+    data[s0 + stride + 1] += k11
+    data[s0 + stride + 2] += k12
+    data[s0 + 2 * stride] += k20
+    data[s0 + 2 * stride + 1] += k21
+    data[s0 + 2 * stride + 2] += k22
