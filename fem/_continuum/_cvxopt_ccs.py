@@ -3,8 +3,8 @@
 cvxopt has no Python constructor from CCS arrays: ``cvxopt.spmatrix(V, I, J)`` takes
 triplets, and for every triplet scans its whole column for a duplicate
 (``triplet2dccs`` in cvxopt's ``src/C/sparse.c``), so it costs the sum of the squared
-column counts: ~0.19 s for the 2.7M lower-triangle entries of the 75k-unknown solid in
-``bench/bench_solid_floor.py``, a quarter of CHOLMOD's own factorisation.
+column counts, a sizeable share of CHOLMOD's own factorisation on the solid's matrices
+(``bench/bench_solid_floor.py``; figures in ``bench/RESULTS.md``).
 
 cvxopt's C API (the ``base._C_API`` capsule, ``cvxopt.h``: ``SpMatrix_New`` allocates a
 matrix of given size and number of entries) and the documented layout of its matrix
