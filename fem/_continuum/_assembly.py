@@ -26,6 +26,8 @@ from typing import Any
 import numpy as np
 import scipy.sparse as sp
 
+from flexure.fem._interrupts import interrupts_deferred
+
 __all__ = ["BlockPattern", "assemble_svk", "elasticity_matrix", "svk_element_arrays"]
 
 # Voigt index pairs (I, J) of the strain vector (11, 22, 33, 23, 13, 12)
@@ -68,15 +70,41 @@ _JIT: list[Any] = []  # [the compiled module, or None without Numba], on first u
 
 def _compiled() -> Any:
     """:mod:`._assembly_jit` (the pattern and the linear stiffness compiled), or None
-    without Numba or with the switch set to the array versions (``_JIT[:] = [None]``)."""
+    without Numba or with the switch set to the array versions (``_JIT[:] = [None]``).
+
+    The first call compiles the four functions (or loads them from Numba's cache) with
+    the argument types a solid model passes, Ctrl-C held back meanwhile
+    (:func:`fem._interrupts.interrupts_deferred`).  A mesh whose CSR indices need 64
+    bits compiles them again at its first use, without that guard."""
     if not _JIT:
         mod: Any = None
         try:
             from flexure.fem._continuum import _assembly_jit as mod
         except ImportError:
             pass
+        if mod is not None:
+            with interrupts_deferred():
+                _warm_up(mod)
         _JIT.append(mod)
     return _JIT[0]
+
+
+def _warm_up(jit: Any) -> None:
+    """Call each compiled function once, on one tetrahedron's four nodes, with the
+    types :class:`BlockPattern` and :func:`assemble_svk` pass (32-bit CSR indices)."""
+    ed = np.arange(4, dtype=np.int64)[None, :]
+    pair = np.empty((1, 4, 4), dtype=np.int64)
+    nind = np.empty(5, dtype=np.int64)
+    buf = np.empty(16, dtype=np.int64)
+    cols = buf[:int(jit.node_pairs(ed, 4, pair, nind, buf))].copy()
+    free = np.ones(4, dtype=bool)
+    nff = int(jit.free_count(nind, cols, free))
+    i32 = np.int32
+    jit.expand_pattern(nind, cols, free, np.cumsum(free) - 1, np.empty(13, dtype=i32),
+                       np.empty(9 * cols.size, dtype=i32), np.empty(13, dtype=i32),
+                       np.empty(nff, dtype=i32), np.empty(nff, dtype=i32))
+    jit.linear_elasticity(np.zeros((1, 1, 4, 3)), np.ones((1, 1)), 1.0, 1.0, ed, pair, nind,
+                          np.zeros(9 * cols.size))
 
 
 class BlockPattern:
@@ -131,8 +159,11 @@ class BlockPattern:
     def _compiled_pattern(self, jit: Any, ed: np.ndarray, N: int, free: np.ndarray) -> None:
         ne, nl = ed.shape
         self.pair = np.empty((ne, nl, nl), dtype=np.int64)
-        self.nind, cols = jit.node_pairs(ed, N, self.pair)
-        npairs = cols.size
+        self.nind = np.empty(N + 1, dtype=np.int64)
+        buf = np.empty(ne * nl * nl, dtype=np.int64)
+        npairs = int(jit.node_pairs(ed, N, self.pair, self.nind, buf))
+        cols = buf[:npairs].copy()
+        del buf
         idx_t = np.int32 if 9 * npairs < 2**31 - 1 else np.int64
         self.nnz = 9 * npairs
         nff = int(jit.free_count(self.nind, cols, free))

@@ -20,9 +20,13 @@ __all__ = ["expand_pattern", "free_count", "linear_elasticity", "node_pairs"]
 
 
 @njit(cache=True, nogil=True)
-def node_pairs(ed: np.ndarray, nnodes: int, pair: np.ndarray
-               ) -> tuple[np.ndarray, np.ndarray]:  # pragma: no cover - compiled
+def node_pairs(ed: np.ndarray, nnodes: int, pair: np.ndarray, nind: np.ndarray,
+               buf: np.ndarray) -> int:  # pragma: no cover - compiled
     """Coupled node pairs of a mesh, and each element's pairs.
+
+    Returns only a count and fills arrays the caller allocated: a compiled function
+    that returns arrays calls back into Python to build them, where a pending Ctrl-C
+    would be raised inside Numba (a SystemError instead of a KeyboardInterrupt).
 
     Parameters
     ----------
@@ -31,13 +35,14 @@ def node_pairs(ed: np.ndarray, nnodes: int, pair: np.ndarray
     nnodes : int
     pair : (ne, nloc, nloc) int, written
         ``pair[e, a, b]``: the position in ``cols`` of the pair ``(ed[e, a], ed[e, b])``.
+    nind : (nnodes + 1,) int64, written
+        Row pointer of the pairs: row ``r``'s neighbours are ``cols[nind[r]:nind[r + 1]]``.
+    buf : (ne nloc^2,) int64, written
+        ``cols = buf[:npairs]``: the neighbour nodes, increasing within a row.
 
     Returns
     -------
-    nind : (nnodes + 1,) int64
-        Row pointer of the pairs: row ``r``'s neighbours are ``cols[nind[r]:nind[r + 1]]``.
-    cols : (npairs,) int64
-        Neighbour nodes, increasing within a row.
+    npairs : int
     """
     ne, nl = ed.shape
     eptr = np.zeros(nnodes + 1, np.int64)
@@ -53,11 +58,10 @@ def node_pairs(ed: np.ndarray, nnodes: int, pair: np.ndarray
             r = ed[e, a]
             slot[fill[r]] = e * nl + a
             fill[r] += 1
-    # one pass: each row's neighbours, unique (a marker), sorted, appended to a buffer
-    # as long as every element-node pair (an upper bound of the pairs)
+    # one pass: each row's neighbours, unique (a marker), sorted, appended to ``buf`` (as
+    # long as every element-node pair: an upper bound of the pairs)
     mark = np.full(nnodes, -1, np.int64)
-    nind = np.zeros(nnodes + 1, np.int64)
-    buf = np.empty(eptr[nnodes] * nl, np.int64)
+    nind[0] = 0
     where = np.empty(nnodes, np.int64)  # position of a neighbour in the current row
     p = 0
     for r in range(nnodes):
@@ -79,8 +83,7 @@ def node_pairs(ed: np.ndarray, nnodes: int, pair: np.ndarray
             a = slot[t] - e * nl
             for b in range(nl):
                 pair[e, a, b] = where[ed[e, b]]
-    cols = buf[:p].copy()
-    return nind, cols
+    return p
 
 
 @njit(cache=True, nogil=True)
