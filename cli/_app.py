@@ -121,6 +121,13 @@ def main(argv: Sequence[str] | None = None) -> int:
     except KeyboardInterrupt:  # Ctrl-C: files are written atomically, so none is half-written
         _fail("interrupted")
         return 130
+    except SystemError as exc:
+        # Ctrl-C that Python raised inside a callback of a compiled (Numba) call, which
+        # returns it as "returned a result with an exception set", the interrupt its cause
+        if isinstance(exc.__cause__, KeyboardInterrupt):
+            _fail("interrupted")
+            return 130
+        raise
 
 
 def run() -> NoReturn:

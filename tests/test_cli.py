@@ -99,6 +99,33 @@ def test_solver_failure_exits_1(monkeypatch: pytest.MonkeyPatch, tmp_path: Path,
     assert not (tmp_path / "r").exists()
 
 
+def test_an_interrupt_inside_a_compiled_call_exits_130(monkeypatch: pytest.MonkeyPatch,
+                                                       tmp_path: Path,
+                                                       capsys: pytest.CaptureFixture[str]
+                                                       ) -> None:
+    # Ctrl-C raised inside a callback of a Numba call reaches Python as SystemError
+    # ("returned a result with an exception set"), the KeyboardInterrupt its cause: the
+    # same exit as any Ctrl-C (130, one line, no folder); another SystemError propagates.
+    def interrupted(*args: object, **kwargs: object) -> None:
+        try:
+            raise KeyboardInterrupt
+        except KeyboardInterrupt as exc:
+            raise SystemError("CPUDispatcher(<function f>) returned a result with an "
+                              "exception set") from exc
+
+    monkeypatch.setattr(flexure, "report", interrupted)
+    code, _, err = run(["report", "--out", str(tmp_path / "r")], capsys)
+    assert code == 130 and err.strip() == "flexure: error: interrupted"
+    assert not (tmp_path / "r").exists()
+
+    def broken(*args: object, **kwargs: object) -> None:
+        raise SystemError("something else")
+
+    monkeypatch.setattr(flexure, "report", broken)
+    with pytest.raises(SystemError, match="something else"):
+        run(["report", "--out", str(tmp_path / "r")], capsys)
+
+
 def _without_versions(report_json: bytes) -> bytes:
     """The report's bytes with the "versions" block (the last key) cut off."""
     cut = report_json.rindex(b'"versions"')
