@@ -177,3 +177,30 @@ def test_ctrl_c_in_a_single_process_solve(tmp_path: Path) -> None:
     assert others == ["flexure: error: interrupted"], err
     assert not out.exists()
     assert [p.name for p in tmp_path.iterdir()] == []
+
+
+@pytest.mark.slow  # ~15 s compiling; test_interrupts.py checks the deferral's wiring
+def test_ctrl_c_during_the_beam_networks_first_compile(tmp_path: Path) -> None:
+    # A default report on an empty Numba cache compiles the beam network's Newton loop
+    # (~10-15 s); a Ctrl-C 5 s in lands inside that compile.  Without the deferral the
+    # process hung (> 120 s), or failed with Numba's "no compiled object yet", or exited
+    # 130, by where in the compile the signal landed (session 16, interrupts at 5-10 s);
+    # it must exit 130 with the one line.
+    cache = tmp_path / "numba-cache"
+    cache.mkdir()
+    out = tmp_path / "report"
+    proc = subprocess.Popen([sys.executable, "-m", "flexure", "report", "-q", "--no-plots",
+                             "--out", str(out)], stdout=subprocess.DEVNULL,
+                            stderr=subprocess.PIPE, text=True, start_new_session=True,
+                            cwd=tmp_path, env={**os.environ, "MPLBACKEND": "Agg",
+                                               "NUMBA_CACHE_DIR": str(cache)})
+    time.sleep(5)
+    os.killpg(proc.pid, signal.SIGINT)
+    try:
+        _, err = proc.communicate(timeout=90)
+    except subprocess.TimeoutExpired:
+        proc.kill()
+        raise
+    assert proc.returncode == 130, err
+    assert err.strip().splitlines() == ["flexure: error: interrupted"], err
+    assert not out.exists()

@@ -43,6 +43,7 @@ from flexure.fem._frame._corotational import (
 )
 from flexure.fem._frame._model import FrameLoadCase, FrameModel
 from flexure.fem._frame._rotations import rotation_matrix, rotation_vector
+from flexure.fem._interrupts import interrupts_deferred
 
 __all__ = ["FrameNewtonOptions", "FramePath", "FrameState", "load_compiled",
            "solve_frame_nonlinear"]
@@ -387,16 +388,28 @@ class Evaluator:
         return fi, fe, data, loc
 
 
+_LOADED: list[bool] = []  # [True] once load_compiled() has run in this process
+
+
 def load_compiled() -> None:
     """Compile the Newton loop's compiled pieces, or load them from Numba's cache, now
     rather than at first use (processes forked afterwards inherit them): the element
     kernel, the reduction and assembly, the banded LU and solve, the update and the sparse
     products, each with the one signature the solver calls it with, by a two-step path of
-    a three-element network with a rigid link.  Does nothing without Numba."""
+    a three-element network with a rigid link.  Ctrl-C is held back meanwhile (an
+    interrupt inside Numba's compiler leaves it half done:
+    :func:`fem._interrupts.interrupts_deferred`).  Does nothing without Numba, or when it
+    has run in this process already."""
+    if _LOADED or _compiled_kernel() is None:
+        return
+    with interrupts_deferred():
+        _load_compiled()
+    _LOADED.append(True)
+
+
+def _load_compiled() -> None:
     from flexure.fem._frame._sections import RectangularSection
 
-    if _compiled_kernel() is None:
-        return
     nodes = np.array([[0.0, 0.0, 0.0], [1e-3, 0.0, 0.0], [2e-3, 0.0, 0.0], [2e-3, 1e-4, 0.0]])
     model = FrameModel(nodes, np.array([[0, 1], [1, 2], [1, 3]]),
                        RectangularSection(1e-4, 38e-6), 193e9, 72e9,

@@ -174,5 +174,8 @@ def build_beam_model(design: PivotDesign, options: BeamModelOptions | None = Non
     lay : Layout, optional
         ``layout(design)``, when the caller has it already.
     """
+    from flexure.fem._frame._nonlinear import load_compiled
+
+    load_compiled()  # the compiled Newton loop, once per process, Ctrl-C held back
     net = (lay if lay is not None else layout(design)).network
     return _network_model(net, design, options or BeamModelOptions(), mass_arm)
