@@ -31,8 +31,11 @@ element method for the Reissner–Mindlin plate", SIAM J. Numer. Anal. 26 (1989)
   ``kappa G t sum_T |T| |grad w - P0 theta|^2``.
 
 It converges uniformly in ``t`` (no shear locking): first order in energy, second order
-for ``w`` in L2.  Sign convention: ``theta -> grad w`` in the Kirchhoff limit, i.e. the
-in-plane displacement is ``u = -z theta``; moments ``M = int z sigma dz``.
+for ``w`` in L2.  The matrices are written in closed form from each triangle's barycentric
+gradients (:mod:`._plate_arrays`; scikit-fem's bases and quadrature are the reference
+they are tested against, and the path used for ``intorder < 4``).  Sign convention:
+``theta -> grad w`` in the Kirchhoff limit, i.e. the in-plane displacement is
+``u = -z theta``; moments ``M = int z sigma dz``.
 
 Stress recovery
 ---------------
@@ -52,17 +55,17 @@ from dataclasses import dataclass, field
 
 import numpy as np
 import scipy.sparse as sp
-from skfem import BilinearForm, CellBasis, ElementTriCR, ElementTriMini, LinearForm, MeshTri, asm
+from skfem import ElementTriMini, MeshTri
 
 from flexure.fem._continuum._common import (
     IsotropicMaterial,
     RigidRotation,
-    basis_at_local_nodes,
     check_tags,
     nodal_average,
     reduce_system,
     region_elements,
 )
+from flexure.fem._continuum._plate_arrays import plate_element
 from flexure.fem._continuum._solvers import SolverOptions, solve_spd
 from flexure.fem._errors import ModelError
 
@@ -160,24 +163,6 @@ def _von_mises_plane(s: np.ndarray) -> np.ndarray:
     return np.sqrt(np.maximum(sx**2 - sx * sy + sy**2 + 3 * sxy**2, 0.0))
 
 
-def _mean_matrix(basis: CellBasis, grad: bool) -> list[sp.csr_matrix]:
-    """Element means of basis values (or gradient components): list of (ne, N) matrices."""
-    ne = basis.nelems
-    area = basis.dx.sum(axis=1)
-    comps = 2 if grad else 1
-    out = []
-    for c in range(comps):
-        vals = np.empty((basis.Nbfun, ne))
-        for i in range(basis.Nbfun):
-            phi = basis.basis[i][0]
-            v = phi.grad[c] if grad else np.asarray(phi)
-            vals[i] = (v * basis.dx).sum(axis=1) / area
-        rows = np.broadcast_to(np.arange(ne), vals.shape)
-        out.append(sp.csr_matrix((vals.ravel(), (rows.ravel(), basis.element_dofs.ravel())),
-                                 shape=(ne, basis.N)))
-    return out
-
-
 def solve_plate(
     mesh: MeshTri | tuple[np.ndarray, np.ndarray],
     thickness: float,
@@ -236,53 +221,24 @@ def solve_plate(
     D = E * t**3 / (12 * (1 - nu**2))
     alpha = opts.shear_correction * mat.G * t
 
-    bw = CellBasis(m, ElementTriCR(), intorder=opts.intorder)
-    bt = CellBasis(m, ElementTriMini(), intorder=opts.intorder)
-    nw, nt = bw.N, bt.N
+    el = plate_element(m, D, nu, alpha, opts.intorder)
+    nw, nt, K, B, area = el.nw, el.nt, el.K, el.B, el.area
     ndof = nw + 2 * nt
-    c = (1 - nu) / 2
-
-    @BilinearForm
-    def kxx(u, v, _):
-        return D * (u.grad[0] * v.grad[0] + c * u.grad[1] * v.grad[1])
-
-    @BilinearForm
-    def kyy(u, v, _):
-        return D * (u.grad[1] * v.grad[1] + c * u.grad[0] * v.grad[0])
-
-    @BilinearForm
-    def kxy(u, v, _):  # rows: theta_x test v, columns: theta_y trial u
-        return D * (nu * v.grad[0] * u.grad[1] + c * v.grad[1] * u.grad[0])
-
-    Kxx, Kyy, Kxy = asm(kxx, bt), asm(kyy, bt), asm(kxy, bt)
-    Zw = sp.csr_matrix((nw, nw))
-    Kb = sp.bmat([[Zw, None, None], [None, Kxx, Kxy], [None, Kxy.T, Kyy]], format="csr")
-    gwx, gwy = _mean_matrix(bw, grad=True)
-    (pt,) = _mean_matrix(bt, grad=False)
-    zero = sp.csr_matrix(pt.shape)
-    B = sp.bmat([[gwx, -pt, zero], [gwy, zero, -pt]], format="csr")
-    area = bt.dx.sum(axis=1)
-    Ks = B.T @ sp.diags(np.tile(alpha * area, 2)) @ B
-    K = (Kb + Ks).tocsr()
 
     q = np.broadcast_to(np.asarray(pressure, dtype=float), (m.nelements,))
     f = np.zeros(ndof)
-    if np.any(q):
-        @LinearForm
-        def load(v, w):
-            return w["q"] * v
-
-        f[:nw] = asm(load, bw, q=np.repeat(q[:, None], bw.dx.shape[1], axis=1))
+    if np.any(q):  # int q phi over each triangle, phi = 1 - 2 lambda_o: q |T| / 3
+        np.add.at(f, el.t2f.ravel(), np.tile(q * area / 3.0, 3))
 
     # --- supports ------------------------------------------------------------------------
     fixed_val: dict[int, float] = {}
     g = np.zeros(ndof)  # d(prescribed)/d(angle) for the reaction torque
-    t2f = m.t2f
+    t2f = el.t2f
     tri = m.t
 
     def fix_elements(elems: np.ndarray) -> np.ndarray:
         dw = np.unique(t2f[:, elems])
-        dt = np.unique(bt.element_dofs[:, elems])
+        dt = np.unique(el.rotation_dofs[:, elems])
         return np.concatenate([dw, nw + dt, nw + nt + dt])
 
     for reg in clamped_regions:
@@ -305,9 +261,9 @@ def solve_plate(
         p0 = driven.point3()
         elems = region_elements(tags, driven.region, m.nelements)
         dw = np.unique(t2f[:, elems])
-        xm = bw.doflocs[:, dw]
+        xm = el.edge_midpoints[:, dw]
         gw = a[0] * (xm[1] - p0[1]) - a[1] * (xm[0] - p0[0])
-        dofs_t = np.unique(bt.element_dofs[:, elems])
+        dofs_t = np.unique(el.rotation_dofs[:, elems])
         is_vertex = dofs_t < m.nvertices  # Mini: vertex DOFs first, bubbles after
         gx = np.where(is_vertex, -a[1], 0.0)
         gy = np.where(is_vertex, a[0], 0.0)
@@ -338,19 +294,13 @@ def solve_plate(
     # --- recovery ------------------------------------------------------------------------
     ww = u[:nw]
     thx, thy = u[nw : nw + nt], u[nw + nt :]
-    vloc = np.array([[0.0, 0.0], [1.0, 0.0], [0.0, 1.0]])
-    bwv = basis_at_local_nodes(m, ElementTriCR(), vloc)
-    btv = basis_at_local_nodes(m, ElementTriMini(), vloc)
-    wv = np.asarray(bwv.interpolate(ww))  # (ne, 3)
-    ix, iy = btv.interpolate(thx), btv.interpolate(thy)
-    kxx_, kyy_ = ix.grad[0], iy.grad[1]
-    kxy_ = 0.5 * (ix.grad[1] + iy.grad[0])
+    wv, ix, iy, kxx_, kyy_, kxy_ = el.at_vertices(ww, thx, thy)
     Mxx = -D * (kxx_ + nu * kyy_)
     Myy = -D * (kyy_ + nu * kxx_)
     Mxy = -D * (1 - nu) * kxy_
     gam = (B @ u).reshape(2, -1)
     Qe = alpha * gam  # (2, ne)
-    fields = np.stack([wv, np.asarray(ix), np.asarray(iy), Mxx, Myy, Mxy,
+    fields = np.stack([wv, ix, iy, Mxx, Myy, Mxy,
                        np.broadcast_to(Qe[0][:, None], wv.shape),
                        np.broadcast_to(Qe[1][:, None], wv.shape)])  # (8, ne, 3)
     avg = nodal_average(m, ElementTriMini(), np.transpose(fields, (0, 2, 1)), area, tri,

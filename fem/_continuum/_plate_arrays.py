@@ -1,0 +1,311 @@
+r"""The Arnold–Falk plate element's arrays in closed form, for all triangles at once.
+
+:func:`flexure.fem._continuum._plate.solve_plate` assembled the element with scikit-fem
+(two bases, three bilinear forms, the shear term as sparse products of element means):
+the same matrices follow from each triangle's three barycentric gradients ``g_i``
+(constant, ``sum_i g_i = 0``) and its area ``|T|``.
+
+* Deflection ``w``, Crouzeix–Raviart: the basis function of the edge opposite vertex
+  ``o`` is ``1 - 2 lambda_o``, its gradient ``-2 g_o``.  Edges in scikit-fem's local order
+  ``(0, 1), (1, 2), (0, 2)`` (opposite vertices 2, 0, 1) and global numbering (edges sorted
+  by their two vertex numbers, smaller first, as ``MeshTri.facets``).
+* Rotations, Mini: ``lambda_i`` and the bubble ``b = 27 lambda_0 lambda_1 lambda_2``.
+  With ``int lambda_0^a lambda_1^b lambda_2^c = 2 |T| a! b! c! / (a + b + c + 2)!``
+  (e.g. Zienkiewicz & Taylor, *The Finite Element Method*, vol. 1, eq. 6.36):
+  ``int grad lambda_i (x) grad b = 0`` (``b`` vanishes on the boundary),
+  ``int grad b (x) grad b = 27^2 |T| / 180 sum_i g_i (x) g_i``, the element mean of
+  ``lambda_i`` is 1/3 and of ``b`` is 27/60.
+* Bending ``D int [theta_x,x^2 + theta_y,y^2 + 2 nu theta_x,x theta_y,y
+  + (1 - nu)/2 (theta_x,y + theta_y,x)^2]`` and shear ``kappa G t |T|
+  |grad w - P0 theta|^2`` as in :mod:`._plate`.
+
+scikit-fem integrates the same polynomials exactly (the bubble's quartic product with
+its order-4 rule), so both agree to round-off (``tests/fem/test_plate_arrays.py``).
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+import scipy.sparse as sp
+
+__all__ = ["BUBBLE_MEAN", "PlateArrays", "PlateElement", "edges", "plate_arrays",
+           "plate_element"]
+
+#: [True]: :func:`plate_element` uses the closed form; ``_CLOSED_FORM[:] = [False]``
+#: switches to scikit-fem's quadrature (the reference the tests hold it to).
+_CLOSED_FORM: list[bool] = [True]
+
+#: The element mean of the Mini bubble ``27 lambda_0 lambda_1 lambda_2``.
+BUBBLE_MEAN = 27.0 / 60.0
+_BUBBLE_GRAD = 27.0**2 / 180.0  # int grad b (x) grad b = this |T| sum_i g_i (x) g_i
+#: Opposite vertex of each local edge (0, 1), (1, 2), (0, 2).
+_OPPOSITE = (2, 0, 1)
+
+
+def edges(t: np.ndarray, nvertices: int) -> tuple[np.ndarray, np.ndarray]:
+    """The edges of a triangulation, numbered as scikit-fem's ``MeshTri.facets``.
+
+    Parameters
+    ----------
+    t : (3, ne) int
+        Vertices of each triangle.
+    nvertices : int
+
+    Returns
+    -------
+    facets : (2, nedges) int64
+        The two vertices of each edge, smaller first, edges in increasing order of that
+        pair (lexicographic).
+    t2f : (3, ne) int64
+        Edge of each triangle's local edges ``(0, 1), (1, 2), (0, 2)``.
+    """
+    a = np.concatenate([t[0], t[1], t[0]]).astype(np.int64)
+    b = np.concatenate([t[1], t[2], t[2]]).astype(np.int64)
+    lo, hi = np.minimum(a, b), np.maximum(a, b)
+    keys, inverse = np.unique(lo * nvertices + hi, return_inverse=True)
+    facets = np.stack([keys // nvertices, keys % nvertices])
+    return facets, inverse.reshape(3, -1)
+
+
+class PlateArrays:
+    """Every triangle's stiffness and shear map (:func:`plate_arrays`).
+
+    Attributes
+    ----------
+    dofs : (ne, 11) int64
+        Global unknowns of each triangle: its three edges' ``w`` (``t2f``), then
+        ``theta_x`` at its three vertices and its bubble (``nw + t``, ``nw + nv + e``),
+        then ``theta_y`` (``nw + nt + ...``), ``nt = nv + ne``.
+    stiffness : (ne, 11, 11) float, N m/rad^2 per unknown pair
+        Bending plus shear, symmetric.
+    shear : (ne, 2, 11) float
+        ``gamma_e = shear[e] @ u[dofs[e]]``: ``grad w - P0 theta`` on the triangle, rad.
+    area : (ne,) float, m^2
+    gradients : (ne, 3, 2) float, 1/m
+        ``g_i``, the barycentric gradients.
+    """
+
+    def __init__(self, dofs: np.ndarray, stiffness: np.ndarray, shear: np.ndarray,
+                 area: np.ndarray, gradients: np.ndarray) -> None:
+        self.dofs = dofs
+        self.stiffness = stiffness
+        self.shear = shear
+        self.area = area
+        self.gradients = gradients
+
+
+def plate_arrays(p: np.ndarray, t: np.ndarray, t2f: np.ndarray, nedges: int,
+                 D: float, nu: float, alpha: float) -> PlateArrays:
+    """The Arnold–Falk element's arrays of every triangle.
+
+    Parameters
+    ----------
+    p : (2, nv) float, m
+    t : (3, ne) int
+    t2f : (3, ne) int
+        From :func:`edges` (or ``MeshTri.t2f``).
+    nedges : int
+        Number of edges: the ``w`` unknowns come first.
+    D : float, N m
+        Bending stiffness ``E t^3 / (12 (1 - nu^2))``.
+    nu : float
+    alpha : float, N/m
+        Shear stiffness ``kappa G t``.
+    """
+    nv, ne = p.shape[1], t.shape[1]
+    x = p[:, t]  # (2, 3, ne)
+    j00, j10 = x[0, 1] - x[0, 0], x[1, 1] - x[1, 0]  # J = [x1 - x0, x2 - x0]
+    j01, j11 = x[0, 2] - x[0, 0], x[1, 2] - x[1, 0]
+    det = j00 * j11 - j01 * j10
+    area = 0.5 * np.abs(det)
+    g = np.empty((ne, 3, 2))
+    g[:, 1, 0], g[:, 1, 1] = j11 / det, -j01 / det  # grad lambda_1: first row of J^-1
+    g[:, 2, 0], g[:, 2, 1] = -j10 / det, j00 / det
+    g[:, 0] = -(g[:, 1] + g[:, 2])
+
+    # D int [...] over the triangle of the Mini functions a, b (3 vertices, bubble):
+    # int psi_a,k psi_b,l is |T| g_ak g_bl between vertices, 0 between a vertex and the
+    # bubble, and (27^2 / 180) |T| sum_i g_ik g_il for the bubble
+    c = 0.5 * (1.0 - nu)
+    gx, gy = g[:, :, 0], g[:, :, 1]
+    da = D * area
+    xx = da[:, None, None] * (gx[:, :, None] * gx[:, None, :])
+    yy = da[:, None, None] * (gy[:, :, None] * gy[:, None, :])
+    xy = da[:, None, None] * (gx[:, :, None] * gy[:, None, :])  # g_ax g_by
+    bub = _BUBBLE_GRAD * da
+    bxx = bub * np.einsum("ei,ei->e", gx, gx)
+    byy = bub * np.einsum("ei,ei->e", gy, gy)
+    bxy = bub * np.einsum("ei,ei->e", gx, gy)
+
+    gw = -2.0 * g[:, list(_OPPOSITE)]  # (ne, 3, 2): CR gradients, local edges
+    mean = np.array([1.0 / 3.0, 1.0 / 3.0, 1.0 / 3.0, BUBBLE_MEAN])
+    shear = np.zeros((ne, 2, 11))
+    shear[:, 0, :3], shear[:, 1, :3] = gw[:, :, 0], gw[:, :, 1]
+    shear[:, 0, 3:7] = -mean
+    shear[:, 1, 7:11] = -mean
+
+    k = np.matmul(np.transpose(shear, (0, 2, 1)), shear)
+    k *= (alpha * area)[:, None, None]
+    k[:, 3:6, 3:6] += xx + c * yy  # theta_x theta_x
+    k[:, 7:10, 7:10] += yy + c * xx  # theta_y theta_y
+    kxy = nu * xy + c * np.transpose(xy, (0, 2, 1))  # rows theta_x, columns theta_y
+    k[:, 3:6, 7:10] += kxy
+    k[:, 7:10, 3:6] += np.transpose(kxy, (0, 2, 1))
+    k[:, 6, 6] += bxx + c * byy
+    k[:, 10, 10] += byy + c * bxx
+    k[:, 6, 10] += (nu + c) * bxy
+    k[:, 10, 6] += (nu + c) * bxy
+
+    nt = nv + ne
+    rot = np.empty((ne, 4), dtype=np.int64)
+    rot[:, :3] = t.T
+    rot[:, 3] = nv + np.arange(ne)
+    dofs = np.concatenate([t2f.T.astype(np.int64), nedges + rot, nedges + nt + rot], axis=1)
+    return PlateArrays(dofs, k, shear, area, g)
+
+
+class PlateElement:
+    """The assembled element on one mesh: what :func:`._plate.solve_plate` needs.
+
+    Attributes
+    ----------
+    nw, nt : int
+        Unknowns of ``w`` (edges) and of each rotation component (vertices, then one
+        bubble per triangle); the system has ``nw + 2 nt`` in that order.
+    K : (nw + 2 nt, nw + 2 nt) sparse float, CSR
+        Bending plus shear stiffness.
+    B : (2 ne, nw + 2 nt) sparse float, CSR
+        ``grad w - P0 theta`` per triangle: x components, then y.
+    area : (ne,) float, m^2
+    t2f : (3, ne) int
+        Edge (``w`` unknown) of each triangle's local edges.
+    rotation_dofs : (4, ne) int
+        Rotation unknown (of one component) of each triangle's vertices and bubble.
+    edge_midpoints : (2, nw) float, m
+    """
+
+    def __init__(self, nw: int, nt: int, K: sp.csr_matrix, B: sp.csr_matrix,
+                 area: np.ndarray, t2f: np.ndarray, rotation_dofs: np.ndarray,
+                 edge_midpoints: np.ndarray, at_vertices: Any) -> None:
+        self.nw, self.nt, self.K, self.B, self.area = nw, nt, K, B, area
+        self.t2f, self.rotation_dofs, self.edge_midpoints = t2f, rotation_dofs, edge_midpoints
+        self._at_vertices = at_vertices
+
+    def at_vertices(self, w: np.ndarray, theta_x: np.ndarray, theta_y: np.ndarray
+                    ) -> tuple[np.ndarray, ...]:
+        """``w``, ``theta_x``, ``theta_y`` and the curvatures ``theta_x,x``,
+        ``theta_y,y``, ``(theta_x,y + theta_y,x) / 2`` at each triangle's vertices, each
+        (ne, 3), from the unknowns (``w`` (nw,), ``theta_x``, ``theta_y`` (nt,))."""
+        return self._at_vertices(w, theta_x, theta_y)
+
+
+def plate_element(mesh: Any, D: float, nu: float, alpha: float, intorder: int = 4
+                  ) -> PlateElement:
+    """The Arnold–Falk element assembled on ``mesh`` (a ``skfem.MeshTri``).
+
+    In closed form (:func:`plate_arrays`) where ``intorder >= 4`` (scikit-fem's rule of
+    that order is exact for every term), else with scikit-fem's bases and quadrature of
+    order ``intorder``.  ``D``, ``nu``, ``alpha`` as in :func:`plate_arrays`.
+    """
+    if _CLOSED_FORM[0] and intorder >= 4:
+        return _closed_form(mesh, D, nu, alpha)
+    return _quadrature(mesh, D, nu, alpha, intorder)
+
+
+def _closed_form(mesh: Any, D: float, nu: float, alpha: float) -> PlateElement:
+    p, t = mesh.p, mesh.t
+    nv, ne = p.shape[1], t.shape[1]
+    facets, t2f = edges(t, nv)
+    nw, nt = facets.shape[1], nv + ne
+    n = nw + 2 * nt
+    a = plate_arrays(p, t, t2f, nw, D, nu, alpha)
+    rows = np.repeat(a.dofs, 11, axis=1).ravel()
+    cols = np.tile(a.dofs, (1, 11)).ravel()
+    K = sp.csr_matrix((a.stiffness.ravel(), (rows, cols)), shape=(n, n))
+    B = sp.csr_matrix((np.concatenate([a.shear[:, 0].ravel(), a.shear[:, 1].ravel()]),
+                       (np.repeat(np.arange(2 * ne), 11), np.tile(a.dofs.ravel(), 2))),
+                      shape=(2 * ne, n))
+    g = a.gradients
+
+    def at_vertices(w: np.ndarray, tx: np.ndarray, ty: np.ndarray
+                    ) -> tuple[np.ndarray, ...]:
+        we = w[t2f]  # (3, ne): local edges (0, 1), (1, 2), (0, 2)
+        # phi_edge(vertex) = 1 - 2 lambda_opposite(vertex): -1 at the opposite vertex
+        wv = np.stack([we[0] - we[1] + we[2], we[0] + we[1] - we[2],
+                       -we[0] + we[1] + we[2]], axis=1)
+        vx, vy = tx[t].T, ty[t].T  # (ne, 3); the bubble and its gradient vanish at
+        # the vertices: the curvatures there are those of the linear part
+        sx = np.einsum("ei,eik->ek", vx, g)
+        sy = np.einsum("ei,eik->ek", vy, g)
+        const = (sx[:, 0], sy[:, 1], 0.5 * (sx[:, 1] + sy[:, 0]))
+        return (wv, vx, vy, *(np.repeat(c[:, None], 3, axis=1) for c in const))
+
+    mid = 0.5 * (p[:, facets[0]] + p[:, facets[1]])
+    return PlateElement(nw, nt, K, B, a.area, t2f, a.dofs[:, 3:7].T - nw, mid, at_vertices)
+
+
+def _quadrature(mesh: Any, D: float, nu: float, alpha: float, intorder: int
+                ) -> PlateElement:
+    from skfem import BilinearForm, CellBasis, ElementTriCR, ElementTriMini, asm
+
+    from flexure.fem._continuum._common import basis_at_local_nodes
+
+    bw = CellBasis(mesh, ElementTriCR(), intorder=intorder)
+    bt = CellBasis(mesh, ElementTriMini(), intorder=intorder)
+    nw, nt = bw.N, bt.N
+    c = (1 - nu) / 2
+
+    @BilinearForm
+    def kxx(u: Any, v: Any, _: Any) -> Any:
+        return D * (u.grad[0] * v.grad[0] + c * u.grad[1] * v.grad[1])
+
+    @BilinearForm
+    def kyy(u: Any, v: Any, _: Any) -> Any:
+        return D * (u.grad[1] * v.grad[1] + c * u.grad[0] * v.grad[0])
+
+    @BilinearForm
+    def kxy(u: Any, v: Any, _: Any) -> Any:  # rows: theta_x test v, columns: theta_y trial u
+        return D * (nu * v.grad[0] * u.grad[1] + c * v.grad[1] * u.grad[0])
+
+    Kxx, Kyy, Kxy = asm(kxx, bt), asm(kyy, bt), asm(kxy, bt)
+    Zw = sp.csr_matrix((nw, nw))
+    Kb = sp.bmat([[Zw, None, None], [None, Kxx, Kxy], [None, Kxy.T, Kyy]], format="csr")
+    gwx, gwy = _mean_matrix(bw, grad=True)
+    (pt,) = _mean_matrix(bt, grad=False)
+    zero = sp.csr_matrix(pt.shape)
+    B = sp.bmat([[gwx, -pt, zero], [gwy, zero, -pt]], format="csr")
+    area = bt.dx.sum(axis=1)
+    Ks = B.T @ sp.diags(np.tile(alpha * area, 2)) @ B
+    K = (Kb + Ks).tocsr()
+    vloc = np.array([[0.0, 0.0], [1.0, 0.0], [0.0, 1.0]])
+    bwv = basis_at_local_nodes(mesh, ElementTriCR(), vloc)
+    btv = basis_at_local_nodes(mesh, ElementTriMini(), vloc)
+
+    def at_vertices(w: np.ndarray, tx: np.ndarray, ty: np.ndarray
+                    ) -> tuple[np.ndarray, ...]:
+        ix, iy = btv.interpolate(tx), btv.interpolate(ty)
+        return (np.asarray(bwv.interpolate(w)), np.asarray(ix), np.asarray(iy),
+                ix.grad[0], iy.grad[1], 0.5 * (ix.grad[1] + iy.grad[0]))
+
+    return PlateElement(nw, nt, K, B, area, mesh.t2f, bt.element_dofs, bw.doflocs,
+                        at_vertices)
+
+
+def _mean_matrix(basis: Any, grad: bool) -> list[sp.csr_matrix]:
+    """Element means of basis values (or gradient components): list of (ne, N) matrices."""
+    ne = basis.nelems
+    area = basis.dx.sum(axis=1)
+    comps = 2 if grad else 1
+    out = []
+    for c in range(comps):
+        vals = np.empty((basis.Nbfun, ne))
+        for i in range(basis.Nbfun):
+            phi = basis.basis[i][0]
+            v = phi.grad[c] if grad else np.asarray(phi)
+            vals[i] = (v * basis.dx).sum(axis=1) / area
+        rows = np.broadcast_to(np.arange(ne), vals.shape)
+        out.append(sp.csr_matrix((vals.ravel(), (rows.ravel(), basis.element_dofs.ravel())),
+                                 shape=(ne, basis.N)))
+    return out

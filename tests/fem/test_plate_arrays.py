@@ -1,0 +1,98 @@
+"""The plate element in closed form against scikit-fem's bases and quadrature.
+
+:mod:`flexure.fem._continuum._plate_arrays` writes the Arnold–Falk element's matrices
+from each triangle's barycentric gradients; the reference is the same element assembled
+by scikit-fem (``ElementTriCR``, ``ElementTriMini``, order-4 quadrature, which integrates
+every term exactly), kept as the switchable path ``_CLOSED_FORM[:] = [False]``.  Matrices
+agree to round-off (1e-13 of their largest entry; observed ~2e-15).  Solutions agree to
+1e-7: scikit-fem's quadrature leaves round-off (~1e-16 of the entries) where the closed
+form has exact zeros (the vertex-bubble bending terms), which the solve amplifies by the
+thin plate's condition number (observed 1e-9 to 6e-9 on the paper's pivot).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+import skfem as fe
+
+from flexure.fem import IsotropicMaterial, RigidRotation, solve_plate
+from flexure.fem._continuum import _plate_arrays as P
+
+MAT = IsotropicMaterial(193e9, 0.3)
+
+
+def _meshes() -> list[fe.MeshTri]:
+    rng = np.random.default_rng(3)
+    m = fe.MeshTri.init_circle(3)
+    jiggled = fe.MeshTri(m.p * np.array([[1.3e-3], [0.7e-3]])
+                         + 2e-5 * rng.random(m.p.shape), m.t)
+    tensor = fe.MeshTri.init_tensor(np.linspace(0, 2e-3, 9), np.linspace(0, 1e-3, 5))
+    # vertex numbers out of order: the edge numbering must still be scikit-fem's
+    perm = rng.permutation(tensor.nvertices)
+    inv = np.argsort(perm)
+    shuffled = fe.MeshTri(tensor.p[:, perm], inv[tensor.t])
+    return [jiggled, tensor, shuffled]
+
+
+@pytest.mark.parametrize("mesh", _meshes(), ids=["jiggled", "tensor", "shuffled"])
+def test_edges_are_scikit_fems_facets(mesh: fe.MeshTri) -> None:
+    facets, t2f = P.edges(mesh.t, mesh.nvertices)
+    np.testing.assert_array_equal(facets, mesh.facets)
+    np.testing.assert_array_equal(t2f, mesh.t2f)
+
+
+@pytest.mark.parametrize("mesh", _meshes(), ids=["jiggled", "tensor", "shuffled"])
+def test_closed_form_element_is_the_quadrature_element(mesh: fe.MeshTri) -> None:
+    D, nu, alpha = 0.98, 0.3, 4.1e6
+    a = P.plate_element(mesh, D, nu, alpha)
+    c = P._quadrature(mesh, D, nu, alpha, 4)
+    assert (a.nw, a.nt) == (c.nw, c.nt)
+    for x, y in ((a.K, c.K), (a.B, c.B)):
+        assert abs(x - y).max() <= 1e-13 * abs(y).max()
+    np.testing.assert_allclose(a.area, c.area, rtol=1e-14)
+    np.testing.assert_array_equal(a.t2f, c.t2f)
+    np.testing.assert_array_equal(a.rotation_dofs, c.rotation_dofs)
+    np.testing.assert_allclose(a.edge_midpoints, c.edge_midpoints, rtol=0, atol=1e-18)
+    rng = np.random.default_rng(5)
+    w, tx, ty = rng.normal(size=a.nw), rng.normal(size=a.nt), rng.normal(size=a.nt)
+    for x, y in zip(a.at_vertices(w, tx, ty), c.at_vertices(w, tx, ty), strict=True):
+        assert x.shape == y.shape == (mesh.nelements, 3)
+        np.testing.assert_allclose(x, y, rtol=0, atol=1e-12 * np.abs(y).max())
+
+
+def _solve(mesh: fe.MeshTri) -> list[object]:
+    """A plate clamped on its left edge, turned on its right edge's strip and pressed,
+    and, separately, a simply supported square under pressure."""
+    x = mesh.p[0]
+    tags = np.zeros(mesh.nelements, dtype=np.int64)
+    cx = x[mesh.t].mean(axis=0)
+    tags[cx < 0.25e-3] = 1
+    tags[cx > 1.75e-3] = 2
+    turned = solve_plate(mesh, 38e-6, MAT, cell_tags=tags, clamped_regions=[1],
+                         driven=RigidRotation(2, (0.0, 0.0), (1.0, 0.0), 0.1), pressure=3e3)
+    square = fe.MeshTri.init_tensor(np.linspace(0, 1, 9), np.linspace(0, 1, 9))
+    ss = solve_plate(square, 1e-3, MAT, pressure=1.0,
+                     simply_supported_facets=square.boundary_facets())
+    return [turned, ss]
+
+
+def test_solutions_agree_with_the_quadrature_path() -> None:
+    mesh = fe.MeshTri.init_tensor(np.linspace(0, 2e-3, 17), np.linspace(0, 1e-3, 9))
+    new = _solve(mesh)
+    P._CLOSED_FORM[:] = [False]
+    try:
+        ref = _solve(mesh)
+    finally:
+        P._CLOSED_FORM[:] = [True]
+    for r, n in zip(ref, new, strict=True):
+        for name in ("w", "rotations", "moments", "shear_forces", "von_mises_top",
+                     "w_edge"):
+            x, y = getattr(n, name), getattr(r, name)
+            np.testing.assert_allclose(x, y, rtol=0, atol=1e-7 * np.abs(y).max(),
+                                       err_msg=name)
+        for name in ("reaction_torque", "stiffness"):
+            x, y = getattr(n, name), getattr(r, name)
+            assert np.isnan(x) == np.isnan(y)
+            if not np.isnan(y):
+                assert abs(x / y - 1) < 1e-7, name
