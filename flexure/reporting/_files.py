@@ -6,7 +6,6 @@ import json
 import os
 from collections.abc import Callable, Iterable
 from pathlib import Path
-from typing import Any
 
 from flexure._errors import FlexureError
 from flexure.io._export import export
@@ -76,75 +75,34 @@ def _draw(rep: DesignReport, folder: Path, names: Iterable[str]
     return [(name, _PICTURES[name](rep, folder / name)) for name in names]
 
 
-def _child_draws(rep: DesignReport, folder: Path, names: tuple[str, ...], conn: Any) -> None:
-    """The forked process: draw ``names`` and send back ``("ok", [(name, path)])`` or
-    ``("error", exception)``; Ctrl-C is left to the parent (which stops this process)."""
-    import signal
-
-    signal.signal(signal.SIGINT, signal.SIG_IGN)
-    try:
-        conn.send(("ok", _draw(rep, folder, names)))
-    except BaseException as exc:  # sent to the parent, which raises it
-        try:
-            conn.send(("error", exc))
-        except Exception:  # an exception that does not pickle: its text
-            conn.send(("error", RuntimeError(f"{type(exc).__name__}: {exc}")))
-    finally:
-        conn.close()
-
-
 class _PictureProcess:
     """Some pictures drawn in a forked process, where there are two cores and fork (else
     :attr:`names` is empty and this process draws them all)."""
 
     def __init__(self, rep: DesignReport, folder: Path, names: tuple[str, ...]) -> None:
-        import multiprocessing as mp
+        from flexure._forked import ForkedCall, two_cores
 
-        self.names: tuple[str, ...] = ()
-        self._proc: Any = None
-        if (len(os.sched_getaffinity(0)) < 2 if hasattr(os, "sched_getaffinity")
-                else (os.cpu_count() or 1) < 2):
-            return
-        if "fork" not in mp.get_all_start_methods() or mp.current_process().daemon:
-            return  # no fork, or in a pool worker (daemons have no children)
-        ctx = mp.get_context("fork")
-        self._recv, send = ctx.Pipe(duplex=False)
-        proc = ctx.Process(target=_child_draws, args=(rep, folder, names, send), daemon=True)
-        try:
-            proc.start()
-        except OSError:  # no memory or process slot for a fork: this process draws them all
-            self._recv.close()
-            return
-        finally:
-            send.close()
-        self._proc, self.names = proc, names
+        self._call = ForkedCall.start(_draw, rep, folder, names) if two_cores() else None
+        self.names: tuple[str, ...] = () if self._call is None else names
 
     def result(self) -> dict[str, Path | None]:
         """The pictures the process drew, by name; raises what it raised."""
-        if self._proc is None:
+        from flexure._forked import ChildDied
+
+        if self._call is None:
             return {}
         try:
-            status, payload = self._recv.recv()
-        except EOFError:
-            status, payload = "error", None
-        finally:
-            self._recv.close()
-            self._proc.join()
-        if status != "ok":
-            if isinstance(payload, BaseException):
-                raise payload
+            return dict(self._call.result())
+        except ChildDied as exc:
             raise FlexureError("the process drawing the report's pictures ended abruptly "
-                               f"(exit code {self._proc.exitcode}); run with --no-plots "
-                               "to write the report without them")
-        return dict(payload)
+                               f"({exc}); run with --no-plots to write the report without "
+                               "them") from None
 
     def stop(self) -> None:
         """End the process if it still runs (an error or Ctrl-C here: not worth waiting
         for); nothing after :meth:`result`."""
-        if self._proc is not None and self._proc.is_alive():
-            self._proc.terminate()
-        if self._proc is not None:
-            self._proc.join()
+        if self._call is not None:
+            self._call.stop()
 
 
 def write_report(rep: DesignReport, out_dir: str | os.PathLike[str], *,

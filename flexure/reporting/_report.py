@@ -705,10 +705,11 @@ def report(design: PivotDesign, model: ModelOptions | None = None,
         r/8, r/16 with 2, 4, 8 layers).
     jobs : int
         Processes (>= 1).  With 2 or more, the beam model's plate fillet check (its r/4
-        plate and the refinement study) runs in a worker process, started first, while
-        this one runs the beam analysis, the resonance and the operating loads: the
-        same computations, each process on
-        one BLAS thread, so the numbers agree with ``jobs=1`` to rounding.
+        plate and the refinement study) runs in a forked worker process, started first,
+        while this one runs the beam analysis, the resonance and the operating loads: the
+        same computations, each process on one BLAS thread, so the numbers agree with
+        ``jobs=1`` to rounding.  Where this process cannot fork (no ``fork`` start
+        method, a daemonic pool worker, no memory for it), the check runs here.
     progress : Progress, optional
         ``progress(stage, done, total)`` through every step: the analysis (stages of
         :func:`flexure.analyze`), ``"stroke model"`` (:func:`resonance`),
@@ -902,8 +903,7 @@ class _Background:
 
     def __init__(self, enabled: bool) -> None:
         self.enabled = enabled
-        self._pool: Any = None
-        self._future: Any = None
+        self._call: Any = None
         self._limits: Any = None
 
     def __enter__(self) -> _Background:
@@ -914,42 +914,36 @@ class _Background:
         return self
 
     def submit(self, function: Any, *args: Any) -> None:
+        """Start ``function(*args)`` in a forked process (:class:`flexure._forked.
+        ForkedCall`); where none can start, :attr:`running` stays False."""
         if not self.enabled:
             return
-        import concurrent.futures as cf
+        from flexure._forked import ForkedCall
 
-        from flexure.studies._workers import ignore_interrupt
-
-        self._pool = cf.ProcessPoolExecutor(max_workers=1, initializer=ignore_interrupt)
-        self._future = self._pool.submit(_one_blas_thread, function, *args)
+        self._call = ForkedCall.start(_one_blas_thread, function, *args)
 
     @property
     def running(self) -> bool:
-        return self._future is not None
+        return self._call is not None
 
     def result(self, idle: Callable[[], object] | None = None) -> Any:
         """The worker's result; ``idle()`` is called first if the worker is still busy."""
-        from concurrent.futures.process import BrokenProcessPool
+        from flexure._forked import ChildDied
 
-        if idle is not None and not self._future.done():
+        if idle is not None and not self._call.done():
             idle()
+        call, self._call = self._call, None
         try:
-            out = self._future.result()
-        except BrokenProcessPool as exc:
+            return call.result()
+        except ChildDied as exc:
             raise FlexureError("the worker process of the fillet check ended abruptly "
                                f"(killed, or out of memory?): {exc}; run with jobs = 1 "
-                               "(--jobs 1) to keep it in this process") from exc
-        self._future = None
-        self._pool.shutdown(wait=True)
-        self._pool = None
-        return out
+                               "(--jobs 1) to keep it in this process") from None
 
     def __exit__(self, *exc: object) -> None:
-        if self._pool is not None:
-            from flexure.studies._workers import stop_workers
-
-            stop_workers(self._pool)
-            self._pool = None
+        if self._call is not None:
+            self._call.stop()
+            self._call = None
         if self._limits is not None:
             self._limits.restore_original_limits()
             self._limits = None

@@ -1051,7 +1051,7 @@ def _serial_pictures(monkeypatch: pytest.MonkeyPatch) -> None:
 
     class _NoChild(files._PictureProcess):  # no second process: this one draws them all
         def __init__(self, *_args: object) -> None:
-            self.names, self._proc = (), None
+            self.names, self._call = (), None
 
     monkeypatch.setattr(files, "_PictureProcess", _NoChild)
 
@@ -1171,7 +1171,8 @@ def test_the_idle_task_runs_only_while_the_worker_is_busy() -> None:
     assert calls == [1.0]
     with _Background(True) as bg:
         bg.submit(abs, -2)
-        bg._future.result()  # done before it is asked for
+        while not bg._call.done():  # done before it is asked for
+            time.sleep(0.01)
         assert bg.result(idle=lambda: calls.append(2.0)) == 2
     assert calls == [1.0]
 
