@@ -57,12 +57,7 @@ def _child(function: Callable[..., Any], args: tuple[Any, ...], conn: Any) -> No
 class ForkedCall:
     """``function(*args)`` in a forked process (:meth:`start`), its result by :meth:`result`.
 
-    Parameters
-    ----------
-    function : callable
-        Called in the child; its result must pickle.
-    args : tuple
-        Inherited by the child as they are (not pickled).
+    Made by :meth:`start`, with the started process and the read end of its pipe.
     """
 
     def __init__(self, proc: Any, conn: Any) -> None:
@@ -82,7 +77,15 @@ class ForkedCall:
     @classmethod
     def start(cls, function: Callable[..., Any], *args: Any) -> ForkedCall | None:
         """Fork and call; None where this process cannot fork (no ``fork`` start method,
-        a daemonic pool worker, or no memory or process slot for it)."""
+        a daemonic pool worker, or no memory or process slot for it).
+
+        Parameters
+        ----------
+        function : callable
+            Called in the child; its result must pickle.
+        *args
+            Inherited by the child as they are (not pickled).
+        """
         import multiprocessing as mp
 
         if "fork" not in mp.get_all_start_methods() or mp.current_process().daemon:

@@ -25,6 +25,8 @@ its order-4 rule), so both agree to round-off (``tests/fem/test_plate_arrays.py`
 
 from __future__ import annotations
 
+from collections.abc import Callable
+from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
@@ -69,6 +71,7 @@ def edges(t: np.ndarray, nvertices: int) -> tuple[np.ndarray, np.ndarray]:
     return facets, inverse.reshape(3, -1)
 
 
+@dataclass(frozen=True, eq=False)
 class PlateArrays:
     """Every triangle's stiffness and shear map (:func:`plate_arrays`).
 
@@ -87,13 +90,11 @@ class PlateArrays:
         ``g_i``, the barycentric gradients.
     """
 
-    def __init__(self, dofs: np.ndarray, stiffness: np.ndarray, shear: np.ndarray,
-                 area: np.ndarray, gradients: np.ndarray) -> None:
-        self.dofs = dofs
-        self.stiffness = stiffness
-        self.shear = shear
-        self.area = area
-        self.gradients = gradients
+    dofs: np.ndarray
+    stiffness: np.ndarray
+    shear: np.ndarray
+    area: np.ndarray
+    gradients: np.ndarray
 
 
 def plate_arrays(p: np.ndarray, t: np.ndarray, t2f: np.ndarray, nedges: int,
@@ -166,6 +167,7 @@ def plate_arrays(p: np.ndarray, t: np.ndarray, t2f: np.ndarray, nedges: int,
     return PlateArrays(dofs, k, shear, area, g)
 
 
+@dataclass(frozen=True, eq=False)
 class PlateElement:
     """The assembled element on one mesh: what :func:`._plate.solve_plate` needs.
 
@@ -184,21 +186,22 @@ class PlateElement:
     rotation_dofs : (4, ne) int
         Rotation unknown (of one component) of each triangle's vertices and bubble.
     edge_midpoints : (2, nw) float, m
+    at_vertices : callable
+        ``at_vertices(w, theta_x, theta_y)``: from the unknowns (``w`` (nw,),
+        ``theta_x``, ``theta_y`` (nt,)), ``w``, ``theta_x``, ``theta_y`` and the
+        curvatures ``theta_x,x``, ``theta_y,y``, ``(theta_x,y + theta_y,x) / 2`` at each
+        triangle's vertices, each (ne, 3).
     """
 
-    def __init__(self, nw: int, nt: int, K: sp.csr_matrix, B: sp.csr_matrix,
-                 area: np.ndarray, t2f: np.ndarray, rotation_dofs: np.ndarray,
-                 edge_midpoints: np.ndarray, at_vertices: Any) -> None:
-        self.nw, self.nt, self.K, self.B, self.area = nw, nt, K, B, area
-        self.t2f, self.rotation_dofs, self.edge_midpoints = t2f, rotation_dofs, edge_midpoints
-        self._at_vertices = at_vertices
-
-    def at_vertices(self, w: np.ndarray, theta_x: np.ndarray, theta_y: np.ndarray
-                    ) -> tuple[np.ndarray, ...]:
-        """``w``, ``theta_x``, ``theta_y`` and the curvatures ``theta_x,x``,
-        ``theta_y,y``, ``(theta_x,y + theta_y,x) / 2`` at each triangle's vertices, each
-        (ne, 3), from the unknowns (``w`` (nw,), ``theta_x``, ``theta_y`` (nt,))."""
-        return self._at_vertices(w, theta_x, theta_y)
+    nw: int
+    nt: int
+    K: sp.csr_matrix
+    B: sp.csr_matrix
+    area: np.ndarray
+    t2f: np.ndarray
+    rotation_dofs: np.ndarray
+    edge_midpoints: np.ndarray
+    at_vertices: Callable[[np.ndarray, np.ndarray, np.ndarray], tuple[np.ndarray, ...]]
 
 
 def plate_element(mesh: Any, D: float, nu: float, alpha: float, intorder: int = 4
