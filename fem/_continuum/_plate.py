@@ -279,6 +279,9 @@ def solve_plate(
         raise ModelError("no supports: the plate is free")
     fixed = np.fromiter(fixed_val.keys(), dtype=np.int64)
     uval = np.fromiter(fixed_val.values(), dtype=float)
+    # the condensed unknowns are in the others' matrix: held at zero, not used
+    extra = np.setdiff1d(el.condensed, fixed, assume_unique=True)
+    fixed, uval = np.concatenate([fixed, extra]), np.concatenate([uval, np.zeros(extra.size)])
 
     Kt, ft = (K, f) if T is None else ((T.T @ K @ T).tocsr(), T.T @ f)
     Kff, rhs, free = reduce_system(Kt, ft, fixed, uval)

@@ -21,6 +21,13 @@ the same matrices follow from each triangle's three barycentric gradients ``g_i`
 
 scikit-fem integrates the same polynomials exactly (the bubble's quartic product with
 its order-4 rule), so both agree to round-off (``tests/fem/test_plate_arrays.py``).
+
+Each bubble lives on one triangle, so its two unknowns are condensed statically
+(:func:`condense_bubbles`, e.g. Zienkiewicz & Taylor, vol. 1, sec. 10.7 on internal
+variables): every triangle's 11 x 11 matrix becomes the Schur complement on its 9 edge
+and vertex unknowns, exactly the same minimum of the energy for those, with 40 % fewer
+unknowns and half the nonzeros in the global system.  The bubbles carry no load (the
+pressure loads ``w`` only), and the vertex values do not depend on them.
 """
 
 from __future__ import annotations
@@ -32,8 +39,8 @@ from typing import Any
 import numpy as np
 import scipy.sparse as sp
 
-__all__ = ["BUBBLE_MEAN", "PlateArrays", "PlateElement", "edges", "plate_arrays",
-           "plate_element"]
+__all__ = ["BUBBLE_MEAN", "PlateArrays", "PlateElement", "condense_bubbles", "edges",
+           "plate_arrays", "plate_element"]
 
 #: [True]: :func:`plate_element` uses the closed form; ``_CLOSED_FORM[:] = [False]``
 #: switches to scikit-fem's quadrature (the reference the tests hold it to).
@@ -44,6 +51,9 @@ BUBBLE_MEAN = 27.0 / 60.0
 _BUBBLE_GRAD = 27.0**2 / 180.0  # int grad b (x) grad b = this |T| sum_i g_i (x) g_i
 #: Opposite vertex of each local edge (0, 1), (1, 2), (0, 2).
 _OPPOSITE = (2, 0, 1)
+#: Local unknowns of each triangle's bubble (theta_x, theta_y), and the others.
+_BUBBLE = [6, 10]
+_KEPT = [0, 1, 2, 3, 4, 5, 7, 8, 9]
 
 
 def edges(t: np.ndarray, nvertices: int) -> tuple[np.ndarray, np.ndarray]:
@@ -167,6 +177,41 @@ def plate_arrays(p: np.ndarray, t: np.ndarray, t2f: np.ndarray, nedges: int,
     return PlateArrays(dofs, k, shear, area, g)
 
 
+def condense_bubbles(a: PlateArrays) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Every triangle's bubble unknowns condensed statically.
+
+    With ``k = [[k_cc, k_cb], [k_bc, k_bb]]`` (``b`` the two bubble unknowns, ``c`` the
+    nine others), the bubbles that minimise the energy for given ``u_c`` and no bubble
+    load are ``u_b = -X u_c``, ``X = k_bb^-1 k_bc``, and the energy is that of the Schur
+    complement ``k_cc - k_cb X``; the shear map becomes ``s_c - s_b X``.
+
+    Parameters
+    ----------
+    a : PlateArrays
+
+    Returns
+    -------
+    dofs : (ne, 9) int64
+        ``a.dofs`` without the bubbles.
+    stiffness : (ne, 9, 9) float
+        The Schur complements (symmetrised).
+    shear : (ne, 2, 9) float
+        ``gamma_e = shear[e] @ u[dofs[e]]`` with the bubbles condensed.
+    """
+    k = a.stiffness
+    kbb = k[:, _BUBBLE][:, :, _BUBBLE]  # (ne, 2, 2), positive definite
+    kbc = k[:, _BUBBLE][:, :, _KEPT]  # (ne, 2, 9)
+    det = kbb[:, 0, 0] * kbb[:, 1, 1] - kbb[:, 0, 1] * kbb[:, 1, 0]
+    inv = np.empty_like(kbb)
+    inv[:, 0, 0], inv[:, 1, 1] = kbb[:, 1, 1] / det, kbb[:, 0, 0] / det
+    inv[:, 0, 1], inv[:, 1, 0] = -kbb[:, 0, 1] / det, -kbb[:, 1, 0] / det
+    x = np.matmul(inv, kbc)
+    kc = k[:, _KEPT][:, :, _KEPT] - np.matmul(np.transpose(kbc, (0, 2, 1)), x)
+    kc = 0.5 * (kc + np.transpose(kc, (0, 2, 1)))
+    sc = a.shear[:, :, _KEPT] - np.matmul(a.shear[:, :, _BUBBLE], x)
+    return a.dofs[:, _KEPT], kc, sc
+
+
 @dataclass(frozen=True, eq=False)
 class PlateElement:
     """The assembled element on one mesh: what :func:`._plate.solve_plate` needs.
@@ -186,6 +231,10 @@ class PlateElement:
     rotation_dofs : (4, ne) int
         Rotation unknown (of one component) of each triangle's vertices and bubble.
     edge_midpoints : (2, nw) float, m
+    condensed : (k,) int64
+        Unknowns condensed statically into the others (:func:`condense_bubbles`; empty
+        on scikit-fem's path): their rows and columns of ``K`` and columns of ``B`` are
+        zero, a solve fixes them at zero, and ``at_vertices`` does not use them.
     at_vertices : callable
         ``at_vertices(w, theta_x, theta_y)``: from the unknowns (``w`` (nw,),
         ``theta_x``, ``theta_y`` (nt,)), ``w``, ``theta_x``, ``theta_y`` and the
@@ -201,35 +250,42 @@ class PlateElement:
     t2f: np.ndarray
     rotation_dofs: np.ndarray
     edge_midpoints: np.ndarray
+    condensed: np.ndarray
     at_vertices: Callable[[np.ndarray, np.ndarray, np.ndarray], tuple[np.ndarray, ...]]
 
 
-def plate_element(mesh: Any, D: float, nu: float, alpha: float, intorder: int = 4
-                  ) -> PlateElement:
+def plate_element(mesh: Any, D: float, nu: float, alpha: float, intorder: int = 4, *,
+                  condense: bool = True) -> PlateElement:
     """The Arnold–Falk element assembled on ``mesh`` (a ``skfem.MeshTri``).
 
-    In closed form (:func:`plate_arrays`) where ``intorder >= 4`` (scikit-fem's rule of
-    that order is exact for every term), else with scikit-fem's bases and quadrature of
-    order ``intorder``.  ``D``, ``nu``, ``alpha`` as in :func:`plate_arrays`.
+    In closed form (:func:`plate_arrays`), its bubbles condensed (:func:`condense_bubbles`)
+    unless ``condense`` is False, where ``intorder >= 4`` (scikit-fem's rule of that order
+    is exact for every term), else with scikit-fem's bases and quadrature of order
+    ``intorder``.  ``D``, ``nu``, ``alpha`` as in :func:`plate_arrays`.
     """
     if _CLOSED_FORM[0] and intorder >= 4:
-        return _closed_form(mesh, D, nu, alpha)
+        return _closed_form(mesh, D, nu, alpha, condense)
     return _quadrature(mesh, D, nu, alpha, intorder)
 
 
-def _closed_form(mesh: Any, D: float, nu: float, alpha: float) -> PlateElement:
+def _closed_form(mesh: Any, D: float, nu: float, alpha: float, condense: bool
+                 ) -> PlateElement:
     p, t = mesh.p, mesh.t
     nv, ne = p.shape[1], t.shape[1]
     facets, t2f = edges(t, nv)
     nw, nt = facets.shape[1], nv + ne
     n = nw + 2 * nt
     a = plate_arrays(p, t, t2f, nw, D, nu, alpha)
-    rows = np.repeat(a.dofs, 11, axis=1).ravel()
-    cols = np.tile(a.dofs, (1, 11)).ravel()
-    K = sp.csr_matrix((a.stiffness.ravel(), (rows, cols)), shape=(n, n))
-    B = sp.csr_matrix((np.concatenate([a.shear[:, 0].ravel(), a.shear[:, 1].ravel()]),
-                       (np.repeat(np.arange(2 * ne), 11), np.tile(a.dofs.ravel(), 2))),
+    dofs, k, shear = condense_bubbles(a) if condense else (a.dofs, a.stiffness, a.shear)
+    m = dofs.shape[1]
+    rows = np.repeat(dofs, m, axis=1).ravel()
+    cols = np.tile(dofs, (1, m)).ravel()
+    K = sp.csr_matrix((k.ravel(), (rows, cols)), shape=(n, n))
+    B = sp.csr_matrix((np.concatenate([shear[:, 0].ravel(), shear[:, 1].ravel()]),
+                       (np.repeat(np.arange(2 * ne), m), np.tile(dofs.ravel(), 2))),
                       shape=(2 * ne, n))
+    condensed = (a.dofs[:, _BUBBLE].T.ravel() if condense
+                 else np.zeros(0, dtype=np.int64))
     g = a.gradients
 
     def at_vertices(w: np.ndarray, tx: np.ndarray, ty: np.ndarray
@@ -246,7 +302,8 @@ def _closed_form(mesh: Any, D: float, nu: float, alpha: float) -> PlateElement:
         return (wv, vx, vy, *(np.repeat(c[:, None], 3, axis=1) for c in const))
 
     mid = 0.5 * (p[:, facets[0]] + p[:, facets[1]])
-    return PlateElement(nw, nt, K, B, a.area, t2f, a.dofs[:, 3:7].T - nw, mid, at_vertices)
+    return PlateElement(nw, nt, K, B, a.area, t2f, a.dofs[:, 3:7].T - nw, mid, condensed,
+                        at_vertices)
 
 
 def _quadrature(mesh: Any, D: float, nu: float, alpha: float, intorder: int
@@ -293,7 +350,7 @@ def _quadrature(mesh: Any, D: float, nu: float, alpha: float, intorder: int
                 ix.grad[0], iy.grad[1], 0.5 * (ix.grad[1] + iy.grad[0]))
 
     return PlateElement(nw, nt, K, B, area, mesh.t2f, bt.element_dofs, bw.doflocs,
-                        at_vertices)
+                        np.zeros(0, dtype=np.int64), at_vertices)
 
 
 def _mean_matrix(basis: Any, grad: bool) -> list[sp.csr_matrix]:

@@ -33,9 +33,8 @@ _EXPORTS = {
     ),
     "flexure.dynamics._pitch": ("PitchParameters",),
     "flexure.dynamics._pitch_magnitudes": ("PitchMagnitudes", "pitch_magnitudes"),
-    "flexure.dynamics._resonance": (
-        "ResonanceOptions", "ResonanceSummary", "resonance", "torque_curve"
-    ),
+    "flexure.dynamics._resonance": ("ResonanceSummary", "resonance", "torque_curve"),
+    "flexure.dynamics._resonance_options": ("ResonanceOptions",),
     "flexure.dynamics._results": ("EnergyBalance", "PeriodicSolution", "TransientResult"),
     "flexure.dynamics._shooting": ("steady_state", "transient"),
     "flexure.dynamics._stroke": (
@@ -84,12 +83,8 @@ if TYPE_CHECKING:
         reduced_pad_response,
         reduced_stroke,
     )
-    from flexure.dynamics._resonance import (
-        ResonanceOptions,
-        ResonanceSummary,
-        resonance,
-        torque_curve,
-    )
+    from flexure.dynamics._resonance import ResonanceSummary, resonance, torque_curve
+    from flexure.dynamics._resonance_options import ResonanceOptions
     from flexure.dynamics._results import EnergyBalance, PeriodicSolution, TransientResult
     from flexure.dynamics._shooting import steady_state, transient
     from flexure.dynamics._stroke import (

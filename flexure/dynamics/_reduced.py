@@ -62,6 +62,7 @@ from __future__ import annotations
 import math
 from collections.abc import Callable
 from dataclasses import dataclass, replace
+from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
@@ -323,15 +324,40 @@ def _jacobian(sys: _System, tau: _F, y: _F, yd: _F, ydd: _F) -> _F:
     return jac.reshape(n * nd, n * nd)
 
 
-def _newton(sys: _System, y: _F, options: IntegrationOptions) -> tuple[_F, int, float]:
-    """Newton (chord steps with the last factorised Jacobian while they contract by 4x)."""
+class _Chord:
+    """The last factorised Jacobian of a sequence of solves (a frequency sweep), by
+    number of points: the next solve's chord steps start with it instead of a fresh one
+    (they converge to the same orbit: only the path of the iterations differs)."""
+
+    def __init__(self) -> None:
+        self.lu: dict[int, Any] = {}
+
+
+def _newton(sys: _System, y: _F, options: IntegrationOptions, chord: _Chord | None = None
+            ) -> tuple[_F, int, float]:
+    """Newton (chord steps with the last factorised Jacobian while they contract by 4x),
+    starting from ``chord``'s factorisation for this number of points if there is one
+    (and again from a fresh one if that fails); ``chord`` keeps the last one."""
+    lu = None if chord is None else chord.lu.get(y.shape[0])
+    try:
+        y, it, step, lu = _newton_from(sys, y, options, lu)
+    except ConvergenceError:
+        if lu is None:
+            raise
+        y, it, step, lu = _newton_from(sys, y, options, None)
+    if chord is not None:
+        chord.lu[y.shape[0]] = lu
+    return y, it, step
+
+
+def _newton_from(sys: _System, y: _F, options: IntegrationOptions, lu: Any
+                 ) -> tuple[_F, int, float, Any]:
     import scipy.linalg as sla
 
     n = y.shape[0]
     tau = np.arange(n) * (TWO_PI / n)
     y = y.copy()
     step, previous = math.inf, math.inf
-    lu = None
     for it in range(1, options.max_newton + 1):
         yd, ydd = _derivatives(y, sys.omega)
         r = sys.residual(tau, y, yd, ydd).ravel()
@@ -359,7 +385,7 @@ def _newton(sys: _System, y: _F, options: IntegrationOptions) -> tuple[_F, int, 
         y += delta
         previous = step
         if step <= options.newton_tol:
-            return y, it, step
+            return y, it, step, lu
     raise ConvergenceError(
         f"reduced stroke model: harmonic balance did not converge at "
         f"{sys.omega / TWO_PI:.6g} Hz with {n} points (last correction {step:.3g}, "
@@ -419,7 +445,8 @@ def reduced_stroke(design: PivotDesign | None, params: StrokeParameters,
     options : IntegrationOptions, optional
         ``newton_tol`` (on the scaled coordinates), ``max_newton`` and ``samples``.
     guess : ReducedStroke, optional
-        Start from this orbit (e.g. the neighbour in a sweep) instead of eq. (1)'s.
+        Start from this orbit (e.g. the neighbour in a sweep), at its number of points,
+        instead of eq. (1)'s.
         Without one, where Newton from eq. (1)'s orbit fails, the drive amplitude is
         raised in steps (:data:`CONTINUATION` × z_max, then z_max), each solve starting
         from the last.
@@ -436,6 +463,17 @@ def reduced_stroke(design: PivotDesign | None, params: StrokeParameters,
     DesignError
         Bad inputs, or the orbit left the spring's tabulated range.
     """
+    return _reduced_stroke(design, params, mounting, spring=spring, quasi_static=quasi_static,
+                           options=options, guess=guess)
+
+
+def _reduced_stroke(design: PivotDesign | None, params: StrokeParameters,
+                    mounting: str = "drive-normal", *, spring: PadSpring | None = None,
+                    quasi_static: bool = False,
+                    options: IntegrationOptions | None = None,
+                    guess: ReducedStroke | None = None,
+                    chord: _Chord | None = None) -> ReducedStroke:
+    """:func:`reduced_stroke`, its Newton solves starting from ``chord``'s Jacobian."""
     if not isinstance(params, StrokeParameters):
         raise DesignError(f"params must be StrokeParameters, got {params!r}", field="params")
     if not isinstance(quasi_static, bool):
@@ -459,7 +497,8 @@ def reduced_stroke(design: PivotDesign | None, params: StrokeParameters,
         if not isinstance(guess, ReducedStroke):
             raise DesignError(f"guess must be a ReducedStroke, got {guess!r}", field="guess")
         start = np.concatenate([guess.angle[:, None], guess.orbit, guess.tilt], axis=1)
-        y = _resample(start / sys.scale, omega, FIRST_POINTS)
+        # at the guess's resolution: a neighbour's orbit needs about as many harmonics
+        y = _resample(start / sys.scale, omega, max(FIRST_POINTS, guess.points))
     else:
         # start: eq. (1)'s orbit with the parasitic coordinates on the drift path
         theta = FourierOrbit(omega, ideal.angle).resampled(FIRST_POINTS).samples
@@ -468,7 +507,7 @@ def reduced_stroke(design: PivotDesign | None, params: StrokeParameters,
     total = 0
     while True:
         try:
-            y, it, step = _newton(sys, y, opts)
+            y, it, step = _newton(sys, y, opts, chord)
         except ConvergenceError as exc:
             if guess is not None or y.shape[0] > FIRST_POINTS:
                 raise
@@ -653,10 +692,11 @@ def reduced_frequency_response(spring: PadSpring, params: StrokeParameters,
     opts = options or IntegrationOptions()
     base = params.resolved()
     sols: list[ReducedStroke] = []
+    chord = _Chord()  # each solve starts from its neighbour's orbit and Jacobian
     for fi in f:
-        sols.append(reduced_stroke(None, base.with_frequency(float(fi)), mounting,
-                                   spring=spring, options=opts,
-                                   guess=sols[-1] if sols else None))
+        sols.append(_reduced_stroke(None, base.with_frequency(float(fi)), mounting,
+                                    spring=spring, options=opts,
+                                    guess=sols[-1] if sols else None, chord=chord))
     amp = np.array([s.stroke_amplitude for s in sols])
     ideal = np.array([s.ideal_pivot_amplitude for s in sols])
 
@@ -672,8 +712,8 @@ def reduced_frequency_response(spring: PadSpring, params: StrokeParameters,
     nearest = {"sol": sols[int(np.argmax(amp))]}
 
     def rom(fr: float) -> float:
-        s = reduced_stroke(None, base.with_frequency(float(fr)), mounting, spring=spring,
-                           options=opts, guess=nearest["sol"])
+        s = _reduced_stroke(None, base.with_frequency(float(fr)), mounting, spring=spring,
+                            options=opts, guess=nearest["sol"], chord=chord)
         nearest["sol"] = s
         return -s.stroke_amplitude
 

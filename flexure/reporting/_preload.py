@@ -9,25 +9,32 @@ forks to draw half of the pictures, which inherits them.
 from __future__ import annotations
 
 import importlib
+from collections.abc import Callable
 
 __all__ = ["WRITER_MODULES", "preload_writers"]
 
-#: What :func:`flexure.write_report` imports to draw the pictures and the drawing
-#: ``pivot.png`` and to write ``pivot.dxf`` (tests/flexure/test_report.py checks that
-#: writing a report after :func:`preload_writers` imports no more of matplotlib or ezdxf).
+#: What :func:`flexure.write_report` imports to write ``pivot.dxf`` (every report) and
+#: to draw the pictures and the drawing ``pivot.png`` (tests/flexure/test_report.py
+#: checks that writing a report after :func:`preload_writers` imports no more of
+#: matplotlib or ezdxf), in that order.
 WRITER_MODULES = (
+    "flexure.geometry._vector_export",
     "flexure.visuals._report",
     "flexure.visuals._dynamics",
     "flexure.geometry._drawing",
-    "flexure.geometry._vector_export",
 )
 
 
-def preload_writers() -> None:
-    """Import :data:`WRITER_MODULES`.  One that does not import is left to
-    :func:`flexure.write_report`, which then raises that error where it is needed: an
-    analysis is not stopped for the sake of its pictures."""
+def preload_writers(stop: Callable[[], bool] | None = None) -> None:
+    """Import :data:`WRITER_MODULES`, in order, until ``stop()`` is true (checked before
+    each: the report's worker has ended, and the rest are imported by
+    :func:`flexure.write_report` if it needs them, e.g. none of matplotlib without
+    pictures).  One that does not import is left to :func:`flexure.write_report`, which
+    then raises that error where it is needed: an analysis is not stopped for the sake
+    of its pictures."""
     for name in WRITER_MODULES:
+        if stop is not None and stop():
+            return
         try:
             importlib.import_module(name)
         except ImportError:

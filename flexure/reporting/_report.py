@@ -22,7 +22,7 @@ from flexure._validate import check_choice
 from flexure.design._file import design_to_dict
 from flexure.design._pivots import PivotDesign
 from flexure.design._summary import DesignSummary, outline, remember_outline, summarize
-from flexure.dynamics._resonance import ResonanceOptions, ResonanceSummary, resonance
+from flexure.dynamics._resonance_options import ResonanceOptions
 from flexure.models._dispatch import analyze
 from flexure.models._options import (
     AnalysisOptions,
@@ -43,13 +43,14 @@ from flexure.models._stress import (
     stress_from_convergence,
     with_nonlinear_scale,
 )
-from flexure.studies._tolerance import ToleranceAnalysis, check_tolerances, tolerance_analysis
-from flexure.studies._transmission import TransmissionCheck, transmission_check
 
 if TYPE_CHECKING:
     from flexure import geometry
+    from flexure.dynamics._resonance import ResonanceSummary
     from flexure.models._convergence import MeshConvergence
     from flexure.models._submodel_study import SubmodelStudyOptions
+    from flexure.studies._tolerance import ToleranceAnalysis
+    from flexure.studies._transmission import TransmissionCheck
 
 __all__ = ["FILLET_MODELS", "PAPER_CLAIMS", "PLATE_ESTIMATE", "PURE_TORQUE_ONLY",
            "SHARP_CORNERS_NOTE", "STIFFNESS_MODEL_GAP",
@@ -723,6 +724,8 @@ def report(design: PivotDesign, model: ModelOptions | None = None,
         A solver did not converge (no partial report is returned).
     """
     if tolerances:
+        from flexure.studies._tolerance import check_tolerances
+
         check_tolerances(design, tolerances)  # before minutes of work, not after
     check_choice("fillet_model", fillet_model, FILLET_MODELS)
     sub_opt = None
@@ -750,6 +753,13 @@ def report(design: PivotDesign, model: ModelOptions | None = None,
     with _Background(jobs > 1 and plate_check and not compare) as background:
         # the worker starts first: its fillet check is the longer half
         background.submit(_worker_fillet_check, design, check_opt)
+        # The dynamics and the studies (SciPy's optimisers and interpolants among their
+        # imports) are imported after the fork: the worker, which does not need them,
+        # starts without waiting for them.
+        from flexure.dynamics._resonance import resonance
+        from flexure.studies._tolerance import tolerance_analysis
+        from flexure.studies._transmission import transmission_check
+
         analysis = analyze(design, model or BeamModelOptions(), aopt, progress=progress)
         assert not plate_check or analysis.model == "beam"
         res = resonance(analysis, ropt, progress=progress) if with_resonance else None
@@ -926,12 +936,13 @@ class _Background:
     def running(self) -> bool:
         return self._call is not None
 
-    def result(self, idle: Callable[[], object] | None = None) -> Any:
-        """The worker's result; ``idle()`` is called first if the worker is still busy."""
+    def result(self, idle: Callable[[Callable[[], bool]], object] | None = None) -> Any:
+        """The worker's result; ``idle(done)`` is called first if the worker is still busy
+        (``done()``: whether it has ended since)."""
         from flexure._forked import ChildDied
 
         if idle is not None and not self._call.done():
-            idle()
+            idle(self._call.done)
         call, self._call = self._call, None
         try:
             return call.result()

@@ -7,13 +7,20 @@ every term exactly), kept as the switchable path ``_CLOSED_FORM[:] = [False]``. 
 agree to round-off (1e-13 of their largest entry; observed ~2e-15).  Solutions agree to
 1e-7: scikit-fem's quadrature leaves round-off (~1e-16 of the entries) where the closed
 form has exact zeros (the vertex-bubble bending terms), which the solve amplifies by the
-thin plate's condition number (observed 1e-9 to 6e-9 on the paper's pivot).
+thin plate's condition number (observed 1e-9 to 6e-9 on the paper's pivot; up to 2e-7
+with the bubbles condensed, a system the solve's tolerance leaves as far from exact).
+
+The bubbles' static condensation (the closed form's default) is held to the Schur
+complement of the whole uncondensed system, formed with sparse algebra on the global
+matrices (no per-triangle arithmetic), to round-off; the solutions with it to the
+quadrature path's, as above.
 """
 
 from __future__ import annotations
 
 import numpy as np
 import pytest
+import scipy.sparse.linalg as spla
 import skfem as fe
 
 from flexure.fem import IsotropicMaterial, RigidRotation, solve_plate
@@ -45,7 +52,7 @@ def test_edges_are_scikit_fems_facets(mesh: fe.MeshTri) -> None:
 @pytest.mark.parametrize("mesh", _meshes(), ids=["jiggled", "tensor", "shuffled"])
 def test_closed_form_element_is_the_quadrature_element(mesh: fe.MeshTri) -> None:
     D, nu, alpha = 0.98, 0.3, 4.1e6
-    a = P.plate_element(mesh, D, nu, alpha)
+    a = P.plate_element(mesh, D, nu, alpha, condense=False)
     c = P._quadrature(mesh, D, nu, alpha, 4)
     assert (a.nw, a.nt) == (c.nw, c.nt)
     for x, y in ((a.K, c.K), (a.B, c.B)):
@@ -59,6 +66,30 @@ def test_closed_form_element_is_the_quadrature_element(mesh: fe.MeshTri) -> None
     for x, y in zip(a.at_vertices(w, tx, ty), c.at_vertices(w, tx, ty), strict=True):
         assert x.shape == y.shape == (mesh.nelements, 3)
         np.testing.assert_allclose(x, y, rtol=0, atol=1e-12 * np.abs(y).max())
+
+
+@pytest.mark.parametrize("mesh", _meshes(), ids=["jiggled", "tensor", "shuffled"])
+def test_condensed_element_is_the_schur_complement(mesh: fe.MeshTri) -> None:
+    D, nu, alpha = 0.98, 0.3, 4.1e6
+    full = P.plate_element(mesh, D, nu, alpha, condense=False)
+    cond = P.plate_element(mesh, D, nu, alpha)
+    n = full.nw + 2 * full.nt
+    nv = mesh.nvertices
+    bubbles = np.concatenate([full.nw + np.arange(nv, full.nt),
+                              full.nw + full.nt + np.arange(nv, full.nt)])
+    np.testing.assert_array_equal(np.sort(cond.condensed), bubbles)
+    kept = np.setdiff1d(np.arange(n), bubbles)
+    K = full.K.tocsc()
+    kbb = K[bubbles][:, bubbles].tocsc()
+    x = spla.spsolve(kbb, K[bubbles][:, kept].toarray())  # k_bb^-1 k_bc
+    schur = K[kept][:, kept].toarray() - K[kept][:, bubbles] @ x
+    scale = abs(full.K).max()
+    assert np.abs(cond.K[kept][:, kept].toarray() - schur).max() <= 1e-12 * scale
+    assert abs(cond.K[bubbles]).max() == 0 and abs(cond.K[:, bubbles]).max() == 0
+    b = full.B.tocsc()
+    shear = b[:, kept].toarray() - b[:, bubbles] @ x
+    assert np.abs(cond.B[:, kept].toarray() - shear).max() <= 1e-12 * abs(full.B).max()
+    assert abs(cond.B[:, bubbles]).max() == 0
 
 
 def _solve(mesh: fe.MeshTri) -> list[object]:

@@ -1167,14 +1167,35 @@ def test_the_idle_task_runs_only_while_the_worker_is_busy() -> None:
     calls: list[float] = []
     with _Background(True) as bg:
         bg.submit(time.sleep, 1.0)
-        assert bg.result(idle=lambda: calls.append(1.0)) is None
-    assert calls == [1.0]
+        assert bg.result(idle=lambda done: calls.append(done())) is None
+    assert calls == [False]
     with _Background(True) as bg:
         bg.submit(abs, -2)
         while not bg._call.done():  # done before it is asked for
             time.sleep(0.01)
-        assert bg.result(idle=lambda: calls.append(2.0)) == 2
-    assert calls == [1.0]
+        assert bg.result(idle=lambda done: calls.append(2.0)) == 2
+    assert calls == [False]
+
+
+def test_the_preload_stops_when_the_worker_has_ended(monkeypatch: pytest.MonkeyPatch
+                                                     ) -> None:
+    import sys
+
+    from flexure.reporting import _preload
+
+    names = ("flexure.reporting._markdown", "flexure.reporting._files")
+    monkeypatch.setattr(_preload, "WRITER_MODULES", names)
+    for name in names:
+        monkeypatch.delitem(sys.modules, name, raising=False)
+    asked: list[int] = []
+
+    def stop() -> bool:  # the worker ends while the first module is imported
+        asked.append(1)
+        return len(asked) > 1
+
+    _preload.preload_writers(stop)
+    assert names[0] in sys.modules and names[1] not in sys.modules
+    assert len(asked) == 2
 
 
 def test_a_writer_that_does_not_import_is_left_to_write_report(
