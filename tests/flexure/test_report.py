@@ -1177,6 +1177,40 @@ def test_the_idle_task_runs_only_while_the_worker_is_busy() -> None:
     assert calls == [False]
 
 
+def test_the_worker_starts_before_the_dynamics_are_imported(tmp_path: Path) -> None:
+    # The worker's fillet check needs none of the dynamics (SciPy's optimisers and
+    # interpolants among their imports): report() forks it first, and the CLI builds
+    # its ResonanceOptions without importing them.  A fresh interpreter; the forked
+    # worker writes which of them it inherited.
+    import subprocess
+    import sys
+
+    seen = tmp_path / "seen.txt"
+    code = f"""
+import sys
+import flexure
+from flexure.reporting import _report
+ropt = flexure.ResonanceOptions()
+HEAVY = ("flexure.dynamics._resonance", "flexure.studies._transmission", "scipy.interpolate")
+before = [m for m in HEAVY if m in sys.modules]
+assert not before, before
+worker = _report._worker_fillet_check
+def noted(design, options):
+    with open({str(seen)!r}, "w") as f:
+        f.write(repr(sorted(m for m in HEAVY if m in sys.modules)))
+    return worker(design, options)
+_report._worker_fillet_check = noted
+rep = flexure.report(flexure.bhushan_tomlin(), resonance_options=ropt,
+                     with_resonance=False, jobs=2)
+assert rep.fillet_check is not None
+assert "flexure.dynamics._resonance" in sys.modules  # imported here after the fork
+"""
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                         check=False)
+    assert out.returncode == 0, out.stderr
+    assert seen.read_text() == "[]"
+
+
 def test_the_preload_stops_when_the_worker_has_ended(monkeypatch: pytest.MonkeyPatch
                                                      ) -> None:
     import sys
