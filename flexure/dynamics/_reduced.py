@@ -463,17 +463,35 @@ def reduced_stroke(design: PivotDesign | None, params: StrokeParameters,
     DesignError
         Bad inputs, or the orbit left the spring's tabulated range.
     """
-    return _reduced_stroke(design, params, mounting, spring=spring, quasi_static=quasi_static,
-                           options=options, guess=guess)
+    out = _reduced_stroke(design, params, mounting, spring=spring, quasi_static=quasi_static,
+                          options=options, guess=guess)
+    assert isinstance(out, ReducedStroke)
+    return out
+
+
+@dataclass(frozen=True, eq=False)
+class _Orbit:
+    """What a sweep's next solve starts from, and the stroke amplitude: the part of a
+    :class:`ReducedStroke` a peak search needs (:func:`_reduced_stroke`'s ``orbit_only``).
+    ``angle`` (ms,) rad, ``orbit`` (ms, 3) m, ``tilt`` (ms, 2) rad, as there."""
+
+    angle: _F
+    orbit: _F
+    tilt: _F
+    points: int
+    stroke_amplitude: float
 
 
 def _reduced_stroke(design: PivotDesign | None, params: StrokeParameters,
                     mounting: str = "drive-normal", *, spring: PadSpring | None = None,
                     quasi_static: bool = False,
                     options: IntegrationOptions | None = None,
-                    guess: ReducedStroke | None = None,
-                    chord: _Chord | None = None) -> ReducedStroke:
-    """:func:`reduced_stroke`, its Newton solves starting from ``chord``'s Jacobian."""
+                    guess: ReducedStroke | _Orbit | None = None,
+                    chord: _Chord | None = None,
+                    orbit_only: bool = False) -> ReducedStroke | _Orbit:
+    """:func:`reduced_stroke`, its Newton solves starting from ``chord``'s Jacobian; with
+    ``orbit_only`` (and a ``guess``), only its :class:`_Orbit` (the same numbers: eq. (1)'s
+    steady state, the pad loads and the works are not computed)."""
     if not isinstance(params, StrokeParameters):
         raise DesignError(f"params must be StrokeParameters, got {params!r}", field="params")
     if not isinstance(quasi_static, bool):
@@ -482,8 +500,10 @@ def _reduced_stroke(design: PivotDesign | None, params: StrokeParameters,
     mounting_directions(mounting)  # validates
     opts = options or IntegrationOptions()
     p = params.resolved()
-    ideal = steady_state(p, opts)
+    ideal = None if orbit_only and guess is not None and spring is not None \
+        else steady_state(p, opts)
     if spring is None:
+        assert ideal is not None
         if not isinstance(design, PivotDesign):
             raise DesignError("give a PivotDesign or a PadSpring", field="design")
         from flexure.models._pad_spring import pad_spring
@@ -494,13 +514,14 @@ def _reduced_stroke(design: PivotDesign | None, params: StrokeParameters,
     sys = _System(p, spring, mounting, quasi_static)
     omega = sys.omega
     if guess is not None:
-        if not isinstance(guess, ReducedStroke):
+        if not isinstance(guess, (ReducedStroke, _Orbit)):
             raise DesignError(f"guess must be a ReducedStroke, got {guess!r}", field="guess")
         start = np.concatenate([guess.angle[:, None], guess.orbit, guess.tilt], axis=1)
         # at the guess's resolution: a neighbour's orbit needs about as many harmonics
         y = _resample(start / sys.scale, omega, max(FIRST_POINTS, guess.points))
     else:
         # start: eq. (1)'s orbit with the parasitic coordinates on the drift path
+        assert ideal is not None
         theta = FourierOrbit(omega, ideal.angle).resampled(FIRST_POINTS).samples
         w0 = spring.evaluate(theta)[0]
         y = np.concatenate([theta[:, None], w0 / sys.scale[1:]], axis=1)
@@ -532,6 +553,9 @@ def _reduced_stroke(design: PivotDesign | None, params: StrokeParameters,
     ms = opts.samples
     grid = np.stack([FourierOrbit(omega, y[:, a]).grid(ms, 0)[0] for a in range(6)], axis=1)
     q = grid * sys.scale
+    if orbit_only:
+        return _Orbit(q[:, 0].copy(), q[:, 1:4].copy(), q[:, 4:6].copy(), int(y.shape[0]), amp)
+    assert ideal is not None
     th_d = FourierOrbit(omega, y[:, 0]).grid(ms, 2)
     samples = [FourierOrbit(omega, y[:, a]).grid(ms, 2) for a in range(6)]
     ys, yds, ydds = (np.stack([f[i] for f in samples], axis=1) * omega**i for i in range(3))
@@ -694,9 +718,10 @@ def reduced_frequency_response(spring: PadSpring, params: StrokeParameters,
     sols: list[ReducedStroke] = []
     chord = _Chord()  # each solve starts from its neighbour's orbit and Jacobian
     for fi in f:
-        sols.append(_reduced_stroke(None, base.with_frequency(float(fi)), mounting,
-                                    spring=spring, options=opts,
-                                    guess=sols[-1] if sols else None, chord=chord))
+        sol = _reduced_stroke(None, base.with_frequency(float(fi)), mounting, spring=spring,
+                              options=opts, guess=sols[-1] if sols else None, chord=chord)
+        assert isinstance(sol, ReducedStroke)
+        sols.append(sol)
     amp = np.array([s.stroke_amplitude for s in sols])
     ideal = np.array([s.ideal_pivot_amplitude for s in sols])
 
@@ -709,11 +734,12 @@ def reduced_frequency_response(spring: PadSpring, params: StrokeParameters,
                               options={"xatol": xtol})
         return float(res.x), float(-res.fun)
 
-    nearest = {"sol": sols[int(np.argmax(amp))]}
+    nearest: dict[str, ReducedStroke | _Orbit] = {"sol": sols[int(np.argmax(amp))]}
 
-    def rom(fr: float) -> float:
+    def rom(fr: float) -> float:  # only the amplitude and the next start are needed
         s = _reduced_stroke(None, base.with_frequency(float(fr)), mounting, spring=spring,
-                            options=opts, guess=nearest["sol"], chord=chord)
+                            options=opts, guess=nearest["sol"], chord=chord,
+                            orbit_only=True)
         nearest["sol"] = s
         return -s.stroke_amplitude
 

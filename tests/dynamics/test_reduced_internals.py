@@ -1,4 +1,5 @@
-"""The pad spring's interpolant and the reduced model's collocation Jacobian.
+"""The pad spring's interpolant, the reduced model's collocation Jacobian, and its
+sweeps' warm starts.
 
 References: (1) the tables the interpolant is built on (a polynomial through the
 Chebyshev–Lobatto nodes reproduces its nodes) and NumPy's own Chebyshev series
@@ -6,7 +7,8 @@ Chebyshev–Lobatto nodes reproduces its nodes) and NumPy's own Chebyshev series
 independent summation of the same series); (2) central differences of the whole
 collocation residual, unknown by unknown, against the Jacobian that
 ``flexure.dynamics._reduced._jacobian`` assembles from pointwise partials with the
-θ-only terms evaluated once per distinct angle.
+θ-only terms evaluated once per distinct angle; (3) each frequency of a sweep solved
+alone from eq. (1)'s orbit.
 """
 
 from __future__ import annotations
@@ -89,3 +91,28 @@ def test_collocation_jacobian_matches_central_differences(mounting: str) -> None
         e[j] = h
         fd[:, j] = (res(flat + e) - res(flat - e)) / (2 * h)
     assert np.abs(jac - fd).max() <= 1e-6 * np.abs(fd).max()
+
+
+def test_a_sweeps_warm_solves_are_the_cold_solves() -> None:
+    """A frequency sweep starts each solve from its neighbour's orbit, at its number of
+    points, with its last Jacobian, and its peak search keeps only the orbit and the
+    amplitude: the reference is each frequency solved alone from eq. (1)'s orbit
+    (:func:`reduced_stroke` without a guess).  The amplitudes agree to the orbit's
+    resolution tolerance (``RESOLUTION_TOL``, 1e-6: a warm solve may stop at the
+    neighbour's 128 points where a cold one is resolved with 64), the peak's amplitude too
+    (measured: 5e-13 at the sweep's frequencies, 4e-12 at the peak, all at 64 points)."""
+    from flexure.dynamics import reduced_frequency_response, reduced_stroke
+    from flexure.dynamics._reduced import RESOLUTION_TOL
+
+    s = _spring()
+    base = StrokeParameters(stiffness=2e-5, extra_inertia=3e-13).resolved()
+    f0 = base.drive_frequency
+    fr = reduced_frequency_response(s, base, np.linspace(0.85, 1.15, 7) * f0, xtol=1e-3)
+    for f, warm in zip(fr.frequencies, fr.solutions, strict=True):
+        cold = reduced_stroke(None, base.with_frequency(float(f)), spring=s)
+        assert warm.stroke_amplitude == pytest.approx(cold.stroke_amplitude,
+                                                      rel=RESOLUTION_TOL, abs=0.0)
+    cold = reduced_stroke(None, base.with_frequency(fr.peak_frequency), spring=s)
+    assert fr.peak_amplitude == pytest.approx(cold.stroke_amplitude, rel=RESOLUTION_TOL,
+                                              abs=0.0)
+    assert fr.peak_amplitude >= np.max(fr.stroke_amplitude)
