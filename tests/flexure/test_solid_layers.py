@@ -151,6 +151,7 @@ def fillet_peak(layers: int, grading: float, fillet_mesh_size: float = 2.5e-6) -
 
 
 @pytest.mark.slow
+@pytest.mark.usefixtures("machine_memory")
 def test_graded_layers_converge_faster_at_the_fillets() -> None:
     # Where plain bending is exact on any layering, the 3D stress at a fillet whose
     # radius (20 um) is comparable to the thickness (38 um) is not: with the fillets

@@ -95,6 +95,7 @@ def test_a_study_that_cannot_fit_is_refused_before_the_analysis(monkeypatch) -> 
 
 
 @pytest.mark.slow
+@pytest.mark.usefixtures("machine_memory")
 def test_solid_study_band_holds_the_next_finer_level(study) -> None:
     # Prediction check: the band of levels (20 um, 1 layer), (10, 2), (5, 4) must hold
     # the peak of the next level at the same ratio, fillet elements 2.5 um with 8 layers

@@ -39,6 +39,7 @@ def test_submodel_on_the_global_mesh_reproduces_the_global_field() -> None:
 
 
 @pytest.mark.slow
+@pytest.mark.usefixtures("machine_memory")
 def test_refined_submodel_matches_the_fully_refined_solid() -> None:
     # Reference: the whole bending leaf with its fillets meshed at 2.5 um and 8 layers
     # (655k DOF).  The submodel of its peak fillet (disc of 100 um, 2.5 um, 8 layers,
@@ -55,6 +56,7 @@ def test_refined_submodel_matches_the_fully_refined_solid() -> None:
 
 
 @pytest.mark.slow
+@pytest.mark.usefixtures("machine_memory")
 def test_paper_pivot_submodel_matches_the_refined_solid() -> None:
     # Reference: the paper's whole pivot (one branch) with its fillets meshed at 5 um
     # and 2 layers (772k DOF, ~7 GB, ~1 min).  Submodels with the same 2D mesh and
