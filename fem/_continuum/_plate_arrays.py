@@ -52,8 +52,8 @@ _BUBBLE_GRAD = 27.0**2 / 180.0  # int grad b (x) grad b = this |T| sum_i g_i (x)
 #: Opposite vertex of each local edge (0, 1), (1, 2), (0, 2).
 _OPPOSITE = (2, 0, 1)
 #: Local unknowns of each triangle's bubble (theta_x, theta_y), and the others.
-_BUBBLE = [6, 10]
-_KEPT = [0, 1, 2, 3, 4, 5, 7, 8, 9]
+_BUBBLE = np.array([6, 10])
+_KEPT = np.array([0, 1, 2, 3, 4, 5, 7, 8, 9])
 
 
 def edges(t: np.ndarray, nvertices: int) -> tuple[np.ndarray, np.ndarray]:
@@ -199,14 +199,15 @@ def condense_bubbles(a: PlateArrays) -> tuple[np.ndarray, np.ndarray, np.ndarray
         ``gamma_e = shear[e] @ u[dofs[e]]`` with the bubbles condensed.
     """
     k = a.stiffness
-    kbb = k[:, _BUBBLE][:, :, _BUBBLE]  # (ne, 2, 2), positive definite
-    kbc = k[:, _BUBBLE][:, :, _KEPT]  # (ne, 2, 9)
+    rows = k[:, _BUBBLE]  # (ne, 2, 11): the bubbles' rows, taken once
+    kbb = rows[:, :, _BUBBLE]  # (ne, 2, 2), positive definite
+    kbc = rows[:, :, _KEPT]  # (ne, 2, 9)
     det = kbb[:, 0, 0] * kbb[:, 1, 1] - kbb[:, 0, 1] * kbb[:, 1, 0]
     inv = np.empty_like(kbb)
     inv[:, 0, 0], inv[:, 1, 1] = kbb[:, 1, 1] / det, kbb[:, 0, 0] / det
     inv[:, 0, 1], inv[:, 1, 0] = -kbb[:, 0, 1] / det, -kbb[:, 1, 0] / det
     x = np.matmul(inv, kbc)
-    kc = k[:, _KEPT][:, :, _KEPT] - np.matmul(np.transpose(kbc, (0, 2, 1)), x)
+    kc = k[:, _KEPT[:, None], _KEPT] - np.matmul(np.transpose(kbc, (0, 2, 1)), x)
     kc = 0.5 * (kc + np.transpose(kc, (0, 2, 1)))
     sc = a.shear[:, :, _KEPT] - np.matmul(a.shear[:, :, _BUBBLE], x)
     return a.dofs[:, _KEPT], kc, sc

@@ -1,9 +1,9 @@
 """The modules a report is written with, imported ahead of time.
 
 :func:`flexure.report` imports them while it waits for its worker process (the plate
-fillet check, the longer half of a default report): matplotlib and ezdxf then cost no
-time when :func:`flexure.write_report` draws and exports, here and in the process it
-forks to draw half of the pictures, which inherits them.
+fillet check), for as long as it waits: those imported then cost no time when
+:func:`flexure.write_report` draws and exports, here and in the process it forks to draw
+half of the pictures, which inherits them.
 """
 
 from __future__ import annotations

@@ -751,7 +751,7 @@ def report(design: PivotDesign, model: ModelOptions | None = None,
     plate_check = (fillet_check and (model is None or isinstance(model, BeamModelOptions))
                    and design.fillet_radius > 0)
     with _Background(jobs > 1 and plate_check and not compare) as background:
-        # the worker starts first: its fillet check is the longer half
+        # the worker starts first: its fillet check needs nothing this process computes
         background.submit(_worker_fillet_check, design, check_opt)
         # The dynamics and the studies (SciPy's optimisers and interpolants among their
         # imports) are imported after the fork: the worker, which does not need them,
