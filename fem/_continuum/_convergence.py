@@ -17,7 +17,6 @@ from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.optimize import brentq
 
 from flexure.fem._errors import ConvergenceError, ModelError
 
@@ -66,6 +65,8 @@ def _order(h: np.ndarray, f: np.ndarray) -> float:
 
     def g(p: float) -> float:
         return (h[0] ** p - h[1] ** p) / (h[1] ** p - h[2] ** p) - ratio
+
+    from scipy.optimize import brentq  # here: SciPy's optimisers take 0.2 s to import
 
     return float(brentq(g, 1e-3, 20.0))
 
@@ -242,6 +243,8 @@ def _observed_order(h: np.ndarray, e21: float, e32: float) -> float | None:
     lo, hi = 1e-6, 50.0
     if g(lo) * g(hi) > 0:
         return None
+    from scipy.optimize import brentq
+
     return float(brentq(g, lo, hi, xtol=1e-12))
 
 

@@ -38,9 +38,8 @@ _EXPORTS = {
     "flexure.fem._frame._dynamics": ("FrameModes", "frame_condensed_stiffness", "frame_modes"),
     "flexure.fem._frame._linear": ("FrameResult", "solve_frame"),
     "flexure.fem._frame._model": ("FrameLoadCase", "FrameModel", "FramePointMass"),
-    "flexure.fem._frame._nonlinear": (
-        "FrameNewtonOptions", "FramePath", "FrameState", "solve_frame_nonlinear"
-    ),
+    "flexure.fem._frame._newton_options": ("FrameNewtonOptions",),
+    "flexure.fem._frame._nonlinear": ("FramePath", "FrameState", "solve_frame_nonlinear"),
     "flexure.fem._frame._rotations": (
         "rotation_matrix as rotvec_to_matrix", "rotation_vector as matrix_to_rotvec"
     ),
@@ -59,12 +58,8 @@ if TYPE_CHECKING:
     from flexure.fem._frame._dynamics import FrameModes, frame_condensed_stiffness, frame_modes
     from flexure.fem._frame._linear import FrameResult, solve_frame
     from flexure.fem._frame._model import FrameLoadCase, FrameModel, FramePointMass
-    from flexure.fem._frame._nonlinear import (
-        FrameNewtonOptions,
-        FramePath,
-        FrameState,
-        solve_frame_nonlinear,
-    )
+    from flexure.fem._frame._newton_options import FrameNewtonOptions
+    from flexure.fem._frame._nonlinear import FramePath, FrameState, solve_frame_nonlinear
     from flexure.fem._frame._rotations import rotation_matrix as rotvec_to_matrix
     from flexure.fem._frame._rotations import rotation_vector as matrix_to_rotvec
     from flexure.fem._frame._sections import (

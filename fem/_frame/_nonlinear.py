@@ -27,7 +27,7 @@ from __future__ import annotations
 
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
-from typing import Any, Literal
+from typing import Any
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -42,6 +42,7 @@ from flexure.fem._frame._corotational import (
     corotational,
 )
 from flexure.fem._frame._model import FrameLoadCase, FrameModel
+from flexure.fem._frame._newton_options import FrameNewtonOptions
 from flexure.fem._frame._rotations import rotation_matrix, rotation_vector
 from flexure.fem._interrupts import interrupts_deferred
 
@@ -49,40 +50,6 @@ __all__ = ["FrameNewtonOptions", "FramePath", "FrameState", "load_compiled",
            "solve_frame_nonlinear"]
 
 _F = NDArray[np.float64]
-
-
-@dataclass(frozen=True)
-class FrameNewtonOptions:
-    """Newton-Raphson and step-control settings.
-
-    Parameters
-    ----------
-    force_tol : float
-        Relative residual tolerance (see module docstring).
-    disp_tol : float
-        Tolerance on the Newton correction from the accepted state, translations relative
-        to the model size, rotations in rad.
-    max_iterations : int
-        Newton iterations per (sub)step before the step is cut.
-    min_step : float
-        Smallest load-factor increment tried before giving up.
-    predictor : {"secant", "tangent", "none"}
-        Starting guess of each increment: ``"tangent"`` (default) solves with the converged
-        tangent and the prescribed increments, then places the translations by the finite
-        rotations of the element chords (without it, each chord turned by ``w`` is stretched
-        by ``|w|^2/2``: on axially stiff flexure networks with rigid bodies, Newton from that
-        guess diverges at 10 deg steps; with it, 60 deg take one step of a few iterations);
-        ``"secant"`` repeats the previous converged increment of each node, turned by that
-        node's rotation increment (exact for rigid rotation about a fixed axis; linearised
-        tangent for the first increment; in practice it needs more iterations on flexure
-        networks); ``"none"`` moves only the prescribed DOFs.
-    """
-
-    force_tol: float = 1e-9
-    disp_tol: float = 1e-9
-    max_iterations: int = 25
-    min_step: float = 1e-6
-    predictor: Literal["secant", "tangent", "none"] = "tangent"
 
 
 @dataclass(frozen=True, eq=False)

@@ -73,6 +73,7 @@ from flexure.dynamics._curve import TorqueCurve
 from flexure.dynamics._harmonic import FourierOrbit, _fourier_matrices
 from flexure.dynamics._loads import mounting_directions
 from flexure.dynamics._options import IntegrationOptions
+from flexure.dynamics._peak_search import refine_maximum
 from flexure.dynamics._shooting import steady_state
 from flexure.dynamics._stroke import StrokeParameters
 from flexure.fem import ConvergenceError
@@ -667,7 +668,7 @@ class ReducedFrequencyResponse:
         Reduced model and eq. (1) at each frequency.
     peak_wander : (k,) float, m
     peak_frequency, peak_amplitude : float, Hz and rad
-        Maximum of the reduced model's stroke (Brent's bounded search between the grid
+        Maximum of the reduced model's stroke (Brent's method between the grid
         neighbours of the largest sample, to ``xtol`` Hz).
     ideal_peak_frequency, ideal_peak_amplitude : float, Hz and rad
         The same for eq. (1).
@@ -695,19 +696,17 @@ def reduced_frequency_response(spring: PadSpring, params: StrokeParameters,
     """Sweep the drive frequency (b held, as :meth:`StrokeParameters.with_frequency`).
 
     Each solve starts from its neighbour's orbit; the peaks of the reduced model and of
-    eq. (1) are refined by Brent's bounded search (``scipy.optimize.minimize_scalar``)
-    between the neighbours of the largest sample.  ``frequencies`` (k >= 3, Hz) must be
-    increasing and the peak must lie inside them.
+    eq. (1) are refined by Brent's method between the neighbours of the largest sample,
+    started on those three samples (:func:`._peak_search.refine_maximum`), to ``xtol``.
+    ``frequencies`` (k >= 3, Hz) must be increasing and the peak must lie inside them.
 
     Raises
     ------
     DesignError
         Bad frequencies, or the largest stroke at an end of the sweep.
     fem.ConvergenceError
-        A steady state failed.
+        A steady state failed, or a peak's search did not converge.
     """
-    from scipy.optimize import minimize_scalar
-
     f = np.asarray(frequencies, dtype=float)
     if f.ndim != 1 or f.size < 3 or not np.all(np.isfinite(f)) or np.any(f <= 0) \
             or np.any(np.diff(f) <= 0):
@@ -730,9 +729,12 @@ def reduced_frequency_response(spring: PadSpring, params: StrokeParameters,
         if i in (0, f.size - 1):
             raise DesignError("the largest stroke lies at an end of the sweep: widen it",
                               field="frequencies")
-        res = minimize_scalar(solve, bounds=(f[i - 1], f[i + 1]), method="bounded",
-                              options={"xatol": xtol})
-        return float(res.x), float(-res.fun)
+        try:
+            x, y, _ = refine_maximum(solve, f, values, i, xtol)
+        except ValueError as exc:  # a curve that is not smooth there: no peak is given
+            raise ConvergenceError(f"the resonance peak between {f[i - 1]:.6g} and "
+                                   f"{f[i + 1]:.6g} Hz: {exc}") from exc
+        return x, y
 
     nearest: dict[str, ReducedStroke | _Orbit] = {"sol": sols[int(np.argmax(amp))]}
 
@@ -741,10 +743,10 @@ def reduced_frequency_response(spring: PadSpring, params: StrokeParameters,
                             options=opts, guess=nearest["sol"], chord=chord,
                             orbit_only=True)
         nearest["sol"] = s
-        return -s.stroke_amplitude
+        return s.stroke_amplitude
 
     def eq1(fr: float) -> float:
-        return -steady_state(base.with_frequency(float(fr)), opts).amplitude
+        return steady_state(base.with_frequency(float(fr)), opts).amplitude
 
     pf, pa = refine(amp, rom)
     qf, qa = refine(ideal, eq1)

@@ -10,11 +10,13 @@ free output pad, to measure the axis drift and the pure-torque stiffness.
 from __future__ import annotations
 
 import math
+from dataclasses import replace
 
 import numpy as np
 from numpy.typing import NDArray
 
 from flexure import fem
+from flexure._errors import DesignError
 from flexure._progress import Progress, notify
 from flexure.design._layout import Layout, layout
 from flexure.design._pivots import PivotDesign
@@ -22,7 +24,7 @@ from flexure.models._beam_model import BeamModel, build_beam_model, in_plane_nor
 from flexure.models._options import AnalysisOptions, BeamModelOptions
 from flexure.models._results import PivotAnalysis, StressField, StrokeCurve
 
-__all__ = ["analyze_beam"]
+__all__ = ["analyze_beam", "beam_peak_stress"]
 
 
 def _axis_frame(axis: NDArray[np.float64]) -> NDArray[np.float64]:
@@ -240,3 +242,51 @@ def analyze_beam(design: PivotDesign, options: AnalysisOptions | None = None,
         details=details,
         not_computed=not_computed,
     )
+
+
+#: Newton tolerances of :func:`beam_peak_stress`'s one increment: its peak then agrees
+#: with :func:`analyze_beam`'s 12-step path to 1e-13 on the paper's pivot (4 and 16
+#: elements per beam; 6e-11 at the default 1e-9).
+PEAK_TOLERANCE = 1e-11
+
+
+def beam_peak_stress(design: PivotDesign, angle: float,
+                     model_options: BeamModelOptions | None = None,
+                     options: AnalysisOptions | None = None) -> float:
+    """Peak von Mises stress, Pa, of the beam network with its output pad turned to
+    ``angle`` about the axis (the stroke of :func:`analyze_beam`, no other load).
+
+    Solved in one increment from the unloaded state (Newton halves it if it does not
+    converge) to tolerances :data:`PEAK_TOLERANCE`: the equilibrium :func:`analyze_beam`
+    reaches at that angle along its ``n_steps`` increments, in a fifth of its time
+    (it also computes the curve, the stiffnesses and the stresses at every step).  The
+    report takes its beam network's discretisation levels so, at the angle of the
+    analysis's peak.
+
+    Parameters
+    ----------
+    design : PivotDesign
+    angle : float, rad
+    model_options : BeamModelOptions, optional
+    options : AnalysisOptions, optional
+        Its ``stress_stations``, ``resonant_arm`` (the model's mass node) and ``newton``
+        (with the tolerances above).
+
+    Raises
+    ------
+    fem.ConvergenceError
+        The increment did not converge.
+    """
+    opt = options or AnalysisOptions()
+    if not (isinstance(angle, (int, float)) and not isinstance(angle, bool)
+            and math.isfinite(angle)):
+        raise DesignError(f"angle = {angle!r} must be a finite number of rad", field="angle")
+    bm = build_beam_model(design, model_options or BeamModelOptions(),
+                          mass_arm=opt.resonant_arm)
+    rot = np.concatenate([np.zeros(3), bm.axis_direction]) * float(angle)
+    loads = bm.clamped_loads(prescribed={bm.output_node: rot})
+    newton = replace(opt.newton, force_tol=min(opt.newton.force_tol, PEAK_TOLERANCE),
+                     disp_tol=min(opt.newton.disp_tol, PEAK_TOLERANCE))
+    state = fem.solve_frame_nonlinear(bm.model, loads, [1.0], options=newton).final
+    return float(fem.frame_stresses(bm.model, state, opt.stress_stations).peak_value)
+

@@ -105,12 +105,21 @@ class PivotMesh:
 
 
 def _vertex_graph_components(tri: NDArray[np.int64], n_points: int) -> tuple[int, NDArray[Any]]:
-    """Connected components of triangles linked through shared vertices."""
+    """Connected components of triangles linked through shared vertices: ``(count, (e,)
+    label)``, labelled 0, 1, ... in the order of each component's first triangle.
+
+    The weak components of the graph from each triangle to its three vertices (nodes
+    0..e-1 the triangles, then the vertices): the same labels as the components of the
+    triangles' adjacency ``I I^T`` (``I`` the triangle-vertex incidence), for a quarter
+    of the work."""
     e = len(tri)
+    n = e + n_points
     rows = np.repeat(np.arange(e), 3)
-    inc = sp.csr_matrix((np.ones(3 * e), (rows, tri.ravel())), shape=(e, n_points))
-    adj = (inc @ inc.T).tocsr()
-    return connected_components(adj, directed=False)
+    graph = sp.csr_matrix((np.ones(3 * e, dtype=np.int8), (rows, tri.ravel() + e)),
+                          shape=(n, n))
+    _, label = connected_components(graph, directed=True, connection="weak")
+    label = label[:e]  # the triangles come first: their components are numbered first
+    return (int(label.max()) + 1 if e else 0), label
 
 
 def _submesh(full: geometry.TriMesh2D, keep: NDArray[np.bool_]) -> geometry.TriMesh2D:

@@ -1,10 +1,13 @@
-"""One entry point for the three models: ``analyze(design, model_options)``."""
+"""One entry point for the three models: ``analyze(design, model_options)``.
+
+Each model is imported when it is first asked for: a process that runs only the beam
+network (the report's main half) does not import the meshing and the plate, and one that
+runs only the plate (the report's worker) does not import the frame solver."""
 
 from __future__ import annotations
 
 from flexure._progress import Progress
 from flexure.design._pivots import PivotDesign
-from flexure.models._beam import analyze_beam
 from flexure.models._options import (
     AnalysisOptions,
     BeamModelOptions,
@@ -13,10 +16,7 @@ from flexure.models._options import (
     PlateModelOptions,
     SolidModelOptions,
 )
-from flexure.models._plate import analyze_plate
-from flexure.models._resources import check_model_resources
 from flexure.models._results import PivotAnalysis
-from flexure.models._solid import analyze_solid
 
 __all__ = ["analyze"]
 
@@ -53,11 +53,19 @@ def analyze(design: PivotDesign, model: ModelOptions | None = None,
     """
     chosen = model or BeamModelOptions()
     if isinstance(chosen, ContinuumModelOptions):  # before any work or progress line
+        from flexure.models._resources import check_model_resources
+
         check_model_resources(design, chosen)
     if isinstance(chosen, BeamModelOptions):
+        from flexure.models._beam import analyze_beam
+
         return analyze_beam(design, options, chosen, progress=progress)
     if isinstance(chosen, PlateModelOptions):
+        from flexure.models._plate import analyze_plate
+
         return analyze_plate(design, options, chosen, progress=progress)
     if isinstance(chosen, SolidModelOptions):
+        from flexure.models._solid import analyze_solid
+
         return analyze_solid(design, options, chosen, progress=progress)
     raise TypeError(f"unknown model options {chosen!r}")

@@ -29,8 +29,8 @@ import os
 from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
+from typing import TYPE_CHECKING
 
-import meshio
 import numpy as np
 from numpy.typing import NDArray
 from scipy.spatial import cKDTree
@@ -39,6 +39,9 @@ from flexure import fem, geometry
 from flexure._errors import DesignError
 from flexure.models._continuum import FieldSource, PivotMesh, field_source
 from flexure.models._results import PivotAnalysis
+
+if TYPE_CHECKING:
+    import meshio
 
 __all__ = ["has_pivot_fields", "pivot_fields", "write_pivot_fields"]
 
@@ -328,6 +331,8 @@ def pivot_fields(analysis: PivotAnalysis) -> meshio.Mesh:
         cell_data["mirrored_copy"].append(copy.astype(np.int32))
         for key, value in geometry.region_arrays(region, names).items():
             cell_data.setdefault(key, []).append(value)
+    import meshio
+
     return meshio.Mesh(pts, [(ctype, cells) for ctype, cells, _, _ in blocks],
                        point_data=data, cell_data=cell_data)
 
@@ -376,6 +381,8 @@ def write_pivot_fields(analysis: PivotAnalysis, path: str | os.PathLike[str]) ->
     if target.suffix.lower() != ".vtu":
         raise DesignError(f"{str(target)!r}: the pivot field file is written as .vtu")
     mesh = pivot_fields(analysis)
+    import meshio
+
     with geometry.atomic_path(target) as tmp:
         meshio.vtu.write(str(tmp), mesh, binary=True)
     return target

@@ -35,6 +35,7 @@ import numpy as np
 from numpy.polynomial import chebyshev as cheb
 from numpy.typing import ArrayLike, NDArray
 
+from flexure import fem
 from flexure._errors import DesignError
 from flexure._validate import check_int
 from flexure.design._pivots import PivotDesign
@@ -183,6 +184,18 @@ class PadSpring:
         return float(np.max(np.abs(r * w))) / den if den > 0 else float(np.max(np.abs(r * w)))
 
 
+#: Every table angle in one increment (Newton halves one that does not converge), to
+#: tolerances 1e-12 instead of 1e-9: from one increment the default tolerances leave the
+#: drift 1e-6 of its largest value from the converged table, these 9e-11, as close as
+#: 15-degree increments at the default tolerances come (6e-11), in 0.4 x their time
+#: (the paper's pivot to 90 deg; bench/RESULTS.md, "Session 18").
+_TABLE_OPTIONS = OperatingCheckOptions(
+    phases=None, unloaded=False, max_step=math.pi / 2,
+    newton=fem.FrameNewtonOptions(force_tol=1e-12, disp_tol=1e-12))
+#: Where those do not converge (a residual floor above them): 15-degree increments.
+_FALLBACK_OPTIONS = OperatingCheckOptions(phases=None, unloaded=False)
+
+
 def pad_spring(design: PivotDesign, max_angle: float = math.radians(70.0), points: int = 13,
                *, model_options: BeamModelOptions | None = None) -> PadSpring:
     """Tabulate the output pad's spring of ``design`` along the free rotation path.
@@ -217,9 +230,12 @@ def pad_spring(design: PivotDesign, max_angle: float = math.radians(70.0), point
     angles = float(max_angle) * np.cos(np.pi * np.arange(points) / (points - 1))
     angles[np.abs(angles) < 1e-15 * max_angle] = 0.0
     zero = np.zeros((points, 3))
-    res = operating_response(design, angles, zero, zero,
-                             options=OperatingCheckOptions(phases=None, unloaded=False),
-                             model_options=mopt)
+    try:
+        res = operating_response(design, angles, zero, zero, options=_TABLE_OPTIONS,
+                                 model_options=mopt)
+    except fem.ConvergenceError:
+        res = operating_response(design, angles, zero, zero, options=_FALLBACK_OPTIONS,
+                                 model_options=mopt)
     drift = np.concatenate([res.pad_displacement, res.pad_rotation[:, 1:]], axis=1)
     s = 0.5 * (res.pad_stiffness + np.transpose(res.pad_stiffness, (0, 2, 1)))
     return PadSpring(angles=angles, torque=res.axis_torque.copy(), drift=drift, stiffness=s,

@@ -774,15 +774,20 @@ def report(design: PivotDesign, model: ModelOptions | None = None,
         from flexure.models._options import PlateModelOptions
 
         # The beam network's own peak, with its discretisation (half and twice the
-        # elements per beam along the same path), and the pure torque's beam curve the
-        # operating stress scales by: while the worker, if any, runs the fillet check.
+        # elements per beam, at the angle of the analysis's peak), and the pure torque's
+        # beam curve the operating stress scales by: while the worker, if any, runs the
+        # fillet check.
         beam_levels: tuple[tuple[int, float], ...] = ()
         if analysis.model == "beam":
+            from flexure.models._beam import beam_peak_stress
+
             bm = model if isinstance(model, BeamModelOptions) else BeamModelOptions()
             e0 = bm.elements_per_beam
+            curve = analysis.curve
+            at = float(curve.angles[int(np.argmax(curve.peak_von_mises))])
             beam_levels = tuple(
                 (e, analysis.peak_von_mises if e == e0 else
-                 analyze(design, replace(bm, elements_per_beam=e), check_opt).peak_von_mises)
+                 beam_peak_stress(design, at, replace(bm, elements_per_beam=e), check_opt))
                 for e in sorted({max(1, e0 // 2), e0, 2 * e0}))
         torque_curve = None
         if transmission is not None and plate_check:

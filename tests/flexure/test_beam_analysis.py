@@ -202,3 +202,25 @@ def test_leaf_margins_follow_material() -> None:
     assert r.fatigue_safety_factor == pytest.approx(m.fatigue_strength / r.peak_von_mises)
     soft = dataclasses.replace(d, material=flexure.steel_301("annealed"))
     assert flexure.analyze(soft, options=FAST).fatigue_safety_factor is None
+
+
+@pytest.mark.parametrize("elements", [4, 16])
+def test_beam_peak_stress_is_the_paths_peak(elements: int) -> None:
+    """One increment to the stroke's end (the report's beam discretisation levels) reaches
+    the equilibrium that analyze_beam's 12-step path reaches: the same peak von Mises to
+    1e-9 (measured 1e-13), on the paper's pivot, whose peak lies at the end of its path."""
+    from flexure.models import BeamModelOptions
+    from flexure.models._beam import beam_peak_stress
+
+    design = flexure.bhushan_tomlin()
+    model = BeamModelOptions(elements_per_beam=elements)
+    options = flexure.AnalysisOptions(drift=False, n_modes=0)
+    path = flexure.analyze(design, model, options)
+    assert int(np.argmax(path.curve.peak_von_mises)) == options.n_steps
+    peak = beam_peak_stress(design, options.max_rotation, model, options)
+    assert peak == pytest.approx(path.peak_von_mises, rel=1e-9, abs=0.0)
+    half = beam_peak_stress(design, 0.5 * options.max_rotation, model, options)
+    assert half == pytest.approx(path.curve.peak_von_mises[options.n_steps // 2], rel=1e-9,
+                                 abs=0.0)
+    with pytest.raises(flexure.DesignError, match="angle"):
+        beam_peak_stress(design, math.nan, model, options)

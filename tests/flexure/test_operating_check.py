@@ -12,10 +12,12 @@ F (L³/3 + a L² + a² L) / (E I), slope F (L²/2 + a L) / (E I), axial F L / (E
 from __future__ import annotations
 
 import math
+from dataclasses import replace
 
 import numpy as np
 import pytest
 
+import flexure
 from flexure import DesignError, fem
 from flexure.design import preset
 from flexure.models import (
@@ -173,3 +175,60 @@ def test_phase_selection_and_validation(paper_pivot):
     with pytest.raises(DesignError) as exc:
         operating_response(paper_pivot, angle, zero[:3], zero)
     assert exc.value.field == "angle"
+
+
+def _reference_table(design, angles):  # type: ignore[no-untyped-def]
+    """The pad spring's table solved the long way: 15-degree increments to tolerances
+    1e-13, the converged reference of the table's one-increment solves."""
+    from flexure.models._operating import OperatingCheckOptions, operating_response
+    from flexure.models._options import BeamModelOptions
+
+    zero = np.zeros((len(angles), 3))
+    tight = fem.FrameNewtonOptions(force_tol=1e-13, disp_tol=1e-13)
+    r = operating_response(design, angles, zero, zero,
+                           options=OperatingCheckOptions(phases=None, unloaded=False,
+                                                         newton=tight),
+                           model_options=BeamModelOptions(elements_per_beam=4))
+    return r.axis_torque, np.concatenate([r.pad_displacement, r.pad_rotation[:, 1:]], axis=1)
+
+
+def test_the_pad_spring_table_is_the_converged_path() -> None:
+    """pad_spring solves each angle in one increment to tighter tolerances: its torque and
+    drift (axis wander and tilts, a small quantity that the default tolerances from one
+    increment leave 1e-6 of its largest value off) agree with the path solved in 15-degree
+    increments to 1e-13 within 1e-9 of their largest values (measured 7e-12 and 9e-11 on
+    the paper's pivot at 90 deg)."""
+    from flexure.models import pad_spring
+
+    design = flexure.bhushan_tomlin()
+    spring = pad_spring(design, math.radians(90.0))
+    torque, drift = _reference_table(design, spring.angles)
+    assert np.max(np.abs(spring.torque - torque)) <= 1e-9 * np.max(np.abs(torque))
+    assert np.max(np.abs(spring.drift - drift)) <= 1e-9 * np.max(np.abs(drift))
+
+
+def test_the_pad_spring_falls_back_to_increments(monkeypatch: pytest.MonkeyPatch) -> None:
+    """Where the one-increment solves do not converge (here: one Newton iteration
+    allowed, no step small enough), the table is solved in 15-degree increments at the
+    default tolerances instead, and still agrees with the converged path (within 1e-6 of
+    the drift's largest value)."""
+    from flexure.models import _pad_spring
+
+    starved = replace(_pad_spring._TABLE_OPTIONS,
+                      newton=fem.FrameNewtonOptions(force_tol=1e-12, disp_tol=1e-12,
+                                                    max_iterations=1, min_step=0.5))
+    monkeypatch.setattr(_pad_spring, "_TABLE_OPTIONS", starved)
+    steps: list[float] = []
+    solve = _pad_spring.operating_response
+
+    def recorded(*args, **kwargs):  # type: ignore[no-untyped-def]
+        steps.append(kwargs["options"].max_step)
+        return solve(*args, **kwargs)
+
+    monkeypatch.setattr(_pad_spring, "operating_response", recorded)
+    design = flexure.bhushan_tomlin()
+    spring = _pad_spring.pad_spring(design, math.radians(40.0), points=5)
+    assert steps == [math.pi / 2, math.radians(15.0)]
+    torque, drift = _reference_table(design, spring.angles)
+    assert np.max(np.abs(spring.drift - drift)) <= 1e-6 * np.max(np.abs(drift))
+    assert np.max(np.abs(spring.torque - torque)) <= 1e-9 * np.max(np.abs(torque))

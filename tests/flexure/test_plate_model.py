@@ -151,3 +151,43 @@ def test_convergence_richardson_on_bending_leaf() -> None:
     assert study.sizes[0] > study.sizes[-1]
     assert abs(study.stiffness_error) < 0.01
     assert study.stiffness_converged == pytest.approx(ref, rel=0.03)
+
+
+def test_vertex_graph_components_by_hand() -> None:
+    """Triangles linked through a shared vertex are one component, through nothing two;
+    labels in the order of each component's first triangle (vertices not used by any
+    triangle do not count)."""
+    from flexure.models._continuum import _vertex_graph_components
+
+    # 0: (0 1 2); 1: (2 3 4) shares vertex 2 with it; 2: (5 6 7) alone; 3: (7 8 9) via 7
+    tri = np.array([[5, 6, 7], [0, 1, 2], [7, 8, 9], [2, 3, 4]])
+    count, label = _vertex_graph_components(tri, 12)
+    assert count == 2
+    assert label.tolist() == [0, 1, 0, 1]
+    empty_count, empty = _vertex_graph_components(np.zeros((0, 3), dtype=np.int64), 3)
+    assert empty_count == 0 and empty.size == 0
+
+
+def test_vertex_graph_components_match_the_triangle_adjacency() -> None:
+    """The same count and labels as the connected components of the triangles' own
+    adjacency I I^T (I the triangle-vertex incidence; scipy.sparse.csgraph), on a
+    shuffled mesh of three disjoint copies of a triangulated square (one of them partial)."""
+    import scipy.sparse as sp
+    from scipy.sparse.csgraph import connected_components
+
+    from flexure.models._continuum import _vertex_graph_components
+
+    n = 12
+    ij = np.arange((n + 1) ** 2).reshape(n + 1, n + 1)
+    a, b, c, d = ij[:-1, :-1].ravel(), ij[1:, :-1].ravel(), ij[1:, 1:].ravel(), ij[:-1, 1:].ravel()
+    square = np.concatenate([np.stack([a, b, c], 1), np.stack([a, c, d], 1)])
+    k = (n + 1) ** 2
+    tri = np.concatenate([square, square + k, square[::7] + 2 * k])
+    tri = tri[np.random.default_rng(3).permutation(len(tri))]
+    inc = sp.csr_matrix((np.ones(tri.size), (np.repeat(np.arange(len(tri)), 3), tri.ravel())),
+                        shape=(len(tri), 3 * k + 5))
+    want_count, want = connected_components(inc @ inc.T, directed=False)
+    count, label = _vertex_graph_components(tri, 3 * k + 5)
+    assert want_count > 2  # the partial copy splits
+    assert count == want_count
+    assert np.array_equal(label, want)

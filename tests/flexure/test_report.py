@@ -922,7 +922,8 @@ def test_frozen_pad_load_case_reproduces_the_operating_scale() -> None:
 def test_beam_network_peak_carries_its_discretisation(
         paper_report: flexure.DesignReport) -> None:
     # The beam network's own peak (not judged by: it cannot see the fillets) still states
-    # its discretisation: the same path with half and twice the elements per beam.  Cubic
+    # its discretisation: half and twice the elements per beam, at the angle of its peak
+    # (the stroke's end: beam_peak_stress, the same as their own paths' peak).  Cubic
     # Hermite beams give exact nodal moments for end-loaded members in linear theory, and
     # the peak sits at the beams' roots (nodes), so the co-rotational path's peak may only
     # move by its geometric nonlinearity's discretisation: well under 0.1 %.
@@ -1179,9 +1180,10 @@ def test_the_idle_task_runs_only_while_the_worker_is_busy() -> None:
 
 def test_the_worker_starts_before_the_dynamics_are_imported(tmp_path: Path) -> None:
     # The worker's fillet check needs none of the dynamics (SciPy's optimisers and
-    # interpolants among their imports): report() forks it first, and the CLI builds
-    # its ResonanceOptions without importing them.  A fresh interpreter; the forked
-    # worker writes which of them it inherited.
+    # interpolants among their imports) nor the frame solver: report() forks it first,
+    # and the CLI builds its ResonanceOptions without importing them.  This process, in
+    # turn, imports none of the plate model and its meshing (the worker's).  A fresh
+    # interpreter; the forked worker writes which of them it inherited.
     import subprocess
     import sys
 
@@ -1191,7 +1193,10 @@ import sys
 import flexure
 from flexure.reporting import _report
 ropt = flexure.ResonanceOptions()
-HEAVY = ("flexure.dynamics._resonance", "flexure.studies._transmission", "scipy.interpolate")
+HEAVY = ("flexure.dynamics._resonance", "flexure.studies._transmission", "scipy.interpolate",
+         "scipy.optimize", "flexure.fem._frame._nonlinear", "flexure.models._beam")
+PLATE = ("flexure.models._plate", "flexure.fem._continuum._plate", "flexure.geometry._mesh2d",
+         "skfem", "cvxopt")
 before = [m for m in HEAVY if m in sys.modules]
 assert not before, before
 worker = _report._worker_fillet_check
@@ -1204,6 +1209,9 @@ rep = flexure.report(flexure.bhushan_tomlin(), resonance_options=ropt,
                      with_resonance=False, jobs=2)
 assert rep.fillet_check is not None
 assert "flexure.dynamics._resonance" in sys.modules  # imported here after the fork
+assert "flexure.fem._frame._nonlinear" in sys.modules
+plate = [m for m in PLATE if m in sys.modules]
+assert not plate, plate
 """
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
                          check=False)
