@@ -161,7 +161,8 @@ def _report(args: argparse.Namespace) -> int:
                              operating_loads=not args.no_operating_loads,
                              solid_study=args.stress_study,
                              fillet_model=args.fillet_model,
-                             jobs=_jobs(args.jobs), progress=progress)
+                             jobs=_jobs(args.jobs), plots=not args.no_plots,
+                             progress=progress)
         if progress is not None:
             progress("writing the report", 0, None)
         written = flexure.write_report(rep, args.out, plots=not args.no_plots)

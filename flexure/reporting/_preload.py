@@ -25,14 +25,16 @@ WRITER_MODULES = (
 )
 
 
-def preload_writers(stop: Callable[[], bool] | None = None) -> None:
+def preload_writers(stop: Callable[[], bool] | None = None, *, pictures: bool = True
+                    ) -> None:
     """Import :data:`WRITER_MODULES`, in order, until ``stop()`` is true (checked before
     each: the report's worker has ended, and the rest are imported by
-    :func:`flexure.write_report` if it needs them, e.g. none of matplotlib without
-    pictures).  One that does not import is left to :func:`flexure.write_report`, which
-    then raises that error where it is needed: an analysis is not stopped for the sake
-    of its pictures."""
-    for name in WRITER_MODULES:
+    :func:`flexure.write_report` if it needs them).  ``pictures=False``: only the cut
+    files' writer, none of matplotlib (whose import, once begun, would hold the report
+    for 0.4 s after its worker has ended).  One that does not import is left to
+    :func:`flexure.write_report`, which then raises that error where it is needed: an
+    analysis is not stopped for the sake of its pictures."""
+    for name in WRITER_MODULES if pictures else WRITER_MODULES[:1]:
         if stop is not None and stop():
             return
         try:

@@ -652,6 +652,7 @@ def report(design: PivotDesign, model: ModelOptions | None = None,
            fillet_model: str = "plate",
            submodel: SubmodelStudyOptions | None = None,
            jobs: int = 1,
+           plots: bool = True,
            progress: Progress | None = None) -> DesignReport:
     """Analyse a design and put it in the paper's transmission.
 
@@ -711,6 +712,11 @@ def report(design: PivotDesign, model: ModelOptions | None = None,
         same computations, each process on one BLAS thread, so the numbers agree with
         ``jobs=1`` to rounding.  Where this process cannot fork (no ``fork`` start
         method, a daemonic pool worker, no memory for it), the check runs here.
+    plots : bool
+        Whether the report's pictures will be drawn (``write_report(..., plots=...)``):
+        while this process waits for its worker, it imports the writers the files will
+        need (:func:`flexure.reporting._preload.preload_writers`), matplotlib only if
+        True.  The numbers do not depend on it.
     progress : Progress, optional
         ``progress(stage, done, total)`` through every step: the analysis (stages of
         :func:`flexure.analyze`), ``"stroke model"`` (:func:`resonance`),
@@ -801,7 +807,8 @@ def report(design: PivotDesign, model: ModelOptions | None = None,
             # this process is idle until the worker ends: the writers' imports meanwhile
             from flexure.reporting._preload import preload_writers
 
-            check, study, built = background.result(idle=preload_writers)
+            check, study, built = background.result(
+                idle=lambda done: preload_writers(done, pictures=plots))
             remember_outline(design, built)  # the worker built it: not again here
             studies.append(study)
         elif plate_check and models is None:

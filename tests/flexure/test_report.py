@@ -1240,6 +1240,23 @@ def test_the_preload_stops_when_the_worker_has_ended(monkeypatch: pytest.MonkeyP
     assert len(asked) == 2
 
 
+def test_without_pictures_the_preload_imports_only_the_cut_files_writer(
+        monkeypatch: pytest.MonkeyPatch) -> None:
+    # A report whose pictures will not be drawn (--no-plots) imports none of matplotlib
+    # while it waits: the import of the first module past the cut files' writer could
+    # not be stopped when the worker ends.
+    import sys
+
+    from flexure.reporting import _preload
+
+    names = ("flexure.reporting._markdown", "flexure.reporting._files")
+    monkeypatch.setattr(_preload, "WRITER_MODULES", names)
+    for name in names:
+        monkeypatch.delitem(sys.modules, name, raising=False)
+    _preload.preload_writers(lambda: False, pictures=False)
+    assert names[0] in sys.modules and names[1] not in sys.modules
+
+
 def test_a_writer_that_does_not_import_is_left_to_write_report(
         monkeypatch: pytest.MonkeyPatch) -> None:
     import sys
