@@ -234,18 +234,33 @@ class DiscretisationUncertainty:
 
 def _observed_order(h: np.ndarray, e21: float, e32: float) -> float | None:
     """Order p > 0 with ``e21 / e32 = (h1^p - h2^p) / (h2^p - h3^p)``; None if none in
-    (0, 50] (the differences shrink too slowly for any positive order, or too fast)."""
+    (0, 50] (the differences shrink too slowly for any positive order, or too fast).
+
+    The right side rises monotonically in p (from ``ln(h1/h2) / ln(h2/h3)`` at p -> 0),
+    so the root is bracketed by (1e-6, 50] or there is none; it is found by bisection
+    to 1e-12 (47 halvings of a scalar function: this module's one root, where importing
+    SciPy's root finders would cost the report's fillet study 0.1 s)."""
     ratio = e21 / e32
 
     def g(p: float) -> float:
         return float((h[0] ** p - h[1] ** p) / (h[1] ** p - h[2] ** p)) - ratio
 
     lo, hi = 1e-6, 50.0
-    if g(lo) * g(hi) > 0:
+    g_lo, g_hi = g(lo), g(hi)
+    if g_lo * g_hi > 0:
         return None
-    from scipy.optimize import brentq
-
-    return float(brentq(g, lo, hi, xtol=1e-12))
+    if g_lo == 0.0:
+        return lo
+    while hi - lo > 1e-12:
+        mid = 0.5 * (lo + hi)
+        g_mid = g(mid)
+        if g_mid == 0.0:
+            return mid
+        if (g_mid < 0.0) == (g_lo < 0.0):
+            lo, g_lo = mid, g_mid
+        else:
+            hi = mid
+    return 0.5 * (lo + hi)
 
 
 def discretisation_uncertainty(

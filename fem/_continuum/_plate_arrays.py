@@ -39,8 +39,8 @@ from typing import Any
 import numpy as np
 import scipy.sparse as sp
 
-__all__ = ["BUBBLE_MEAN", "PlateArrays", "PlateElement", "condense_bubbles", "edges",
-           "plate_arrays", "plate_element"]
+__all__ = ["BUBBLE_MEAN", "PlateArrays", "PlateElement", "condense_bubbles",
+           "condensed_plate_arrays", "edges", "plate_arrays", "plate_element"]
 
 #: [True]: :func:`plate_element` uses the closed form; ``_CLOSED_FORM[:] = [False]``
 #: switches to scikit-fem's quadrature (the reference the tests hold it to).
@@ -125,31 +125,9 @@ def plate_arrays(p: np.ndarray, t: np.ndarray, t2f: np.ndarray, nedges: int,
     alpha : float, N/m
         Shear stiffness ``kappa G t``.
     """
-    nv, ne = p.shape[1], t.shape[1]
-    x = p[:, t]  # (2, 3, ne)
-    j00, j10 = x[0, 1] - x[0, 0], x[1, 1] - x[1, 0]  # J = [x1 - x0, x2 - x0]
-    j01, j11 = x[0, 2] - x[0, 0], x[1, 2] - x[1, 0]
-    det = j00 * j11 - j01 * j10
-    area = 0.5 * np.abs(det)
-    g = np.empty((ne, 3, 2))
-    g[:, 1, 0], g[:, 1, 1] = j11 / det, -j01 / det  # grad lambda_1: first row of J^-1
-    g[:, 2, 0], g[:, 2, 1] = -j10 / det, j00 / det
-    g[:, 0] = -(g[:, 1] + g[:, 2])
-
-    # D int [...] over the triangle of the Mini functions a, b (3 vertices, bubble):
-    # int psi_a,k psi_b,l is |T| g_ak g_bl between vertices, 0 between a vertex and the
-    # bubble, and (27^2 / 180) |T| sum_i g_ik g_il for the bubble
-    c = 0.5 * (1.0 - nu)
-    gx, gy = g[:, :, 0], g[:, :, 1]
-    da = D * area
-    xx = da[:, None, None] * (gx[:, :, None] * gx[:, None, :])
-    yy = da[:, None, None] * (gy[:, :, None] * gy[:, None, :])
-    xy = da[:, None, None] * (gx[:, :, None] * gy[:, None, :])  # g_ax g_by
-    bub = _BUBBLE_GRAD * da
-    bxx = bub * np.einsum("ei,ei->e", gx, gx)
-    byy = bub * np.einsum("ei,ei->e", gy, gy)
-    bxy = bub * np.einsum("ei,ei->e", gx, gy)
-
+    area, g = _gradients(p, t)
+    c, xx, yy, xy, bxx, byy, bxy = _bending(g, area, D, nu)
+    ne = t.shape[1]
     gw = -2.0 * g[:, list(_OPPOSITE)]  # (ne, 3, 2): CR gradients, local edges
     mean = np.array([1.0 / 3.0, 1.0 / 3.0, 1.0 / 3.0, BUBBLE_MEAN])
     shear = np.zeros((ne, 2, 11))
@@ -169,12 +147,105 @@ def plate_arrays(p: np.ndarray, t: np.ndarray, t2f: np.ndarray, nedges: int,
     k[:, 6, 10] += (nu + c) * bxy
     k[:, 10, 6] += (nu + c) * bxy
 
+    return PlateArrays(_dofs(t, t2f, nedges, p.shape[1]), k, shear, area, g)
+
+
+def _gradients(p: np.ndarray, t: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Every triangle's area ``(ne,)`` and barycentric gradients ``g`` ``(ne, 3, 2)``."""
+    ne = t.shape[1]
+    x = p[:, t]  # (2, 3, ne)
+    j00, j10 = x[0, 1] - x[0, 0], x[1, 1] - x[1, 0]  # J = [x1 - x0, x2 - x0]
+    j01, j11 = x[0, 2] - x[0, 0], x[1, 2] - x[1, 0]
+    det = j00 * j11 - j01 * j10
+    area = 0.5 * np.abs(det)
+    g = np.empty((ne, 3, 2))
+    g[:, 1, 0], g[:, 1, 1] = j11 / det, -j01 / det  # grad lambda_1: first row of J^-1
+    g[:, 2, 0], g[:, 2, 1] = -j10 / det, j00 / det
+    g[:, 0] = -(g[:, 1] + g[:, 2])
+    return area, g
+
+
+def _bending(g: np.ndarray, area: np.ndarray, D: float, nu: float) -> tuple[Any, ...]:
+    """``c = (1 - nu) / 2``, the vertex blocks ``xx, yy, xy`` ``(ne, 3, 3)`` and the
+    bubble's ``bxx, byy, bxy`` ``(ne,)`` of the bending term.
+
+    D int [...] over the triangle of the Mini functions a, b (3 vertices, bubble):
+    int psi_a,k psi_b,l is |T| g_ak g_bl between vertices, 0 between a vertex and the
+    bubble, and (27^2 / 180) |T| sum_i g_ik g_il for the bubble."""
+    c = 0.5 * (1.0 - nu)
+    gx, gy = g[:, :, 0], g[:, :, 1]
+    da = D * area
+    xx = da[:, None, None] * (gx[:, :, None] * gx[:, None, :])
+    yy = da[:, None, None] * (gy[:, :, None] * gy[:, None, :])
+    xy = da[:, None, None] * (gx[:, :, None] * gy[:, None, :])  # g_ax g_by
+    bub = _BUBBLE_GRAD * da
+    bxx = bub * np.einsum("ei,ei->e", gx, gx)
+    byy = bub * np.einsum("ei,ei->e", gy, gy)
+    bxy = bub * np.einsum("ei,ei->e", gx, gy)
+    return c, xx, yy, xy, bxx, byy, bxy
+
+
+def _dofs(t: np.ndarray, t2f: np.ndarray, nedges: int, nv: int) -> np.ndarray:
+    """``(ne, 11)`` global unknowns of each triangle: its 3 edges' ``w``, then
+    ``theta_x`` and ``theta_y`` of its 3 vertices and its bubble."""
+    ne = t.shape[1]
     nt = nv + ne
     rot = np.empty((ne, 4), dtype=np.int64)
     rot[:, :3] = t.T
     rot[:, 3] = nv + np.arange(ne)
-    dofs = np.concatenate([t2f.T.astype(np.int64), nedges + rot, nedges + nt + rot], axis=1)
-    return PlateArrays(dofs, k, shear, area, g)
+    return np.concatenate([t2f.T.astype(np.int64), nedges + rot, nedges + nt + rot], axis=1)
+
+
+def condensed_plate_arrays(p: np.ndarray, t: np.ndarray, t2f: np.ndarray, nedges: int,
+                           D: float, nu: float, alpha: float) -> PlateArrays:
+    r"""The element of :func:`plate_arrays` with its bubbles condensed, in closed form:
+    the result of :func:`condense_bubbles` (to round-off) without the 11 x 11 matrices.
+
+    The bubble unknowns couple to the others through the shear term only (``int grad
+    lambda_i (x) grad b = 0``), and each shear row holds its bubble with the same
+    coefficient ``-beta`` (``beta`` = :data:`BUBBLE_MEAN`).  With the bubbles' bending
+    block ``B_b`` (2 x 2) and ``a = kappa G t |T| beta^2``, their block is
+    ``k_bb = a I + B_b`` and eliminating them leaves the shear map
+    ``s_c -> Q s_c`` with ``Q = B_b (a I + B_b)^{-1}`` (symmetric: ``B_b`` and
+    ``(a I + B_b)^{-1}`` commute), and the stiffness ``bending_cc + kappa G t |T|
+    s_c^T Q s_c``: the shear modulus reduced, direction by direction, by how much the
+    bubble's bending resists.
+
+    Returns
+    -------
+    PlateArrays
+        ``dofs`` (ne, 9) (``plate_arrays``' without the bubbles), ``stiffness``
+        (ne, 9, 9) (symmetrised), ``shear`` (ne, 2, 9), ``area``, ``gradients``.
+    """
+    area, g = _gradients(p, t)
+    c, xx, yy, xy, bxx, byy, bxy = _bending(g, area, D, nu)
+    ne = t.shape[1]
+    b00, b11, b01 = bxx + c * byy, byy + c * bxx, (nu + c) * bxy  # B_b
+    a = alpha * area * BUBBLE_MEAN**2
+    m00, m11 = a + b00, a + b11  # k_bb = a I + B_b
+    det = m00 * m11 - b01 * b01
+    q00 = (b00 * m11 - b01 * b01) / det  # Q = B_b k_bb^-1
+    q11 = (b11 * m00 - b01 * b01) / det
+    q01 = a * b01 / det
+    s = np.zeros((ne, 2, 9))  # the shear map of the kept unknowns (w, theta_x, theta_y)
+    gw = -2.0 * g[:, list(_OPPOSITE)]
+    s[:, 0, :3], s[:, 1, :3] = gw[:, :, 0], gw[:, :, 1]
+    s[:, 0, 3:6] = -1.0 / 3.0
+    s[:, 1, 6:9] = -1.0 / 3.0
+    sc = np.empty_like(s)
+    sc[:, 0] = q00[:, None] * s[:, 0] + q01[:, None] * s[:, 1]
+    sc[:, 1] = q01[:, None] * s[:, 0] + q11[:, None] * s[:, 1]
+    aa = (alpha * area)[:, None, None]
+    k = aa * (s[:, 0, :, None] * sc[:, 0, None, :])
+    k += aa * (s[:, 1, :, None] * sc[:, 1, None, :])
+    k[:, 3:6, 3:6] += xx + c * yy
+    k[:, 6:9, 6:9] += yy + c * xx
+    kxy = nu * xy + c * np.transpose(xy, (0, 2, 1))
+    k[:, 3:6, 6:9] += kxy
+    k[:, 6:9, 3:6] += np.transpose(kxy, (0, 2, 1))
+    k = 0.5 * (k + np.transpose(k, (0, 2, 1)))
+    dofs = _dofs(t, t2f, nedges, p.shape[1])
+    return PlateArrays(dofs[:, _KEPT], k, sc, area, g)
 
 
 def condense_bubbles(a: PlateArrays) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -276,8 +347,8 @@ def _closed_form(mesh: Any, D: float, nu: float, alpha: float, condense: bool
     facets, t2f = edges(t, nv)
     nw, nt = facets.shape[1], nv + ne
     n = nw + 2 * nt
-    a = plate_arrays(p, t, t2f, nw, D, nu, alpha)
-    dofs, k, shear = condense_bubbles(a) if condense else (a.dofs, a.stiffness, a.shear)
+    a = (condensed_plate_arrays if condense else plate_arrays)(p, t, t2f, nw, D, nu, alpha)
+    dofs, k, shear = a.dofs, a.stiffness, a.shear
     m = dofs.shape[1]
     rows = np.repeat(dofs, m, axis=1).ravel()
     cols = np.tile(dofs, (1, m)).ravel()
@@ -285,7 +356,8 @@ def _closed_form(mesh: Any, D: float, nu: float, alpha: float, condense: bool
     B = sp.csr_matrix((np.concatenate([shear[:, 0].ravel(), shear[:, 1].ravel()]),
                        (np.repeat(np.arange(2 * ne), m), np.tile(dofs.ravel(), 2))),
                       shape=(2 * ne, n))
-    condensed = (a.dofs[:, _BUBBLE].T.ravel() if condense
+    full_dofs = _dofs(t, t2f, nw, nv) if condense else a.dofs
+    condensed = (full_dofs[:, _BUBBLE].T.ravel() if condense
                  else np.zeros(0, dtype=np.int64))
     g = a.gradients
 
@@ -303,7 +375,7 @@ def _closed_form(mesh: Any, D: float, nu: float, alpha: float, condense: bool
         return (wv, vx, vy, *(np.repeat(c[:, None], 3, axis=1) for c in const))
 
     mid = 0.5 * (p[:, facets[0]] + p[:, facets[1]])
-    return PlateElement(nw, nt, K, B, a.area, t2f, a.dofs[:, 3:7].T - nw, mid, condensed,
+    return PlateElement(nw, nt, K, B, a.area, t2f, full_dofs[:, 3:7].T - nw, mid, condensed,
                         at_vertices)
 
 

@@ -18,7 +18,7 @@ from flexure.fem._errors import ModelError
 H = np.array([0.08, 0.05, 0.02857142857142857])
 
 
-@pytest.mark.parametrize("p", [1.0, 2.0])
+@pytest.mark.parametrize("p", [0.7, 1.0, 2.0, 3.5])
 def test_exact_power_law_recovers_order_and_limit(p: float) -> None:
     # Exactly f0 + a h^p: the observed order and the extrapolated value are exact to
     # root-finding / rounding accuracy (1e-9), and the band (1.25 times the finest
