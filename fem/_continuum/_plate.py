@@ -65,7 +65,7 @@ from flexure.fem._continuum._common import (
     reduce_system,
     region_elements,
 )
-from flexure.fem._continuum._plate_arrays import plate_element
+from flexure.fem._continuum._plate_arrays import PlateArrays, plate_element
 from flexure.fem._continuum._solvers import SolverOptions, solve_spd
 from flexure.fem._errors import ModelError
 
@@ -222,7 +222,7 @@ def solve_plate(
     alpha = opts.shear_correction * mat.G * t
 
     el = plate_element(m, D, nu, alpha, opts.intorder)
-    nw, nt, K, B, area = el.nw, el.nt, el.K, el.B, el.area
+    nw, nt, area = el.nw, el.nt, el.area
     ndof = nw + 2 * nt
 
     q = np.broadcast_to(np.asarray(pressure, dtype=float), (m.nelements,))
@@ -283,14 +283,27 @@ def solve_plate(
     extra = np.setdiff1d(el.condensed, fixed, assume_unique=True)
     fixed, uval = np.concatenate([fixed, extra]), np.concatenate([uval, np.zeros(extra.size)])
 
-    Kt, ft = (K, f) if T is None else ((T.T @ K @ T).tocsr(), T.T @ f)
-    Kff, rhs, free = reduce_system(Kt, ft, fixed, uval)
     info: dict = {}
     ut = np.zeros(ndof)
     ut[fixed] = uval
-    ut[free] = solve_spd(Kff, rhs, opts.solver, info=info)
-    u = ut if T is None else T @ ut
-    R = K @ u - f
+    arrays = el.elements
+    if arrays is not None and T is None:
+        # The closed form's triangles: the free block assembled from them directly (no
+        # whole matrix, no slicing), the prescribed values' loads and the reactions by
+        # element products.
+        Kff, rhs, free = _free_system(arrays, ndof, fixed, ut, f)
+        ut[free] = solve_spd(Kff, rhs, opts.solver, info=info)
+        u = ut
+        R = _element_product(arrays, u, ndof) - f
+        gam = np.einsum("eaj,ej->ae", arrays.shear, u[arrays.dofs])  # (2, ne)
+    else:
+        K = el.K
+        Kt, ft = (K, f) if T is None else ((T.T @ K @ T).tocsr(), T.T @ f)
+        Kff, rhs, free = reduce_system(Kt, ft, fixed, uval)
+        ut[free] = solve_spd(Kff, rhs, opts.solver, info=info)
+        u = ut if T is None else T @ ut
+        R = K @ u - f
+        gam = (el.B @ u).reshape(2, -1)
     torque = float(R @ g) if driven is not None else np.nan
     stiff = torque / angle if driven is not None and angle != 0 else np.nan
 
@@ -301,7 +314,6 @@ def solve_plate(
     Mxx = -D * (kxx_ + nu * kyy_)
     Myy = -D * (kyy_ + nu * kxx_)
     Mxy = -D * (1 - nu) * kxy_
-    gam = (B @ u).reshape(2, -1)
     Qe = alpha * gam  # (2, ne)
     fields = np.stack([wv, ix, iy, Mxx, Myy, Mxy,
                        np.broadcast_to(Qe[0][:, None], wv.shape),
@@ -366,3 +378,31 @@ def _simple_support_transform(
         vals[nw + nt + v] = 0.0
         fixed_val[nw + nt + v] = 0.0
     return sp.csr_matrix((vals, (rows, cols)), shape=(ndof, ndof))
+
+
+def _element_product(arrays: PlateArrays, u: np.ndarray, n: int) -> np.ndarray:
+    """``K u`` (n,) from the triangles' matrices: ``sum_e k_e u[dofs_e]`` scattered."""
+    ku = np.einsum("eij,ej->ei", arrays.stiffness, u[arrays.dofs])
+    return np.bincount(arrays.dofs.ravel(), weights=ku.ravel(), minlength=n)
+
+
+def _free_system(arrays: PlateArrays, n: int, fixed: np.ndarray, u_fixed: np.ndarray,
+                 f: np.ndarray) -> tuple[sp.csr_matrix, np.ndarray, np.ndarray]:
+    """``(K_ff (CSR), f_f - K_fd u_d, free)`` (:func:`._common.reduce_system`'s) from the
+    triangles' matrices: only the entries between free unknowns are assembled.
+
+    ``u_fixed`` (n,) holds the prescribed values at ``fixed`` (zero elsewhere)."""
+    is_free = np.ones(n, dtype=bool)
+    is_free[fixed] = False
+    free = np.flatnonzero(is_free)
+    number = np.full(n, -1, dtype=np.int64)
+    number[free] = np.arange(free.size)
+    fd = number[arrays.dofs]  # (ne, m): free numbers, -1 where prescribed
+    both = (fd[:, :, None] >= 0) & (fd[:, None, :] >= 0)
+    k = arrays.stiffness
+    rows = np.broadcast_to(fd[:, :, None], k.shape)[both]
+    cols = np.broadcast_to(fd[:, None, :], k.shape)[both]
+    kff = sp.csr_matrix((k[both], (rows, cols)), shape=(free.size, free.size))
+    rhs = (f - _element_product(arrays, u_fixed, n))[free]
+    return kff, rhs, free
+

@@ -34,6 +34,7 @@ from __future__ import annotations
 
 from collections.abc import Callable
 from dataclasses import dataclass
+from functools import cached_property
 from typing import Any
 
 import numpy as np
@@ -286,17 +287,13 @@ def condense_bubbles(a: PlateArrays) -> tuple[np.ndarray, np.ndarray, np.ndarray
 
 @dataclass(frozen=True, eq=False)
 class PlateElement:
-    """The assembled element on one mesh: what :func:`._plate.solve_plate` needs.
+    """The element on one mesh: what :func:`._plate.solve_plate` needs.
 
     Attributes
     ----------
     nw, nt : int
         Unknowns of ``w`` (edges) and of each rotation component (vertices, then one
         bubble per triangle); the system has ``nw + 2 nt`` in that order.
-    K : (nw + 2 nt, nw + 2 nt) sparse float, CSR
-        Bending plus shear stiffness.
-    B : (2 ne, nw + 2 nt) sparse float, CSR
-        ``grad w - P0 theta`` per triangle: x components, then y.
     area : (ne,) float, m^2
     t2f : (3, ne) int
         Edge (``w`` unknown) of each triangle's local edges.
@@ -312,18 +309,51 @@ class PlateElement:
         ``theta_x``, ``theta_y`` (nt,)), ``w``, ``theta_x``, ``theta_y`` and the
         curvatures ``theta_x,x``, ``theta_y,y``, ``(theta_x,y + theta_y,x) / 2`` at each
         triangle's vertices, each (ne, 3).
+    elements : PlateArrays or None
+        The closed form's per-triangle arrays (``dofs`` (ne, m), ``stiffness``
+        (ne, m, m), ``shear`` (ne, 2, m)), from which ``K`` and ``B`` are assembled, and
+        from which a solve may assemble only the block it needs; None on scikit-fem's
+        path.
+    matrices : (K, B) or None
+        scikit-fem's assembled matrices (None in closed form).
+
+    ``K`` ((nw + 2 nt, nw + 2 nt) sparse float, CSR: bending plus shear stiffness) and
+    ``B`` ((2 ne, nw + 2 nt) sparse float, CSR: ``grad w - P0 theta`` per triangle, x
+    components, then y) are properties, assembled on first use.
     """
 
     nw: int
     nt: int
-    K: sp.csr_matrix
-    B: sp.csr_matrix
     area: np.ndarray
     t2f: np.ndarray
     rotation_dofs: np.ndarray
     edge_midpoints: np.ndarray
     condensed: np.ndarray
     at_vertices: Callable[[np.ndarray, np.ndarray, np.ndarray], tuple[np.ndarray, ...]]
+    elements: PlateArrays | None = None
+    matrices: tuple[sp.csr_matrix, sp.csr_matrix] | None = None
+
+    @cached_property
+    def K(self) -> sp.csr_matrix:
+        if self.matrices is not None:
+            return self.matrices[0]
+        assert self.elements is not None
+        dofs, k = self.elements.dofs, self.elements.stiffness
+        n, m = self.nw + 2 * self.nt, dofs.shape[1]
+        rows = np.repeat(dofs, m, axis=1).ravel()
+        cols = np.tile(dofs, (1, m)).ravel()
+        return sp.csr_matrix((k.ravel(), (rows, cols)), shape=(n, n))
+
+    @cached_property
+    def B(self) -> sp.csr_matrix:
+        if self.matrices is not None:
+            return self.matrices[1]
+        assert self.elements is not None
+        dofs, shear = self.elements.dofs, self.elements.shear
+        ne, m = dofs.shape
+        return sp.csr_matrix((np.concatenate([shear[:, 0].ravel(), shear[:, 1].ravel()]),
+                              (np.repeat(np.arange(2 * ne), m), np.tile(dofs.ravel(), 2))),
+                             shape=(2 * ne, self.nw + 2 * self.nt))
 
 
 def plate_element(mesh: Any, D: float, nu: float, alpha: float, intorder: int = 4, *,
@@ -346,16 +376,7 @@ def _closed_form(mesh: Any, D: float, nu: float, alpha: float, condense: bool
     nv, ne = p.shape[1], t.shape[1]
     facets, t2f = edges(t, nv)
     nw, nt = facets.shape[1], nv + ne
-    n = nw + 2 * nt
     a = (condensed_plate_arrays if condense else plate_arrays)(p, t, t2f, nw, D, nu, alpha)
-    dofs, k, shear = a.dofs, a.stiffness, a.shear
-    m = dofs.shape[1]
-    rows = np.repeat(dofs, m, axis=1).ravel()
-    cols = np.tile(dofs, (1, m)).ravel()
-    K = sp.csr_matrix((k.ravel(), (rows, cols)), shape=(n, n))
-    B = sp.csr_matrix((np.concatenate([shear[:, 0].ravel(), shear[:, 1].ravel()]),
-                       (np.repeat(np.arange(2 * ne), m), np.tile(dofs.ravel(), 2))),
-                      shape=(2 * ne, n))
     full_dofs = _dofs(t, t2f, nw, nv) if condense else a.dofs
     condensed = (full_dofs[:, _BUBBLE].T.ravel() if condense
                  else np.zeros(0, dtype=np.int64))
@@ -375,8 +396,8 @@ def _closed_form(mesh: Any, D: float, nu: float, alpha: float, condense: bool
         return (wv, vx, vy, *(np.repeat(c[:, None], 3, axis=1) for c in const))
 
     mid = 0.5 * (p[:, facets[0]] + p[:, facets[1]])
-    return PlateElement(nw, nt, K, B, a.area, t2f, full_dofs[:, 3:7].T - nw, mid, condensed,
-                        at_vertices)
+    return PlateElement(nw, nt, a.area, t2f, full_dofs[:, 3:7].T - nw, mid, condensed,
+                        at_vertices, elements=a)
 
 
 def _quadrature(mesh: Any, D: float, nu: float, alpha: float, intorder: int
@@ -422,8 +443,8 @@ def _quadrature(mesh: Any, D: float, nu: float, alpha: float, intorder: int
         return (np.asarray(bwv.interpolate(w)), np.asarray(ix), np.asarray(iy),
                 ix.grad[0], iy.grad[1], 0.5 * (ix.grad[1] + iy.grad[0]))
 
-    return PlateElement(nw, nt, K, B, area, mesh.t2f, bt.element_dofs, bw.doflocs,
-                        np.zeros(0, dtype=np.int64), at_vertices)
+    return PlateElement(nw, nt, area, mesh.t2f, bt.element_dofs, bw.doflocs,
+                        np.zeros(0, dtype=np.int64), at_vertices, matrices=(K, B))
 
 
 def _mean_matrix(basis: Any, grad: bool) -> list[sp.csr_matrix]:
