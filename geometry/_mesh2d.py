@@ -274,12 +274,18 @@ def _pslg(
 def _refine(mesh: dict[str, Any], sizing: ArcSizing, switches: str,
             holes: list[NDArray[np.float64]]) -> dict[str, Any]:
     """Refine a Triangle mesh until every triangle fits the size field (at most 12 passes)."""
+    known = np.zeros((0, 2))  # vertices whose size is in `sizes`: a refinement keeps
+    sizes = np.zeros(0)  # its input vertices first, in order, and adds the new after them
     for _ in range(12):
         p = np.asarray(mesh["vertices"], dtype=np.float64)
         t = np.asarray(mesh["triangles"], dtype=np.int64)
         corners = p[t]
-        # The size at each vertex once (not at each of its triangles' corners).
-        want = np.minimum(sizing(corners.mean(axis=1)), sizing(p)[t].min(axis=1))
+        # The size at each vertex once (not at each of its triangles' corners), and at
+        # the vertices of the previous pass not again.
+        n = len(known) if np.array_equal(p[:len(known)], known) else 0
+        sizes = np.concatenate([sizes[:n], sizing(p[n:])])
+        known = p
+        want = np.minimum(sizing(corners.mean(axis=1)), sizes[t].min(axis=1))
         limit = math.sqrt(3.0) / 4.0 * want**2
         d1, d2 = corners[:, 1] - corners[:, 0], corners[:, 2] - corners[:, 0]
         area = 0.5 * np.abs(d1[:, 0] * d2[:, 1] - d1[:, 1] * d2[:, 0])

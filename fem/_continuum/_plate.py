@@ -395,7 +395,8 @@ def _free_system(arrays: PlateArrays, n: int, fixed: np.ndarray, u_fixed: np.nda
     is_free = np.ones(n, dtype=bool)
     is_free[fixed] = False
     free = np.flatnonzero(is_free)
-    number = np.full(n, -1, dtype=np.int64)
+    # int32 where it fits: the index type scipy.sparse keeps (no converted copies)
+    number = np.full(n, -1, dtype=np.int32 if n < 2**31 else np.int64)
     number[free] = np.arange(free.size)
     fd = number[arrays.dofs]  # (ne, m): free numbers, -1 where prescribed
     both = (fd[:, :, None] >= 0) & (fd[:, None, :] >= 0)

@@ -249,7 +249,8 @@ def _spd_solver(kf: sp.csc_matrix) -> Callable[[_F], _F]:
             cho = sla.cho_factor(kf.toarray())
         except np.linalg.LinAlgError as exc:
             raise ModelError(f"{msg}: {exc}") from exc
-        return lambda b: np.asarray(sla.cho_solve(cho, b), dtype=float)
+        # the factor was checked finite by cho_factor: not scanned again at every solve
+        return lambda b: np.asarray(sla.cho_solve(cho, b, check_finite=False), dtype=float)
     try:
         lu = spla.splu(
             kf, permc_spec="MMD_AT_PLUS_A", diag_pivot_thresh=0.0, options={"SymmetricMode": True}
