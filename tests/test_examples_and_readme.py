@@ -135,8 +135,8 @@ def test_readme_synthesized_design_meets_its_targets(
     #   verdict on the design passes (issue 11): its governing stress band (the larger of
     #   the pure torque and the operating loads) below the limit, yield and fatigue OK
     #   from the band's upper bound, the drift within the default 50 um (the report's k_t
-    #   is its beam network's, which reads this wide-beamed design 3-7 % stiff: it cannot
-    #   see the junctions' compliance; the independent k_t check is the solid's above);
+    #   is its beam network's, which cannot see the junctions' compliance and has read
+    #   earlier tour designs 3-7 % stiff; the independent k_t check is the solid's above);
     check = next(c for c, _, _ in runs if c.startswith("flexure report synth/pivot.toml"))
     assert "--angle 40deg" in check and "--z-max 0.55mm" in check
     rep = json.loads((folder / "synth" / "report" / "report.json").read_text())
@@ -150,11 +150,15 @@ def test_readme_synthesized_design_meets_its_targets(
     verdicts = {r["claim"]: r["verdict"] for r in rep["paper_comparison"]}
     assert all(v.startswith(("agrees", "not applicable")) for v in verdicts.values()), verdicts
     assert verdicts["stresses below 0.8 GPa"].startswith("agrees")
-    #   its k_t claim judged by the plate's k_t (the beam network reads this design more
-    #   than 2 % stiff), which sides with the solid above within their 0.5 % on the
-    #   presets plus the plate's r/4 mesh against the solid's uniform 50 um (1 % in all);
+    #   its k_t claim judged by the plate's k_t where the beam network reads the design
+    #   more than 2 % off it (STIFFNESS_MODEL_GAP), else by the network's, and either
+    #   sides with the solid above within their 0.5 % on the presets plus the plate's r/4
+    #   mesh against the solid's uniform 50 um (1 % in all);
+    from flexure.reporting._report import STIFFNESS_MODEL_GAP
+
     (k_row,) = [r for r in rep["paper_comparison"] if r["claim"].startswith("k_t")]
-    assert "the plate's k_t" in k_row["verdict"]
+    gap = abs(rep["fillet_check"]["stiffness_change_from_beam"])
+    assert ("the plate's k_t" in k_row["verdict"]) == (gap > STIFFNESS_MODEL_GAP)
     assert k_row["computed"] == pytest.approx(secant * 1e6, rel=0.01)
     # - the reason for the plate: the beam network, blind to the fillets, reads the peak
     #   stress far lower than the fillet study (0.45 vs 0.80 GPa on the paper's pivot).
