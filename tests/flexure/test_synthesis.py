@@ -343,3 +343,27 @@ def test_smooth_peak_is_an_area_weighted_p_norm() -> None:
         expect = (areas @ vals**p / areas.sum()) ** (1 / p)
         assert smooth_peak(a, p) == pytest.approx(expect, rel=1e-12)
     assert smooth_peak(a, 2) < smooth_peak(a, 16) < 4.0
+
+
+def test_the_re_aim_reads_the_closest_candidates_stress_overrun() -> None:
+    """synthesize's one re-aimed calibration starts from the closest rejected candidate
+    whose failed checks are all stress checks: its larger stress reading over the
+    allowable; none where the closest failed something else, or nothing was over."""
+    from types import SimpleNamespace
+
+    from flexure.studies.synthesis._checks import Acceptance, AcceptanceCheck
+    from flexure.studies.synthesis._synthesis import _stress_overrun
+
+    def cand(*checks: tuple[str, bool, float | None]) -> SimpleNamespace:
+        return SimpleNamespace(acceptance=Acceptance(tuple(
+            AcceptanceCheck(n, ok, v, "limit", "source") for n, ok, v in checks)))
+
+    stress = cand(("stiffness", True, 20e-6), ("fillet stress", True, 500e6),
+                  ("stress under the operating loads", False, 559e6),
+                  ("fatigue safety", False, 0.987))
+    assert _stress_overrun([stress], 552e6) == pytest.approx(559 / 552)
+    drift = cand(("axis drift", False, 80e-6), ("fillet stress", False, 600e6))
+    assert _stress_overrun([drift, stress], 552e6) is None  # the closest: not a stress
+    unchecked = SimpleNamespace(acceptance=None)
+    assert _stress_overrun([unchecked, stress], 552e6) == pytest.approx(559 / 552)
+    assert _stress_overrun([cand(("stiffness", False, 25e-6))], 552e6) is None

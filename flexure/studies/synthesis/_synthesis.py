@@ -30,7 +30,11 @@ The search, for each design family (:data:`flexure.studies.synthesis._families.F
    candidate is *accepted* when it also passes every check the report would make
    (:mod:`flexure.studies.synthesis._acceptance`: k_t at the target angle with the
    nonlinear beam ratio, the fillet stress band's upper bound, that bound under the
-   operating loads of ``transmission``, the axis drift, manufacturability).
+   operating loads of ``transmission``, the axis drift, manufacturability).  Where
+   none is accepted and the closest failed on its stress only (the fillet stress or
+   the stress under the operating loads read over the limit, and the yield and fatigue
+   verdicts with them), the calibration runs once more, aiming inside the limit by the
+   ratio the acceptance read on it (plus :data:`RETRY_MARGIN`).
    ``"beam"`` and ``"none"`` give feasible candidates only
    (:attr:`SynthesisResult.best_feasible`), never accepted ones.
 
@@ -534,16 +538,65 @@ def synthesize(target_stiffness: float, *, angle: float = math.radians(60.0),
         first = _ranked([_candidate(o, target) for o in latest.values()], rank_by)
         pool = [_key(c) for c in first[:calibration.combinations]]
         on_calibration = _stage(progress, "plate calibration")
-        done = calibrate(latest, pool, target, fillet_radii, calibration,
-                         lambda f, items, extra: _map(f, items, jobs, on_calibration, extra))
+        searched = latest
+
+        def calibrated(opts: CalibrationOptions) -> Any:
+            return calibrate(searched, pool, target, fillet_radii, opts,
+                             lambda f, items, extra: _map(f, items, jobs, on_calibration,
+                                                          extra))
+
+        done = calibrated(calibration)
         latest, factors, verified = done.outcomes, done.factors, done.verifications
         n_evaluations += done.evaluations
     ranked = _rank_and_verify(latest, factors, verified, target, rank_by, verify, n_best,
                               jobs, _stage(progress, "verification"), max_drift,
                               fillet_model)
     best = next((c for c in ranked if c.accepted), None)
+    overrun = (None if best is not None or verify != "auto"
+               else _stress_overrun(ranked, target.allowable_stress))
+    if overrun is not None and latest:
+        # Every candidate checked failed only a stress check, the closest reading
+        # `overrun` x the allowable: the plate search aims that much further inside
+        # (plus RETRY_MARGIN), once.  The search's own measure holds the starting
+        # design's worst phase, the acceptance each design's own stroke: their ratio
+        # varies from design to design (8-19 % on the README tour's target).
+        aim = 1.0 - (1.0 - calibration.stress_aim) * (1.0 - RETRY_MARGIN) / overrun
+        again = calibrated(replace(calibration, stress_aim=aim))
+        n_evaluations += again.evaluations
+        retried = _rank_and_verify(again.outcomes, again.factors, again.verifications,
+                                   target, rank_by, verify, n_best, jobs,
+                                   _stage(progress, "verification"), max_drift,
+                                   fillet_model)
+        if any(c.accepted for c in retried):
+            ranked = retried
+            best = next(c for c in ranked if c.accepted)
     return SynthesisResult(target, tuple(ranked), tuple(screened), n_evaluations, rank_by,
                            (1.0, 1.0) if best is None else best.calibration)
+
+
+#: Extra margin of the one re-aimed calibration (:func:`synthesize`): the search aims
+#: this much further inside than the overrun the acceptance read on the closest design.
+RETRY_MARGIN = 0.02
+_STRESS_CHECKS = ("fillet stress", "stress under the operating loads", "yield safety",
+                  "fatigue safety")
+
+
+def _stress_overrun(ranked: Sequence[SynthesisCandidate], allowable: float) -> float | None:
+    """The acceptance's stress over the allowable (> 1) on the closest candidate whose
+    acceptance failed on the stress checks only (the fillet stress, under the operating
+    loads, and the yield and fatigue verdicts on them); None if there is none."""
+    for c in ranked:
+        acc = c.acceptance
+        if acc is None or acc.passed:
+            continue
+        failed = [k for k in acc.checks if not k.passed]
+        if not all(k.name in _STRESS_CHECKS for k in failed):
+            return None  # the closest failed something a stress aim does not move
+        stress = [k.value for k in acc.checks
+                  if k.name in _STRESS_CHECKS[:2] and k.value is not None]
+        over = max(stress, default=0.0) / allowable
+        return over if over > 1.0 else None
+    return None
 
 
 def _key(c: SynthesisCandidate) -> Key:
