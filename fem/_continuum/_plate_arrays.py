@@ -23,10 +23,11 @@ scikit-fem integrates the same polynomials exactly (the bubble's quartic product
 its order-4 rule), so both agree to round-off (``tests/fem/test_plate_arrays.py``).
 
 Each bubble lives on one triangle, so its two unknowns are condensed statically
-(:func:`condense_bubbles`, e.g. Zienkiewicz & Taylor, vol. 1, sec. 10.7 on internal
-variables): every triangle's 11 x 11 matrix becomes the Schur complement on its 9 edge
-and vertex unknowns, exactly the same minimum of the energy for those, with 40 % fewer
-unknowns and half the nonzeros in the global system.  The bubbles carry no load (the
+(:func:`condense_bubbles` in general, :func:`condensed_plate_arrays` in closed form; e.g.
+Zienkiewicz & Taylor, vol. 1, sec. 10.7 on internal variables): every triangle's 11 x 11
+matrix becomes the Schur complement on its 9 edge and vertex unknowns, exactly the same
+minimum of the energy for those, with 40 % fewer unknowns and half the nonzeros in the
+global system.  The bubbles carry no load (the
 pressure loads ``w`` only), and the vertex values do not depend on them.
 """
 
@@ -250,7 +251,9 @@ def condensed_plate_arrays(p: np.ndarray, t: np.ndarray, t2f: np.ndarray, nedges
 
 
 def condense_bubbles(a: PlateArrays) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Every triangle's bubble unknowns condensed statically.
+    """Every triangle's bubble unknowns condensed statically, by each 11 x 11 matrix's
+    Schur complement: the general form of :func:`condensed_plate_arrays` (which
+    :func:`plate_element` uses; the tests hold the two to each other).
 
     With ``k = [[k_cc, k_cb], [k_bc, k_bb]]`` (``b`` the two bubble unknowns, ``c`` the
     nine others), the bubbles that minimise the energy for given ``u_c`` and no bubble
@@ -360,10 +363,11 @@ def plate_element(mesh: Any, D: float, nu: float, alpha: float, intorder: int = 
                   condense: bool = True) -> PlateElement:
     """The Arnold–Falk element assembled on ``mesh`` (a ``skfem.MeshTri``).
 
-    In closed form (:func:`plate_arrays`), its bubbles condensed (:func:`condense_bubbles`)
-    unless ``condense`` is False, where ``intorder >= 4`` (scikit-fem's rule of that order
-    is exact for every term), else with scikit-fem's bases and quadrature of order
-    ``intorder``.  ``D``, ``nu``, ``alpha`` as in :func:`plate_arrays`.
+    In closed form (:func:`plate_arrays`), its bubbles condensed
+    (:func:`condensed_plate_arrays`) unless ``condense`` is False, where ``intorder >= 4``
+    (scikit-fem's rule of that order is exact for every term), else with scikit-fem's
+    bases and quadrature of order ``intorder``.  ``D``, ``nu``, ``alpha`` as in
+    :func:`plate_arrays`.
     """
     if _CLOSED_FORM[0] and intorder >= 4:
         return _closed_form(mesh, D, nu, alpha, condense)

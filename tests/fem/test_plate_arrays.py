@@ -127,3 +127,20 @@ def test_solutions_agree_with_the_quadrature_path() -> None:
             assert np.isnan(x) == np.isnan(y)
             if not np.isnan(y):
                 assert abs(x / y - 1) < 1e-7, name
+
+
+@pytest.mark.parametrize("mesh", _meshes(), ids=["jiggled", "tensor", "shuffled"])
+def test_closed_form_condensation_is_the_per_triangle_schur_complement(
+        mesh: fe.MeshTri) -> None:
+    """condensed_plate_arrays (the bubbles as a 2 x 2 reduction of the shear modulus)
+    against condense_bubbles (the general Schur complement of each 11 x 11 matrix, by
+    its 2 x 2 inverse): the same unknowns, stiffness and shear map to round-off."""
+    D, nu, alpha = 0.98, 0.3, 4.1e6
+    facets, t2f = P.edges(mesh.t, mesh.nvertices)
+    nw = facets.shape[1]
+    dofs, k, shear = P.condense_bubbles(P.plate_arrays(mesh.p, mesh.t, t2f, nw, D, nu, alpha))
+    c = P.condensed_plate_arrays(mesh.p, mesh.t, t2f, nw, D, nu, alpha)
+    np.testing.assert_array_equal(c.dofs, dofs)
+    assert np.abs(c.stiffness - k).max() <= 1e-13 * np.abs(k).max()
+    assert np.abs(c.shear - shear).max() <= 1e-13 * np.abs(shear).max()
+    np.testing.assert_array_equal(c.stiffness, np.transpose(c.stiffness, (0, 2, 1)))
