@@ -410,7 +410,7 @@ class DesignReport:
             "model_stress": {
                 "model": a.model,
                 "peak_von_mises_Pa": a.peak_von_mises,
-                # beam networks: the same path at half and twice the elements per beam
+                # beam networks: the peak at half and twice the elements per beam, at its angle
                 "levels": [{"elements_per_beam": e, "peak_von_mises_Pa": p}
                            for e, p in self.beam_stress_levels],
                 "discretisation_change": self.beam_stress_change,
