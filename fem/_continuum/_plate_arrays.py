@@ -128,26 +128,15 @@ def plate_arrays(p: np.ndarray, t: np.ndarray, t2f: np.ndarray, nedges: int,
         Shear stiffness ``kappa G t``.
     """
     area, g = _gradients(p, t)
-    c, xx, yy, xy, bxx, byy, bxy = _bending(g, area, D, nu)
-    ne = t.shape[1]
-    gw = -2.0 * g[:, list(_OPPOSITE)]  # (ne, 3, 2): CR gradients, local edges
-    mean = np.array([1.0 / 3.0, 1.0 / 3.0, 1.0 / 3.0, BUBBLE_MEAN])
-    shear = np.zeros((ne, 2, 11))
-    shear[:, 0, :3], shear[:, 1, :3] = gw[:, :, 0], gw[:, :, 1]
-    shear[:, 0, 3:7] = -mean
-    shear[:, 1, 7:11] = -mean
-
+    shear = _shear_map(g)
     k = np.matmul(np.transpose(shear, (0, 2, 1)), shear)
     k *= (alpha * area)[:, None, None]
-    k[:, 3:6, 3:6] += xx + c * yy  # theta_x theta_x
-    k[:, 7:10, 7:10] += yy + c * xx  # theta_y theta_y
-    kxy = nu * xy + c * np.transpose(xy, (0, 2, 1))  # rows theta_x, columns theta_y
-    k[:, 3:6, 7:10] += kxy
-    k[:, 7:10, 3:6] += np.transpose(kxy, (0, 2, 1))
-    k[:, 6, 6] += bxx + c * byy
-    k[:, 10, 10] += byy + c * bxx
-    k[:, 6, 10] += (nu + c) * bxy
-    k[:, 10, 6] += (nu + c) * bxy
+    vertex, (b00, b11, b01) = _bending(g, area, D, nu)
+    _add_vertex_bending(k, vertex, (3, 7))
+    k[:, 6, 6] += b00
+    k[:, 10, 10] += b11
+    k[:, 6, 10] += b01
+    k[:, 10, 6] += b01
 
     return PlateArrays(_dofs(t, t2f, nedges, p.shape[1]), k, shear, area, g)
 
@@ -167,9 +156,25 @@ def _gradients(p: np.ndarray, t: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     return area, g
 
 
-def _bending(g: np.ndarray, area: np.ndarray, D: float, nu: float) -> tuple[Any, ...]:
-    """``c = (1 - nu) / 2``, the vertex blocks ``xx, yy, xy`` ``(ne, 3, 3)`` and the
-    bubble's ``bxx, byy, bxy`` ``(ne,)`` of the bending term.
+def _shear_map(g: np.ndarray) -> np.ndarray:
+    """``(ne, 2, 11)``: ``grad w - P0 theta`` of each triangle on its unknowns (x, then y):
+    the Crouzeix-Raviart gradients of its edges' ``w`` and minus the element means of
+    the Mini functions (1/3 at the vertices, :data:`BUBBLE_MEAN` for the bubble)."""
+    gw = -2.0 * g[:, list(_OPPOSITE)]  # (ne, 3, 2): CR gradients, local edges
+    mean = np.array([1.0 / 3.0, 1.0 / 3.0, 1.0 / 3.0, BUBBLE_MEAN])
+    shear = np.zeros((g.shape[0], 2, 11))
+    shear[:, 0, :3], shear[:, 1, :3] = gw[:, :, 0], gw[:, :, 1]
+    shear[:, 0, 3:7] = -mean
+    shear[:, 1, 7:11] = -mean
+    return shear
+
+
+def _bending(g: np.ndarray, area: np.ndarray, D: float, nu: float
+             ) -> tuple[tuple[np.ndarray, np.ndarray, np.ndarray],
+                        tuple[np.ndarray, np.ndarray, np.ndarray]]:
+    """The bending term's blocks: between the vertices ``(theta_x theta_x, theta_y
+    theta_y, theta_x theta_y)``, each ``(ne, 3, 3)``, and the bubble's 2 x 2 ``(b_xx,
+    b_yy, b_xy)``, each ``(ne,)``.
 
     D int [...] over the triangle of the Mini functions a, b (3 vertices, bubble):
     int psi_a,k psi_b,l is |T| g_ak g_bl between vertices, 0 between a vertex and the
@@ -184,7 +189,21 @@ def _bending(g: np.ndarray, area: np.ndarray, D: float, nu: float) -> tuple[Any,
     bxx = bub * np.einsum("ei,ei->e", gx, gx)
     byy = bub * np.einsum("ei,ei->e", gy, gy)
     bxy = bub * np.einsum("ei,ei->e", gx, gy)
-    return c, xx, yy, xy, bxx, byy, bxy
+    vertex = (xx + c * yy, yy + c * xx,
+              nu * xy + c * np.transpose(xy, (0, 2, 1)))  # rows theta_x, columns theta_y
+    return vertex, (bxx + c * byy, byy + c * bxx, (nu + c) * bxy)
+
+
+def _add_vertex_bending(k: np.ndarray, vertex: tuple[np.ndarray, np.ndarray, np.ndarray],
+                        at: tuple[int, int]) -> None:
+    """Add :func:`_bending`'s vertex blocks to ``k`` (ne, m, m) in place, the three
+    ``theta_x`` unknowns from local index ``at[0]``, the three ``theta_y`` from ``at[1]``."""
+    kxx, kyy, kxy = vertex
+    x, y = slice(at[0], at[0] + 3), slice(at[1], at[1] + 3)
+    k[:, x, x] += kxx
+    k[:, y, y] += kyy
+    k[:, x, y] += kxy
+    k[:, y, x] += np.transpose(kxy, (0, 2, 1))
 
 
 def _dofs(t: np.ndarray, t2f: np.ndarray, nedges: int, nv: int) -> np.ndarray:
@@ -220,31 +239,21 @@ def condensed_plate_arrays(p: np.ndarray, t: np.ndarray, t2f: np.ndarray, nedges
         (ne, 9, 9) (symmetrised), ``shear`` (ne, 2, 9), ``area``, ``gradients``.
     """
     area, g = _gradients(p, t)
-    c, xx, yy, xy, bxx, byy, bxy = _bending(g, area, D, nu)
-    ne = t.shape[1]
-    b00, b11, b01 = bxx + c * byy, byy + c * bxx, (nu + c) * bxy  # B_b
+    vertex, (b00, b11, b01) = _bending(g, area, D, nu)  # B_b = [[b00, b01], [b01, b11]]
     a = alpha * area * BUBBLE_MEAN**2
     m00, m11 = a + b00, a + b11  # k_bb = a I + B_b
     det = m00 * m11 - b01 * b01
     q00 = (b00 * m11 - b01 * b01) / det  # Q = B_b k_bb^-1
     q11 = (b11 * m00 - b01 * b01) / det
     q01 = a * b01 / det
-    s = np.zeros((ne, 2, 9))  # the shear map of the kept unknowns (w, theta_x, theta_y)
-    gw = -2.0 * g[:, list(_OPPOSITE)]
-    s[:, 0, :3], s[:, 1, :3] = gw[:, :, 0], gw[:, :, 1]
-    s[:, 0, 3:6] = -1.0 / 3.0
-    s[:, 1, 6:9] = -1.0 / 3.0
+    s = _shear_map(g)[:, :, _KEPT]  # the shear map of the kept unknowns
     sc = np.empty_like(s)
     sc[:, 0] = q00[:, None] * s[:, 0] + q01[:, None] * s[:, 1]
     sc[:, 1] = q01[:, None] * s[:, 0] + q11[:, None] * s[:, 1]
     aa = (alpha * area)[:, None, None]
     k = aa * (s[:, 0, :, None] * sc[:, 0, None, :])
     k += aa * (s[:, 1, :, None] * sc[:, 1, None, :])
-    k[:, 3:6, 3:6] += xx + c * yy
-    k[:, 6:9, 6:9] += yy + c * xx
-    kxy = nu * xy + c * np.transpose(xy, (0, 2, 1))
-    k[:, 3:6, 6:9] += kxy
-    k[:, 6:9, 3:6] += np.transpose(kxy, (0, 2, 1))
+    _add_vertex_bending(k, vertex, (3, 6))
     k = 0.5 * (k + np.transpose(k, (0, 2, 1)))
     dofs = _dofs(t, t2f, nedges, p.shape[1])
     return PlateArrays(dofs[:, _KEPT], k, sc, area, g)
@@ -381,8 +390,9 @@ def _closed_form(mesh: Any, D: float, nu: float, alpha: float, condense: bool
     facets, t2f = edges(t, nv)
     nw, nt = facets.shape[1], nv + ne
     a = (condensed_plate_arrays if condense else plate_arrays)(p, t, t2f, nw, D, nu, alpha)
-    full_dofs = _dofs(t, t2f, nw, nv) if condense else a.dofs
-    condensed = (full_dofs[:, _BUBBLE].T.ravel() if condense
+    bubble = nv + np.arange(ne)  # each triangle's bubble, of each rotation component
+    rotation_dofs = np.vstack([t, bubble]).astype(np.int64)
+    condensed = (np.concatenate([nw + bubble, nw + nt + bubble]) if condense
                  else np.zeros(0, dtype=np.int64))
     g = a.gradients
 
@@ -400,8 +410,8 @@ def _closed_form(mesh: Any, D: float, nu: float, alpha: float, condense: bool
         return (wv, vx, vy, *(np.repeat(c[:, None], 3, axis=1) for c in const))
 
     mid = 0.5 * (p[:, facets[0]] + p[:, facets[1]])
-    return PlateElement(nw, nt, a.area, t2f, full_dofs[:, 3:7].T - nw, mid, condensed,
-                        at_vertices, elements=a)
+    return PlateElement(nw, nt, a.area, t2f, rotation_dofs, mid, condensed, at_vertices,
+                        elements=a)
 
 
 def _quadrature(mesh: Any, D: float, nu: float, alpha: float, intorder: int
