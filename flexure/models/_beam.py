@@ -272,10 +272,14 @@ def beam_peak_stress(design: PivotDesign, angle: float,
         Its ``stress_stations``, ``resonant_arm`` (the model's mass node) and ``newton``
         (with the tolerances above).
 
+    Where that increment does not converge (a residual floor above those tolerances),
+    the path of :func:`analyze_beam` is solved instead: ``n_steps`` increments at the
+    options' own tolerances.
+
     Raises
     ------
     fem.ConvergenceError
-        The increment did not converge.
+        That path did not converge either.
     """
     opt = options or AnalysisOptions()
     if not (isinstance(angle, (int, float)) and not isinstance(angle, bool)
@@ -287,6 +291,10 @@ def beam_peak_stress(design: PivotDesign, angle: float,
     loads = bm.clamped_loads(prescribed={bm.output_node: rot})
     newton = replace(opt.newton, force_tol=min(opt.newton.force_tol, PEAK_TOLERANCE),
                      disp_tol=min(opt.newton.disp_tol, PEAK_TOLERANCE))
-    state = fem.solve_frame_nonlinear(bm.model, loads, [1.0], options=newton).final
+    try:
+        state = fem.solve_frame_nonlinear(bm.model, loads, [1.0], options=newton).final
+    except fem.ConvergenceError:  # a residual floor above those: the analysis's own path
+        factors = np.linspace(0.0, 1.0, opt.n_steps + 1)[1:]
+        state = fem.solve_frame_nonlinear(bm.model, loads, factors, options=opt.newton).final
     return float(fem.frame_stresses(bm.model, state, opt.stress_stations).peak_value)
 

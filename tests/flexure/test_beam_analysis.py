@@ -224,3 +224,28 @@ def test_beam_peak_stress_is_the_paths_peak(elements: int) -> None:
                                  abs=0.0)
     with pytest.raises(flexure.DesignError, match="angle"):
         beam_peak_stress(design, math.nan, model, options)
+
+
+def test_beam_peak_stress_falls_back_to_the_analysis_path(
+        monkeypatch: pytest.MonkeyPatch) -> None:
+    """Where the one tight increment does not converge, beam_peak_stress solves the
+    analysis's own n_steps path instead, and still gives its peak (to 1e-9)."""
+    from flexure.models import BeamModelOptions, _beam
+
+    design = flexure.bhushan_tomlin()
+    model = BeamModelOptions(elements_per_beam=4)
+    options = flexure.AnalysisOptions(drift=False, n_modes=0)
+    path = flexure.analyze(design, model, options)
+    solve = fem.solve_frame_nonlinear
+    increments: list[int] = []
+
+    def one_increment_fails(m, loads, factors, **kwargs):  # type: ignore[no-untyped-def]
+        increments.append(len(factors))
+        if len(factors) == 1:
+            raise fem.ConvergenceError("the tight increment, refused here")
+        return solve(m, loads, factors, **kwargs)
+
+    monkeypatch.setattr(_beam.fem, "solve_frame_nonlinear", one_increment_fails)
+    peak = _beam.beam_peak_stress(design, options.max_rotation, model, options)
+    assert increments == [1, options.n_steps]
+    assert peak == pytest.approx(path.peak_von_mises, rel=1e-9, abs=0.0)
