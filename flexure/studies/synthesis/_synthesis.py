@@ -548,9 +548,14 @@ def synthesize(target_stiffness: float, *, angle: float = math.radians(60.0),
         done = calibrated(calibration)
         latest, factors, verified = done.outcomes, done.factors, done.verifications
         n_evaluations += done.evaluations
-    ranked = _rank_and_verify(latest, factors, verified, target, rank_by, verify, n_best,
-                              jobs, _stage(progress, "verification"), max_drift,
-                              fillet_model)
+    def verified_ranking(outcomes: Mapping[Key, SearchOutcome],
+                         factors: Mapping[Key, tuple[float, float]],
+                         verified: Mapping[Key, Verification]) -> list[SynthesisCandidate]:
+        return _rank_and_verify(outcomes, factors, verified, target, rank_by, verify, n_best,
+                                jobs, _stage(progress, "verification"), max_drift,
+                                fillet_model)
+
+    ranked = verified_ranking(latest, factors, verified)
     best = next((c for c in ranked if c.accepted), None)
     overrun = (None if best is not None or verify != "auto"
                else _stress_overrun(ranked, target.allowable_stress))
@@ -563,10 +568,7 @@ def synthesize(target_stiffness: float, *, angle: float = math.radians(60.0),
         aim = 1.0 - (1.0 - calibration.stress_aim) * (1.0 - RETRY_MARGIN) / overrun
         again = calibrated(replace(calibration, stress_aim=aim))
         n_evaluations += again.evaluations
-        retried = _rank_and_verify(again.outcomes, again.factors, again.verifications,
-                                   target, rank_by, verify, n_best, jobs,
-                                   _stage(progress, "verification"), max_drift,
-                                   fillet_model)
+        retried = verified_ranking(again.outcomes, again.factors, again.verifications)
         if any(c.accepted for c in retried):
             ranked = retried
             best = next(c for c in ranked if c.accepted)
