@@ -38,7 +38,7 @@ _EXPORTS = {
     "flexure.geometry._build": ("Circle", "HoleSpec", "build_outline"),
     "flexure.geometry._drawing": ("Dimension", "write_png"),
     "flexure.geometry._errors": ("GeometryError",),
-    "flexure.geometry._estimate": ("MeshEstimate", "estimate_mesh"),
+    "flexure.geometry._estimate": ("MeshEstimate", "estimate_mesh", "mesh_bound"),
     "flexure.geometry._extrude": ("DEFAULT_SAGITTA", "extrude"),
     "flexure.geometry._layers": (
         "MAX_LAYERS", "MAX_LAYER_GRADING", "layer_levels", "layer_thicknesses"
@@ -57,7 +57,7 @@ if TYPE_CHECKING:
     from flexure.geometry._build import Circle, HoleSpec, build_outline
     from flexure.geometry._drawing import Dimension, write_png
     from flexure.geometry._errors import GeometryError
-    from flexure.geometry._estimate import MeshEstimate, estimate_mesh
+    from flexure.geometry._estimate import MeshEstimate, estimate_mesh, mesh_bound
     from flexure.geometry._extrude import DEFAULT_SAGITTA, extrude
     from flexure.geometry._layers import (
         MAX_LAYER_GRADING,

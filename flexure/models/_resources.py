@@ -23,6 +23,7 @@ import math
 import numpy as np
 
 from flexure import geometry
+from flexure._errors import ResourceError
 from flexure._resources import ResourceEstimate, check_resources
 from flexure.design._layout import Layout, layout
 from flexure.design._pivots import PivotDesign
@@ -47,8 +48,8 @@ BASE_BYTES = 400 * 2**20  # the interpreter with numpy, scipy, scikit-fem loaded
 
 
 def estimate_resources(design: PivotDesign, options: ContinuumModelOptions, *,
-                       lay: Layout | None = None, sheet: geometry.Outline | None = None
-                       ) -> ResourceEstimate:
+                       lay: Layout | None = None, sheet: geometry.Outline | None = None,
+                       bound: bool = False) -> ResourceEstimate:
     """Expected mesh size, DOF and memory of a plate or solid analysis, without meshing.
 
     Parameters
@@ -57,6 +58,9 @@ def estimate_resources(design: PivotDesign, options: ContinuumModelOptions, *,
     options : PlateModelOptions or SolidModelOptions
     lay, sheet : Layout, geometry.Outline, optional
         The design's layout and outline, if already built (they are, by ``prepare_mesh``).
+    bound : bool
+        From the mesh's upper bound (:func:`geometry.mesh_bound`) instead of its
+        estimate: every figure is then at least the estimate's.
 
     Returns
     -------
@@ -69,7 +73,8 @@ def estimate_resources(design: PivotDesign, options: ContinuumModelOptions, *,
                                              options.refine_fillets)
     lay = layout(design) if lay is None else lay
     out = outline(design, lay=lay) if sheet is None else sheet
-    est = geometry.estimate_mesh(out, h, arc_edge=arc_edge, arc_radius_max=arc_radius)
+    est = (geometry.mesh_bound if bound else geometry.estimate_mesh)(
+        out, h, arc_edge=arc_edge, arc_radius_max=arc_radius)
     pads = sum(abs(signed_area(np.asarray(p))) for polys in lay.regions.values() for p in polys)
     c = math.sqrt(3.0) / 4.0
     flexible = max(0.05 * est.triangles, est.triangles - UNIFORM_DENSITY * pads / (c * h * h))
@@ -94,15 +99,23 @@ def check_model_resources(design: PivotDesign, options: ContinuumModelOptions, *
                           ) -> None:
     """Refuse (:class:`flexure.ResourceError`) an analysis that would not fit.
 
-    The limit is ``options.max_dof`` when set, else the available memory.
+    The limit is ``options.max_dof`` when set, else the available memory.  An analysis
+    whose upper bound (``estimate_resources(bound=True)``, every figure at least the
+    estimate's) is within the limit passes without the estimate.
     """
+    def estimate(bound: bool) -> ResourceEstimate:
+        try:
+            return _cached_estimate(design, options, bound)
+        except TypeError:  # unhashable options: no cache
+            return estimate_resources(design, options, lay=lay, sheet=sheet, bound=bound)
+
     try:
-        est = _cached_estimate(design, options)
-    except TypeError:  # unhashable options: no cache
-        est = estimate_resources(design, options, lay=lay, sheet=sheet)
-    check_resources(est, options.max_dof)
+        check_resources(estimate(True), options.max_dof)
+    except ResourceError:  # the bound is not enough: the estimate decides
+        check_resources(estimate(False), options.max_dof)
 
 
 @functools.lru_cache(maxsize=16)
-def _cached_estimate(design: PivotDesign, options: ContinuumModelOptions) -> ResourceEstimate:
-    return estimate_resources(design, options)
+def _cached_estimate(design: PivotDesign, options: ContinuumModelOptions, bound: bool
+                     ) -> ResourceEstimate:
+    return estimate_resources(design, options, bound=bound)

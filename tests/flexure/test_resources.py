@@ -52,6 +52,40 @@ def test_triangle_estimate_matches_triangle(refine: bool) -> None:
         assert 1 / FACTOR < est.vertices / len(mesh.points) < FACTOR
 
 
+@pytest.mark.parametrize("fillet_edge", [20e-6, 10e-6, 5e-6, 2.5e-6, 1e-6])
+def test_the_mesh_bound_is_above_the_estimate(fillet_edge: float) -> None:
+    # mesh_bound replaces each area A(d) of the estimate's trapezoidal sum by a larger
+    # one (2 d L + pi d^2 per arc of length L, or the part): the sum's weights are >= 0,
+    # so the bound is >= the estimate (module docstring of geometry._estimate).  And
+    # close enough to decide (within 2x here) that the check rarely needs the estimate.
+    for d in _designs():
+        sheet = outline(d)
+        h = default_mesh_size(d)
+        arc, radius = fillet_refinement(d, h, fillet_edge, True)
+        sizes = {"arc_edge": arc, "arc_radius_max": radius}
+        est = geometry.estimate_mesh(sheet, h, **sizes)
+        bound = geometry.mesh_bound(sheet, h, **sizes)
+        assert est.triangles <= bound.triangles < 2 * est.triangles, (d.kind, fillet_edge)
+        assert est.vertices <= bound.vertices
+    with pytest.raises(geometry.GeometryError, match="max_edge"):
+        geometry.mesh_bound(sheet, 0.0)
+
+
+def test_the_estimate_decides_where_the_bound_is_over_the_limit() -> None:
+    # A --max-dof between the estimate's DOF and the bound's: the check passes (on the
+    # estimate, as it did before the bound); just below the estimate's, it refuses.
+    from flexure.models._resources import check_model_resources
+
+    d = flexure.bhushan_tomlin()
+    plate = flexure.PlateModelOptions(fillet_mesh_size=2.5e-6)
+    est = estimate_resources(d, plate)
+    bound = estimate_resources(d, plate, bound=True)
+    assert bound.dof > est.dof and bound.memory > est.memory
+    check_model_resources(d, dataclasses.replace(plate, max_dof=est.dof))
+    with pytest.raises(flexure.ResourceError, match="--max-dof"):
+        check_model_resources(d, dataclasses.replace(plate, max_dof=est.dof - 1))
+
+
 def test_plate_and_solid_dof_estimates_match_the_models() -> None:
     d = flexure.bhushan_tomlin()
     plate = flexure.PlateModelOptions()
