@@ -365,11 +365,12 @@ def mesh_outline(
         raise GeometryError(f"grading must be in (0, 1], got {grading!r}")
     limit = triangle_limit() if max_triangles is None else int(max_triangles)
     if limit is not None:
-        sizes = {"arc_edge": arc_edge, "arc_radius_max": arc_radius_max, "grading": grading}
         # the bound is cheap, and where it is within the limit the estimate is too
-        est = mesh_bound(outline, h, **sizes)
+        est = mesh_bound(outline, h, arc_edge=arc_edge, arc_radius_max=arc_radius_max,
+                         grading=grading)
         if est.triangles > limit:
-            est = estimate_mesh(outline, h, **sizes)
+            est = estimate_mesh(outline, h, arc_edge=arc_edge,
+                                arc_radius_max=arc_radius_max, grading=grading)
         if est.triangles > limit:
             raise GeometryError(
                 f"a mesh of edge {h:.3g} m (arcs {arc_edge or h:.3g} m) would have about "
