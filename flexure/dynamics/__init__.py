@@ -31,6 +31,7 @@ _EXPORTS = {
         "ReducedFrequencyResponse", "ReducedStroke", "reduced_frequency_response",
         "reduced_pad_response", "reduced_stroke"
     ),
+    "flexure.dynamics._reduced_peak": ("ReducedResonance", "reduced_resonance"),
     "flexure.dynamics._pitch": ("PitchParameters",),
     "flexure.dynamics._pitch_magnitudes": ("PitchMagnitudes", "pitch_magnitudes"),
     "flexure.dynamics._resonance": ("ResonanceSummary", "resonance", "torque_curve"),
@@ -83,6 +84,7 @@ if TYPE_CHECKING:
         reduced_pad_response,
         reduced_stroke,
     )
+    from flexure.dynamics._reduced_peak import ReducedResonance, reduced_resonance
     from flexure.dynamics._resonance import ResonanceSummary, resonance, torque_curve
     from flexure.dynamics._resonance_options import ResonanceOptions
     from flexure.dynamics._results import EnergyBalance, PeriodicSolution, TransientResult

@@ -1,5 +1,6 @@
 """The maximum of a sampled smooth curve near its largest sample: Brent's method started
-on the three samples around it.
+on the three samples around it (:func:`refine_maximum`), and the three samples found by
+walking uphill from a guess in equal steps (:func:`bracket_maximum`).
 
 A frequency sweep has already evaluated the curve at its grid; the largest sample and its
 two neighbours bracket the peak.  Brent's minimiser (R. P. Brent, *Algorithms for
@@ -20,7 +21,7 @@ from collections.abc import Callable, Sequence
 import numpy as np
 from numpy.typing import NDArray
 
-__all__ = ["refine_maximum"]
+__all__ = ["bracket_maximum", "refine_maximum"]
 
 _GOLDEN = 0.5 * (3.0 - math.sqrt(5.0))
 _SQRT_EPS = math.sqrt(float(np.finfo(float).eps))
@@ -53,6 +54,7 @@ def refine_maximum(fun: Callable[[float], float], x: Sequence[float] | NDArray[n
     x_max, y_max : float
         The best point found and ``fun`` there.
     evaluations : int
+        Calls of ``fun``.
         Calls of ``fun``.
 
     Raises
@@ -118,3 +120,41 @@ def refine_maximum(fun: Callable[[float], float], x: Sequence[float] | NDArray[n
             elif fu <= fv or v in (xb, w):
                 v, fv = u, fu
     raise ValueError(f"no maximum to {xtol:g} within {max_evaluations} evaluations")
+
+
+def bracket_maximum(fun: Callable[[float], float], x0: float, step: float,
+                    max_steps: int = 10, y0: float | None = None
+                    ) -> tuple[list[float], list[float], int]:
+    """Three points ``x[0] < x[1] < x[2]``, ``step`` apart, with ``fun(x[1])`` the largest.
+
+    ``fun`` is evaluated at ``x0`` (unless ``y0`` gives its value there), ``x0 - step``
+    and ``x0 + step``, then one step at a time on the side where it rises (each point
+    next to one already evaluated, for a caller that starts each evaluation from its
+    neighbour's solution), until it falls.
+
+    Returns
+    -------
+    x, y : list of 3 float
+        The points and ``fun`` there (for :func:`refine_maximum` with ``i = 1``).
+    evaluations : int
+        Calls of ``fun``.
+
+    Raises
+    ------
+    ValueError
+        A non-positive ``step``, or no maximum within ``max_steps`` steps of ``x0``.
+    """
+    if not step > 0:
+        raise ValueError(f"step = {step!r} must be > 0")
+    ys = {0: float(fun(x0)) if y0 is None else float(y0)}
+    ys[-1], ys[1] = float(fun(x0 - step)), float(fun(x0 + step))
+    k = 0
+    while not (ys[k] >= ys[k - 1] and ys[k] >= ys[k + 1]):
+        # uphill (then it stays uphill: the point left behind is lower)
+        k += 1 if ys[k + 1] > ys[k] else -1
+        if abs(k) >= max_steps:
+            raise ValueError(f"no maximum within {max_steps} steps of {step:g} from {x0:g}")
+        far = k + (1 if k > 0 else -1)
+        ys[far] = float(fun(x0 + far * step))
+    return ([x0 + (k + j) * step for j in (-1, 0, 1)], [ys[k + j] for j in (-1, 0, 1)],
+            len(ys) - (y0 is not None))

@@ -31,13 +31,8 @@ from flexure._errors import DesignError
 from flexure._progress import Progress, notify
 from flexure.design._pivots import PivotDesign
 from flexure.dynamics._loads import MOUNTINGS, OperatingLoads, operating_loads
-from flexure.dynamics._reduced import (
-    ReducedFrequencyResponse,
-    ReducedStroke,
-    reduced_frequency_response,
-    reduced_pad_response,
-    reduced_stroke,
-)
+from flexure.dynamics._reduced import ReducedStroke, reduced_pad_response, reduced_stroke
+from flexure.dynamics._reduced_peak import ReducedResonance, reduced_resonance
 from flexure.dynamics._results import PeriodicSolution
 from flexure.dynamics._stroke import StrokeParameters
 from flexure.models._buckling import pivot_buckling
@@ -59,8 +54,6 @@ CHECK_MODEL = BeamModelOptions(elements_per_beam=4)
 #: does not converge): the same figures as 15-degree increments to 2e-9 relative, ~20 %
 #: faster (bench/RESULTS.md, "A default `flexure report`, stage by stage").
 CHECK_OPTIONS = OperatingCheckOptions(phases=16, unloaded=False, max_step=math.radians(60.0))
-#: Drive frequencies (x the stroke's) searched for the reduced model's resonance peak.
-PEAK_SWEEP = (0.9, 0.94, 0.97, 1.0, 1.03, 1.06)
 
 
 @dataclass(frozen=True, eq=False)
@@ -86,8 +79,9 @@ class MountingCheck:
         The beam network under the reduced dynamics' pad loads.
     dynamics_note, peak_note : str
         Why the dynamics or its resonance peak was not computed ("" when it was).
-    peak : ReducedFrequencyResponse or None
-        The reduced model's resonance peak.
+    peak : ReducedResonance or None
+        The reduced model's resonance peak (and eq. 1's), searched from
+        :attr:`dynamics`'s frequency (:func:`flexure.dynamics.reduced_resonance`).
     refined_peak_stress, refined_dynamic_peak_stress : float or None, Pa
         The worst phase of :attr:`response` (and of :attr:`dynamic_response`) solved
         again with :attr:`refined_elements_per_beam` elements per beam: the
@@ -106,7 +100,7 @@ class MountingCheck:
     dynamics: ReducedStroke | None = None
     dynamic_response: OperatingResponse | None = None
     dynamics_note: str = ""
-    peak: ReducedFrequencyResponse | None = None
+    peak: ReducedResonance | None = None
     peak_note: str = ""
     refined_peak_stress: float | None = None
     refined_dynamic_peak_stress: float | None = None
@@ -342,11 +336,9 @@ def transmission_check(design: PivotDesign, solution: PeriodicSolution, *,
         peak, peak_note = None, ""
         if dyn is not None and spring is not None:
             notify(progress, f"reduced dynamics: {mounting}, resonance", 0, None)
-            f0 = solution.frequency
             try:
                 assert isinstance(solution.parameters, StrokeParameters)
-                peak = reduced_frequency_response(spring, solution.parameters,
-                                                  [f0 * r for r in PEAK_SWEEP], mounting)
+                peak = reduced_resonance(spring, solution.parameters, mounting, start=dyn)
             except (fem.ConvergenceError, DesignError) as exc:
                 peak_note = f"not computed: {exc}"
         fine = replace(model_options, elements_per_beam=2 * model_options.elements_per_beam)

@@ -7,7 +7,7 @@ import math
 import numpy as np
 import pytest
 
-from flexure.dynamics._peak_search import refine_maximum
+from flexure.dynamics._peak_search import bracket_maximum, refine_maximum
 
 
 def _amplitude(zeta: float):  # type: ignore[no-untyped-def]
@@ -68,3 +68,36 @@ def test_bad_brackets_are_refused() -> None:
         refine_maximum(float, x, [0.0, 1.0, 2.0], 1, 1e-3)
     with pytest.raises(ValueError, match="xtol"):
         refine_maximum(float, x, y, 1, 0.0)
+
+
+@pytest.mark.parametrize("zeta", [0.05, 0.1, 0.3])
+@pytest.mark.parametrize("x0", [0.8, 0.97, 1.0, 1.15])
+def test_the_bracket_holds_the_closed_forms_maximum(zeta: float, x0: float) -> None:
+    """Walking uphill from ``x0`` in equal steps: three points one step apart whose middle
+    is the largest and whose ends enclose the closed form's maximum (Rao, eq. 3.31), each
+    new point next to one already evaluated, each evaluated once, and the given value at
+    ``x0`` not evaluated again; Brent's method from them reaches the maximum to xtol."""
+    curve = _amplitude(zeta)
+    exact = math.sqrt(1.0 - 2.0 * zeta**2)
+    step = 0.02
+    calls: list[float] = []
+
+    def fun(r: float) -> float:
+        assert not calls or min(abs(r - c) for c in [x0, *calls]) <= step * (1 + 1e-12)
+        calls.append(r)
+        return curve(r)
+
+    x, y, n = bracket_maximum(fun, x0, step, max_steps=20, y0=curve(x0))
+    assert x[0] < exact < x[2]
+    assert x[1] - x[0] == pytest.approx(step) and x[2] - x[1] == pytest.approx(step)
+    assert y[1] >= y[0] and y[1] >= y[2] and y == [curve(v) for v in x]
+    assert n == len(calls) == len(set(calls)) and x0 not in calls
+    xm, _, _ = refine_maximum(curve, x, y, 1, 1e-6)
+    assert abs(xm - exact) <= 2e-6 / 3 + 2 * math.sqrt(np.finfo(float).eps) * xm
+
+
+def test_a_bracket_that_walks_too_far_is_refused() -> None:
+    with pytest.raises(ValueError, match="no maximum within 3 steps"):
+        bracket_maximum(lambda v: v, 0.0, 1.0, max_steps=3)
+    with pytest.raises(ValueError, match="step"):
+        bracket_maximum(lambda v: v, 0.0, 0.0)

@@ -116,3 +116,29 @@ def test_a_sweeps_warm_solves_are_the_cold_solves() -> None:
     assert fr.peak_amplitude == pytest.approx(cold.stroke_amplitude, rel=RESOLUTION_TOL,
                                               abs=0.0)
     assert fr.peak_amplitude >= np.max(fr.stroke_amplitude)
+
+
+@pytest.mark.parametrize("from_start", [True, False], ids=["from-a-solved-orbit", "cold"])
+def test_the_peak_search_without_a_sweep_finds_the_sweeps_peaks(from_start: bool) -> None:
+    """:func:`reduced_resonance` (brackets walked from a solved orbit, or from eq. (1)'s
+    peak, then Brent) against :func:`reduced_frequency_response` (a 7-point sweep, then
+    Brent): both end with each peak bracketed within 2 xtol / 3 + 2 sqrt(eps) f of the
+    maximum, so their frequencies agree within twice that; the amplitudes to the orbits'
+    resolution (RESOLUTION_TOL), as warm and cold solves do."""
+    from flexure.dynamics import reduced_frequency_response, reduced_resonance, reduced_stroke
+    from flexure.dynamics._reduced import RESOLUTION_TOL
+
+    s = _spring()
+    base = StrokeParameters(stiffness=2e-5, extra_inertia=3e-13).resolved()
+    f0, xtol = base.drive_frequency, 1e-3
+    sweep = reduced_frequency_response(s, base, np.linspace(0.85, 1.15, 7) * f0, xtol=xtol)
+    start = reduced_stroke(None, base, spring=s) if from_start else None
+    peak = reduced_resonance(s, base, start=start, xtol=xtol)
+    for got, ref in ((peak.peak_frequency, sweep.peak_frequency),
+                     (peak.ideal_peak_frequency, sweep.ideal_peak_frequency)):
+        assert abs(got - ref) <= 2 * (2 * xtol / 3 + 2 * math.sqrt(np.finfo(float).eps) * ref)
+    assert peak.peak_amplitude == pytest.approx(sweep.peak_amplitude, rel=RESOLUTION_TOL,
+                                                abs=0.0)
+    assert peak.ideal_peak_amplitude == pytest.approx(sweep.ideal_peak_amplitude, rel=1e-9)
+    # fewer solves than the sweep's 14 (7 samples and 7 of Brent's): measured 8 and 9
+    assert 0 < peak.solves <= 10
