@@ -49,7 +49,7 @@ _EXPORTS = {
     ),
     "flexure.geometry._mesh_export": ("AnyMesh", "region_arrays", "write_mesh", "write_solid"),
     "flexure.geometry._outline": ("Contour", "Outline"),
-    "flexure.geometry._vector_export": ("write_dxf", "write_svg"),
+    "flexure.geometry._vector_export": ("dxf_bytes", "remember_dxf", "write_dxf", "write_svg"),
 }
 
 if TYPE_CHECKING:
@@ -69,6 +69,6 @@ if TYPE_CHECKING:
     from flexure.geometry._mesh3d import PrismMesh, Tet10Mesh, TetMesh, extrude_mesh, extrude_prisms
     from flexure.geometry._mesh_export import AnyMesh, region_arrays, write_mesh, write_solid
     from flexure.geometry._outline import Contour, Outline
-    from flexure.geometry._vector_export import write_dxf, write_svg
+    from flexure.geometry._vector_export import dxf_bytes, remember_dxf, write_dxf, write_svg
 else:
     __all__, __getattr__, __dir__ = lazy_exports(globals(), _EXPORTS)

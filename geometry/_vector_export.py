@@ -1,24 +1,95 @@
-"""Cut-file exports with true arcs: DXF (LWPOLYLINE bulges) and SVG (arc commands)."""
+"""Cut-file exports with true arcs: DXF (LWPOLYLINE bulges) and SVG (arc commands).
+
+ezdxf is imported by :func:`dxf_bytes`, where a DXF is rendered: a process that writes the
+DXF another one rendered for it (:func:`remember_dxf`) does not import it.
+"""
 
 from __future__ import annotations
 
+import io
 import math
 import os
 from pathlib import Path
 from xml.sax.saxutils import escape
 
-import ezdxf
-from ezdxf import units as dxf_units
-
 from flexure.geometry._arcs import arc_centres
-from flexure.geometry._atomic import atomic_path
+from flexure.geometry._atomic import atomic_write_bytes
 from flexure.geometry._errors import GeometryError
 from flexure.geometry._outline import Outline
 
-__all__ = ["write_dxf", "write_svg"]
+__all__ = ["dxf_bytes", "remember_dxf", "write_dxf", "write_svg"]
 
 _MM = 1e3
 _DXF_VERSIONS = ("R2010", "R2013", "R2018")
+
+
+def dxf_bytes(outline: Outline, *, layer: str = "CUT", version: str = "R2010") -> bytes:
+    """The DXF cut file of the outline (:func:`write_dxf`), as the bytes of the file.
+
+    Every contour becomes one closed LWPOLYLINE on ``layer`` with the arcs as
+    bulges (true arcs); coordinates in millimetres, 1:1; the header has
+    ``$INSUNITS = 4`` (mm) and ``$MEASUREMENT = 1`` (metric).  The text ezdxf's
+    ``saveas`` writes, in the version's encoding, with ``\\n`` line ends.
+
+    Parameters
+    ----------
+    outline : Outline
+    layer : str
+        Layer of the polylines.
+    version : {"R2010", "R2013", "R2018"}
+        DXF version.
+    """
+    if version not in _DXF_VERSIONS:
+        raise GeometryError(f"version must be one of {_DXF_VERSIONS}, got {version!r}")
+    import ezdxf
+    from ezdxf import units as dxf_units
+
+    doc = ezdxf.new(version, units=dxf_units.MM)
+    doc.header["$INSUNITS"] = dxf_units.MM
+    doc.header["$MEASUREMENT"] = 1
+    if layer not in doc.layers:
+        doc.layers.add(layer, color=1)
+    msp = doc.modelspace()
+    for c in outline.contours:
+        pts = [
+            (float(x) * _MM, float(y) * _MM, float(b))
+            for (x, y), b in zip(c.vertices, c.bulges, strict=True)
+        ]
+        msp.add_lwpolyline(pts, format="xyb", close=True, dxfattribs={"layer": layer})
+    # ezdxf adds a CLASS for each entity type in use when saving, in the order of
+    # a set (so of the hash seed); registered here in sorted order first, the
+    # CLASSES section is the same from run to run.  ($TDUPDATE and $VERSIONGUID
+    # stay what they are: the time and identity of this rendering.)
+    for dxftype in sorted(doc.entitydb.dxf_types_in_use()):
+        doc.classes.add_class(dxftype)
+    stream = io.StringIO()
+    doc.write(stream)
+    return doc.encode(stream.getvalue())
+
+
+#: DXF files rendered for outlines of this process, not yet written (:func:`remember_dxf`):
+#: ``id(outline) -> (outline, layer, version, bytes)``, the oldest dropped past 4.
+_RENDERED: dict[int, tuple[Outline, str, str, bytes]] = {}
+
+
+def remember_dxf(outline: Outline, data: bytes, *, layer: str = "CUT",
+                 version: str = "R2010") -> None:
+    """Let the next :func:`write_dxf` of this very ``outline`` object, layer and version
+    write ``data`` instead of rendering it: e.g. the DXF a worker process rendered while
+    this one was busy.  ``data`` must be ``dxf_bytes(outline, layer=layer,
+    version=version)``; it is written once (a later :func:`write_dxf` renders anew, with
+    the time of that save)."""
+    _RENDERED[id(outline)] = (outline, layer, version, bytes(data))
+    while len(_RENDERED) > 4:
+        del _RENDERED[next(iter(_RENDERED))]
+
+
+def _rendered(outline: Outline, layer: str, version: str) -> bytes | None:
+    entry = _RENDERED.get(id(outline))
+    if entry is None or entry[0] is not outline or entry[1:3] != (layer, version):
+        return None
+    del _RENDERED[id(outline)]
+    return entry[3]
 
 
 def write_dxf(
@@ -28,12 +99,7 @@ def write_dxf(
     layer: str = "CUT",
     version: str = "R2010",
 ) -> Path:
-    """Write the outline as a DXF cut file.
-
-    Every contour becomes one closed LWPOLYLINE on ``layer`` with the arcs as
-    bulges (true arcs); coordinates in millimetres, 1:1; the header has
-    ``$INSUNITS = 4`` (mm) and ``$MEASUREMENT = 1`` (metric).  Written
-    atomically.
+    """Write the outline as a DXF cut file (:func:`dxf_bytes`), atomically.
 
     Parameters
     ----------
@@ -51,28 +117,10 @@ def write_dxf(
     """
     if version not in _DXF_VERSIONS:
         raise GeometryError(f"version must be one of {_DXF_VERSIONS}, got {version!r}")
-    doc = ezdxf.new(version, units=dxf_units.MM)
-    doc.header["$INSUNITS"] = dxf_units.MM
-    doc.header["$MEASUREMENT"] = 1
-    if layer not in doc.layers:
-        doc.layers.add(layer, color=1)
-    msp = doc.modelspace()
-    for c in outline.contours:
-        pts = [
-            (float(x) * _MM, float(y) * _MM, float(b))
-            for (x, y), b in zip(c.vertices, c.bulges, strict=True)
-        ]
-        msp.add_lwpolyline(pts, format="xyb", close=True, dxfattribs={"layer": layer})
-    # ezdxf adds a CLASS for each entity type in use when saving, in the order of
-    # a set (so of the hash seed); registered here in sorted order first, the
-    # CLASSES section is the same from run to run.  ($TDUPDATE and $VERSIONGUID
-    # stay what they are: the time and identity of this save.)
-    for dxftype in sorted(doc.entitydb.dxf_types_in_use()):
-        doc.classes.add_class(dxftype)
-    target = Path(os.fspath(path))
-    with atomic_path(target) as tmp:
-        doc.saveas(tmp)
-    return target
+    data = _rendered(outline, layer, version)
+    if data is None:
+        data = dxf_bytes(outline, layer=layer, version=version)
+    return atomic_write_bytes(Path(os.fspath(path)), data)
 
 
 def _num(v: float) -> str:
@@ -164,7 +212,4 @@ def write_svg(
   </g>
 </svg>
 """
-    target = Path(os.fspath(path))
-    with atomic_path(target) as tmp:
-        tmp.write_text(text, encoding="utf-8")
-    return target
+    return atomic_write_bytes(Path(os.fspath(path)), text.encode("utf-8"))

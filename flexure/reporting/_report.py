@@ -805,11 +805,12 @@ def report(design: PivotDesign, model: ModelOptions | None = None,
         if plate_check and background.running:
             notify(progress, "fillet check: plate study (in a worker process)", 0, None)
             # this process is idle until the worker ends: the writers' imports meanwhile
+            # (the worker renders the DXF)
             from flexure.reporting._preload import preload_writers
 
-            check, study, built = background.result(
-                idle=lambda done: preload_writers(done, pictures=plots))
-            remember_outline(design, built)  # the worker built it: not again here
+            check, study, built, cut_file = background.result(
+                idle=lambda done: preload_writers(done, pictures=plots, cut_file=False))
+            _remember_cut_file(design, built, cut_file)
             studies.append(study)
         elif plate_check and models is None:
             check, study = _plate_fillet_check(design, check_opt, progress)
@@ -900,11 +901,44 @@ def _plate_fillet_check(design: PivotDesign, options: AnalysisOptions,
 
 
 def _worker_fillet_check(design: PivotDesign, options: AnalysisOptions
-                         ) -> tuple[PivotAnalysis, StressEstimate, geometry.Outline]:
-    """:func:`_plate_fillet_check` in the worker process, and the outline it built for
-    the mesh (which the report's summary and files need too)."""
+                         ) -> tuple[PivotAnalysis, StressEstimate, geometry.Outline,
+                                    tuple[geometry.Outline, bytes] | None]:
+    """:func:`_plate_fillet_check` in the worker process, the outline it built for the
+    mesh (which the report's summary and files need too), and :func:`_rendered_cut_file`:
+    the worker ends before the other half of the report, which then writes the DXF
+    without rendering it (ezdxf's import alone takes 0.25 s)."""
     check, study = _plate_fillet_check(design, options)
-    return check, study, outline(design)
+    designed = outline(design)
+    return check, study, designed, _rendered_cut_file(design, designed)
+
+
+def _rendered_cut_file(design: PivotDesign, designed: geometry.Outline
+                       ) -> tuple[geometry.Outline, bytes] | None:
+    """The outline ``pivot.dxf`` is cut from (``designed`` itself without a kerf) and its
+    DXF (:func:`flexure.geometry.dxf_bytes`, as :func:`flexure.export` writes it), or
+    None where that fails: :func:`flexure.write_report` then renders it, and raises
+    there what failed here (a kerf that breaks the outline, ezdxf missing), after the
+    analysis it does not belong to."""
+    from flexure import geometry
+
+    try:
+        cut = outline(design, cutting=True) if design.kerf > 0 else designed
+        return cut, geometry.dxf_bytes(cut)
+    except Exception:  # raised again where the files are written (docstring)
+        return None
+
+
+def _remember_cut_file(design: PivotDesign, designed: geometry.Outline,
+                       cut_file: tuple[geometry.Outline, bytes] | None) -> None:
+    """Keep what the worker built and rendered for :func:`flexure.write_report`."""
+    remember_outline(design, designed)  # the worker built it: not again here
+    if cut_file is not None:
+        from flexure import geometry
+
+        cut, dxf = cut_file
+        if cut is not designed:
+            remember_outline(design, cut, cutting=True)
+        geometry.remember_dxf(cut, dxf)
 
 
 def _one_blas_thread(function: Any, *args: Any) -> Any:

@@ -1219,6 +1219,74 @@ assert not plate, plate
     assert seen.read_text() == "[]"
 
 
+def _dxf_entities(path: Path) -> str:
+    """The ENTITIES section of a DXF file (its header holds the time of the save)."""
+    text = path.read_text(encoding="utf-8")
+    start = text.index("ENTITIES")
+    return text[start:text.index("ENDSEC", start)]
+
+
+def test_the_worker_renders_the_dxf_so_this_process_needs_no_ezdxf(tmp_path: Path) -> None:
+    # The report's worker ends first: it renders pivot.dxf, which write_report then
+    # writes without importing ezdxf here.  Reference: the DXF geometry.write_dxf writes
+    # of the same outline in this process (the same entities; the header's save time
+    # and GUID differ).  A fresh interpreter, with the worker as the CLI runs it.
+    import subprocess
+    import sys
+
+    from flexure._forked import two_cores
+
+    if not two_cores():
+        pytest.skip("the report forks its worker only where there are two cores")
+    out_dir = tmp_path / "out"
+    code = f"""
+import sys
+import flexure
+rep = flexure.report(flexure.bhushan_tomlin(), jobs=2)
+assert rep.fillet_check is not None
+flexure.write_report(rep, {str(out_dir)!r}, plots=False)
+print(sorted(m for m in sys.modules if m.split(".")[0] == "ezdxf"))
+"""
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                         check=False)
+    assert out.returncode == 0, out.stderr
+    assert out.stdout.strip() == "[]"
+    from flexure import geometry
+    from flexure.design._summary import outline
+
+    ref = geometry.write_dxf(outline(flexure.bhushan_tomlin(), cutting=True),
+                             tmp_path / "ref.dxf")
+    assert _dxf_entities(out_dir / "pivot.dxf") == _dxf_entities(ref)
+
+
+def test_the_worker_renders_the_kerf_compensated_outline(tmp_path: Path,
+                                                         monkeypatch: pytest.MonkeyPatch
+                                                         ) -> None:
+    # With a kerf the cut file is the laser path, not the designed outline: the worker's
+    # rendering is that of the kerf-compensated outline (flexure.export's); one that
+    # fails gives None, and write_report renders (and raises) where the files are written.
+    from dataclasses import replace
+
+    from flexure import geometry
+    from flexure.design._summary import outline
+    from flexure.reporting._report import _rendered_cut_file
+
+    d = replace(flexure.bhushan_tomlin(), kerf=20e-6)
+    designed = outline(d)
+    cut, data = _rendered_cut_file(d, designed) or (None, b"")
+    assert cut is not designed and cut is not None
+    assert cut.area > designed.area  # material grown by kerf / 2
+    (tmp_path / "worker.dxf").write_bytes(data)
+    ref = geometry.write_dxf(outline(d, cutting=True), tmp_path / "ref.dxf")
+    assert _dxf_entities(tmp_path / "worker.dxf") == _dxf_entities(ref)
+
+    def broken(*args: object, **kwargs: object) -> bytes:
+        raise ImportError("no ezdxf")
+
+    monkeypatch.setattr(geometry, "dxf_bytes", broken)
+    assert _rendered_cut_file(d, designed) is None
+
+
 def test_the_preload_stops_when_the_worker_has_ended(monkeypatch: pytest.MonkeyPatch
                                                      ) -> None:
     import sys
@@ -1226,7 +1294,8 @@ def test_the_preload_stops_when_the_worker_has_ended(monkeypatch: pytest.MonkeyP
     from flexure.reporting import _preload
 
     names = ("flexure.reporting._markdown", "flexure.reporting._files")
-    monkeypatch.setattr(_preload, "WRITER_MODULES", names)
+    monkeypatch.setattr(_preload, "CUT_FILE_MODULES", names[:1])
+    monkeypatch.setattr(_preload, "PICTURE_MODULES", names[1:])
     for name in names:
         monkeypatch.delitem(sys.modules, name, raising=False)
     asked: list[int] = []
@@ -1250,11 +1319,16 @@ def test_without_pictures_the_preload_imports_only_the_cut_files_writer(
     from flexure.reporting import _preload
 
     names = ("flexure.reporting._markdown", "flexure.reporting._files")
-    monkeypatch.setattr(_preload, "WRITER_MODULES", names)
+    monkeypatch.setattr(_preload, "CUT_FILE_MODULES", names[:1])
+    monkeypatch.setattr(_preload, "PICTURE_MODULES", names[1:])
     for name in names:
         monkeypatch.delitem(sys.modules, name, raising=False)
     _preload.preload_writers(lambda: False, pictures=False)
     assert names[0] in sys.modules and names[1] not in sys.modules
+    # and where the worker rendered the DXF, not even the cut file's writer
+    monkeypatch.delitem(sys.modules, names[0])
+    _preload.preload_writers(lambda: False, pictures=False, cut_file=False)
+    assert names[0] not in sys.modules
 
 
 def test_a_writer_that_does_not_import_is_left_to_write_report(
@@ -1263,8 +1337,8 @@ def test_a_writer_that_does_not_import_is_left_to_write_report(
 
     from flexure.reporting import _preload
 
-    monkeypatch.setattr(_preload, "WRITER_MODULES", ("flexure.no_such_module",
-                                                     "flexure.reporting._markdown"))
+    monkeypatch.setattr(_preload, "CUT_FILE_MODULES", ("flexure.no_such_module",
+                                                       "flexure.reporting._markdown"))
     monkeypatch.delitem(sys.modules, "flexure.reporting._markdown", raising=False)
     _preload.preload_writers()  # the missing one skipped, the next still imported
     assert "flexure.reporting._markdown" in sys.modules

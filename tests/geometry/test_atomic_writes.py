@@ -6,7 +6,6 @@ import os
 from collections.abc import Callable
 from pathlib import Path
 
-import ezdxf
 import meshio
 import pytest
 
@@ -69,13 +68,13 @@ def test_read_only_folder(
 def test_failure_mid_write_leaves_no_file(
     small: g.Outline, tmp_path: Path, monkeypatch: pytest.MonkeyPatch
 ) -> None:
-    def broken_saveas(
-        self: ezdxf.document.Drawing, filename: str | os.PathLike[str], **kw: object
-    ) -> None:
-        Path(filename).write_text("0\nSECTION\n")  # partial content, then the disk "fails"
+    write_bytes = Path.write_bytes
+
+    def broken_write(self: Path, data: bytes) -> int:
+        write_bytes(self, data[:10])  # partial content, then the disk "fails"
         raise OSError(28, "No space left on device")
 
-    monkeypatch.setattr(ezdxf.document.Drawing, "saveas", broken_saveas)
+    monkeypatch.setattr(Path, "write_bytes", broken_write)
     with pytest.raises(OSError, match="No space"):
         g.write_dxf(small, tmp_path / "part.dxf")
     assert os.listdir(tmp_path) == []

@@ -12,6 +12,7 @@ from our flags.  Both are exact up to rounding of the written coordinates
 
 from __future__ import annotations
 
+import dataclasses
 import math
 import re
 import xml.etree.ElementTree as ET
@@ -117,6 +118,32 @@ def test_dxf_straight_only(tmp_path: Path) -> None:
     assert net_area(polys, areas) == pytest.approx(2.0, rel=1e-12)
     with pytest.raises(g.GeometryError, match="version"):
         g.write_dxf(o, tmp_path / "r.dxf", version="R12")
+
+
+def test_a_remembered_dxf_is_written_once_for_its_outline(serpentine: g.Outline,
+                                                          tmp_path: Path) -> None:
+    # dxf_bytes is what write_dxf writes (the same bytes, with the header's save time and
+    # GUID fixed by ezdxf's test option); remember_dxf's bytes are written once, for
+    # that very outline object, layer and version only.
+    from geometry._vector_export import _RENDERED
+
+    ezdxf.options.write_fixed_meta_data_for_testing = True
+    try:
+        data = g.dxf_bytes(serpentine)
+        assert g.write_dxf(serpentine, tmp_path / "a.dxf").read_bytes() == data
+    finally:
+        ezdxf.options.write_fixed_meta_data_for_testing = False
+    marker = b"not a dxf"
+    g.remember_dxf(serpentine, marker, layer="OTHER")
+    g.write_dxf(serpentine, tmp_path / "b.dxf")  # another layer: rendered
+    assert dxf_polygons(tmp_path / "b.dxf")[1]
+    copy = dataclasses.replace(serpentine)  # equal, but another object
+    g.remember_dxf(serpentine, marker)
+    g.write_dxf(copy, tmp_path / "c.dxf")
+    assert (tmp_path / "c.dxf").read_bytes() != marker
+    assert g.write_dxf(serpentine, tmp_path / "d.dxf").read_bytes() == marker
+    assert g.write_dxf(serpentine, tmp_path / "e.dxf").read_bytes() != marker  # once
+    _RENDERED.clear()
 
 
 def _svg_arc_centre(
