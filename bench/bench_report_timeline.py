@@ -1,8 +1,9 @@
 """A default report's two halves on a time line: when each stage starts, when the worker
 starts and ends (issue 13).
 
-Run: ``python bench/bench_report_timeline.py`` (a fresh interpreter each time: the times
-include the imports).
+Run: ``python bench/bench_report_timeline.py [--no-plots]`` (a fresh interpreter each
+time: the times include the imports; ``--no-plots`` as the CLI's: no pictures, and none
+of their modules imported while the report waits).
 
 ``flexure.report(bhushan_tomlin(), jobs=2)`` with a time-stamped progress hook (the first
 event of each stage), the worker's fillet check wrapped to note its start and end (the
@@ -15,6 +16,7 @@ before the worker ends, the report waits for the worker.
 from __future__ import annotations
 
 import os
+import sys
 import tempfile
 import time
 
@@ -42,10 +44,11 @@ def main() -> None:
     def progress(stage: str, _done: int, _total: int | None) -> None:
         events.append((time.time() - T0, stage))
 
-    rep = flexure.report(flexure.bhushan_tomlin(), jobs=2, progress=progress)
+    plots = "--no-plots" not in sys.argv[1:]
+    rep = flexure.report(flexure.bhushan_tomlin(), jobs=2, progress=progress, plots=plots)
     t_report = time.time() - T0
     with tempfile.TemporaryDirectory() as tmp:
-        flexure.write_report(rep, os.path.join(tmp, "out"))
+        flexure.write_report(rep, os.path.join(tmp, "out"), plots=plots)
     t_written = time.time() - T0
     seen: set[str] = set()
     print(f"load average {os.getloadavg()[0]:.2f}")

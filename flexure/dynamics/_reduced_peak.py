@@ -15,6 +15,7 @@ searches, started elsewhere (tests/dynamics/test_reduced_internals.py).
 
 from __future__ import annotations
 
+import math
 from collections.abc import Callable
 from dataclasses import dataclass
 
@@ -87,8 +88,11 @@ def reduced_resonance(spring: PadSpring, params: StrokeParameters,
     """
     if not isinstance(params, StrokeParameters):
         raise DesignError(f"params must be StrokeParameters, got {params!r}", field="params")
-    if not 0 < step < 0.1:
-        raise DesignError(f"step = {step!r} must be in (0, 0.1)", field="step")
+    if isinstance(step, bool) or not isinstance(step, (int, float)) or not 0 < step < 0.1:
+        raise DesignError(f"step = {step!r} must be a number in (0, 0.1)", field="step")
+    if isinstance(xtol, bool) or not isinstance(xtol, (int, float)) \
+            or not 0 < xtol < math.inf:
+        raise DesignError(f"xtol = {xtol!r} must be a finite number > 0 Hz", field="xtol")
     opts = options or IntegrationOptions()
     base = params.resolved()
 
@@ -126,8 +130,7 @@ def _peak(fun: Callable[[float], float], f0: float, step: float, xtol: float,
     try:
         x, y, _ = bracket_maximum(fun, f0, step * f0, y0=y0)
     except ValueError as exc:
-        raise DesignError(f"the resonance peak near {f0:.6g} Hz: {exc}",
-                          field="frequency") from None
+        raise DesignError(f"the resonance peak near {f0:.6g} Hz: {exc}") from None
     try:
         xm, ym, _ = refine_maximum(fun, x, y, 1, xtol)
     except ValueError as exc:  # a curve that is not smooth there: no peak is given

@@ -142,3 +142,17 @@ def test_the_peak_search_without_a_sweep_finds_the_sweeps_peaks(from_start: bool
     assert peak.ideal_peak_amplitude == pytest.approx(sweep.ideal_peak_amplitude, rel=1e-9)
     # fewer solves than the sweep's 14 (7 samples and 7 of Brent's): measured 8 and 9
     assert 0 < peak.solves <= 10
+
+
+def test_the_peak_search_refuses_bad_steps_and_tolerances() -> None:
+    from flexure import DesignError
+    from flexure.dynamics import reduced_resonance
+
+    base = StrokeParameters(stiffness=2e-5, extra_inertia=3e-13).resolved()
+    for kw, field in (({"step": 0.0}, "step"), ({"step": 0.2}, "step"),
+                      ({"xtol": -1.0}, "xtol"), ({"xtol": math.nan}, "xtol")):
+        with pytest.raises(DesignError, match=field) as err:
+            reduced_resonance(_spring(), base, **kw)  # type: ignore[arg-type]
+        assert err.value.field == field
+    with pytest.raises(DesignError, match="start"):
+        reduced_resonance(_spring(), base, start="orbit")  # type: ignore[arg-type]
