@@ -55,7 +55,6 @@ def refine_maximum(fun: Callable[[float], float], x: Sequence[float] | NDArray[n
         The best point found and ``fun`` there.
     evaluations : int
         Calls of ``fun``.
-        Calls of ``fun``.
 
     Raises
     ------

@@ -60,7 +60,7 @@ the tilt kinematics are first order, which the result's ``note`` flags when stre
 from __future__ import annotations
 
 import math
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, replace
 from typing import Any
 
@@ -656,6 +656,19 @@ def _continued(params: StrokeParameters, spring: PadSpring, mounting: str, quasi
     return guess
 
 
+def _refined_peak(fun: Callable[[float], float], x: Sequence[float] | _F,
+                 y: Sequence[float] | _F, i: int, xtol: float) -> tuple[float, float]:
+    """:func:`._peak_search.refine_maximum` of a resonance curve (Hz -> rad) bracketed by
+    ``x[i - 1] < x[i] < x[i + 1]``: the peak's frequency and amplitude, a search that
+    does not converge raised as :class:`fem.ConvergenceError` naming the bracket."""
+    try:
+        xm, ym, _ = refine_maximum(fun, x, y, i, xtol)
+    except ValueError as exc:  # a curve that is not smooth there: no peak is given
+        raise ConvergenceError(f"the resonance peak between {x[i - 1]:.6g} and "
+                               f"{x[i + 1]:.6g} Hz: {exc}") from exc
+    return xm, ym
+
+
 @dataclass(frozen=True, eq=False)
 class ReducedFrequencyResponse:
     """Stroke against drive frequency, reduced model and eq. (1) (ideal hinge), SI.
@@ -729,12 +742,7 @@ def reduced_frequency_response(spring: PadSpring, params: StrokeParameters,
         if i in (0, f.size - 1):
             raise DesignError("the largest stroke lies at an end of the sweep: widen it",
                               field="frequencies")
-        try:
-            x, y, _ = refine_maximum(solve, f, values, i, xtol)
-        except ValueError as exc:  # a curve that is not smooth there: no peak is given
-            raise ConvergenceError(f"the resonance peak between {f[i - 1]:.6g} and "
-                                   f"{f[i + 1]:.6g} Hz: {exc}") from exc
-        return x, y
+        return _refined_peak(solve, f, values, i, xtol)
 
     nearest: dict[str, ReducedStroke | _Orbit] = {"sol": sols[int(np.argmax(amp))]}
 

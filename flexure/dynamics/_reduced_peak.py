@@ -21,11 +21,16 @@ from dataclasses import dataclass
 
 from flexure._errors import DesignError
 from flexure.dynamics._options import IntegrationOptions
-from flexure.dynamics._peak_search import bracket_maximum, refine_maximum
-from flexure.dynamics._reduced import ReducedStroke, _Chord, _Orbit, _reduced_stroke
+from flexure.dynamics._peak_search import bracket_maximum
+from flexure.dynamics._reduced import (
+    ReducedStroke,
+    _Chord,
+    _Orbit,
+    _reduced_stroke,
+    _refined_peak,
+)
 from flexure.dynamics._shooting import steady_state
 from flexure.dynamics._stroke import StrokeParameters
-from flexure.fem import ConvergenceError
 from flexure.models._pad_spring import PadSpring
 
 __all__ = ["PEAK_STEP", "ReducedResonance", "reduced_resonance"]
@@ -131,9 +136,4 @@ def _peak(fun: Callable[[float], float], f0: float, step: float, xtol: float,
         x, y, _ = bracket_maximum(fun, f0, step * f0, y0=y0)
     except ValueError as exc:
         raise DesignError(f"the resonance peak near {f0:.6g} Hz: {exc}") from None
-    try:
-        xm, ym, _ = refine_maximum(fun, x, y, 1, xtol)
-    except ValueError as exc:  # a curve that is not smooth there: no peak is given
-        raise ConvergenceError(f"the resonance peak between {x[0]:.6g} and {x[2]:.6g} "
-                               f"Hz: {exc}") from exc
-    return xm, ym
+    return _refined_peak(fun, x, y, 1, xtol)
