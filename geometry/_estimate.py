@@ -153,7 +153,7 @@ def mesh_bound(outline: Outline, max_edge: float, *, arc_edge: float | None = No
     through, the estimate lets through.
 
     Parameters are those of :func:`estimate_mesh`.  Within a factor of 1.0-1.7 of it on
-    the paper's pivot at fillet elements of 20-1 um (tests/geometry/test_estimate.py).
+    the paper's pivot at fillet elements of 20-1 um (tests/flexure/test_resources.py).
     """
     h = float(max_edge)
     a = None if arc_edge is None else float(arc_edge)
